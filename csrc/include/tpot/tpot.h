@@ -1,0 +1,412 @@
+/*
+ * tpot.h -- the TPOT-RL soccer core: an 11-vs-11 RoboCup-style soccer server on Box2D, with players that
+ * perceive, keep world models and act in the core, behind a plain C ABI.
+ *
+ * Grammar: tp_<object>_<verb>. One opaque handle (tp_match); players and the ball are indices.
+ * Fallible calls return tp_status and write results through out-parameters; on failure the handle's
+ * last error (tp_match_last_error) says what was wrong. Nothing aborts the process: arguments are
+ * validated before they reach Box2D, whose asserts would.
+ *
+ * Frames and units. Lengths in metres, time in cycles (one cycle = cycle_ms, 100 ms), angles in degrees
+ * counter-clockwise, (-180, 180]. The field frame has its origin at the centre spot and x along the
+ * length; team 0 attacks +x in the first half. A team frame is the field frame turned by 180 degrees for
+ * the team that attacks -x, so that in its own frame every team attacks +x (x_og = +pitch_length/2).
+ * Players 0..10 are team 0, 11..21 team 1; a player's formation position is its index modulo 11.
+ */
+#ifndef TPOT_TPOT_H
+#define TPOT_TPOT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#if defined(_WIN32)
+#define TP_API __declspec(dllexport)
+#else
+#define TP_API __attribute__((visibility("default")))
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define TP_ABI_VERSION 1        /* bumped whenever a struct layout or a signature changes */
+#define TP_TEAM_SIZE 11         /* players per team; also m, the number of formation positions */
+#define TP_NUM_PLAYERS 22       /* players in a match */
+#define TP_MAX_TARGETS 16       /* most kick targets (actions) a team may have */
+#define TP_NUM_PASS_ATTRS 200   /* attributes of one pass evaluation (see tp_match_pass_attrs) */
+#define TP_ERROR_LEN 256        /* bytes of a last-error message, terminator included */
+
+/* ------------------------------------------------------------------------------------------------ */
+/* Status codes: X(name, value, summary). */
+#define TP_STATUS_LIST(X)                                   \
+    X(TP_OK, 0, "ok")                                       \
+    X(TP_ERR_NULL, 1, "a required pointer is null")         \
+    X(TP_ERR_ARG, 2, "invalid argument")                    \
+    X(TP_ERR_RANGE, 3, "value out of range")                \
+    X(TP_ERR_STATE, 4, "call not allowed in this state")    \
+    X(TP_ERR_MEMORY, 5, "out of memory")                    \
+    X(TP_ERR_INTERNAL, 6, "internal error")
+
+typedef enum tp_status {
+#define TP_X_(name, value, summary) name = value,
+    TP_STATUS_LIST(TP_X_)
+#undef TP_X_
+} tp_status;
+
+TP_API int32_t tp_abi_version(void);                 /* TP_ABI_VERSION the library was built with */
+TP_API const char *tp_version_string(void);          /* e.g. "0.1.0" */
+TP_API const char *tp_status_name(tp_status status); /* "TP_ERR_RANGE"; "TP_UNKNOWN" for other values */
+TP_API size_t tp_sizeof(int32_t which);              /* size of a public struct (tp_sizeof_kind); 0 if unknown */
+
+typedef enum tp_sizeof_kind {
+    TP_SIZEOF_PARAMS = 0, TP_SIZEOF_TEAM_DEF, TP_SIZEOF_MATCH_DEF, TP_SIZEOF_STATE, TP_SIZEOF_COMMAND,
+    TP_SIZEOF_EVENT, TP_SIZEOF_RUN_INFO, TP_SIZEOF_DECISION, TP_SIZEOF_OUTCOME, TP_SIZEOF_FRAME,
+    TP_SIZEOF_WORLD_MODEL, TP_SIZEOF_DRILL_DEF, TP_SIZEOF_PASS_MODEL_NODE
+} tp_sizeof_kind;
+
+/* ------------------------------------------------------------------------------------------------ */
+/* Parameters: the soccer server's and the players'. The list, with units and ranges, is params.inc. */
+#define TP_PARAM_TYPE_F float
+#define TP_PARAM_TYPE_I int32_t
+typedef struct tp_params {
+#define TP_PARAM(type, name, d98, d19, lo, hi, unit, doc) TP_PARAM_TYPE_##type name;
+#include "tpot/params.inc"
+#undef TP_PARAM
+} tp_params;
+
+typedef enum tp_preset {
+    TP_PRESET_RCSS1998 = 0, /* the server of the paper's era (4.x defaults as CMUnited encoded them) */
+    TP_PRESET_RCSS19 = 1    /* rcssserver 19.0.0 defaults */
+} tp_preset;
+
+typedef struct tp_param_info {
+    const char *name;   /* field name in tp_params */
+    const char *unit;   /* "m", "cycles", "" ... */
+    const char *doc;    /* one line */
+    int32_t type;       /* 'f' float, 'i' int32 */
+    int32_t offset;     /* byte offset in tp_params */
+    double min, max;    /* accepted range, inclusive */
+    double preset_default[2]; /* by tp_preset */
+} tp_param_info;
+
+TP_API int32_t tp_param_count(void);
+TP_API tp_status tp_param_info_get(int32_t index, tp_param_info *out);
+TP_API tp_status tp_params_default(tp_params *out, int32_t preset);
+/* Checks every value against its range and the cross-parameter rules; writes the first problem to
+ * err (may be null) and returns TP_ERR_RANGE or TP_ERR_ARG. */
+TP_API tp_status tp_params_validate(const tp_params *params, char *err, size_t err_len);
+
+/* ------------------------------------------------------------------------------------------------ */
+/* Teams and matches. */
+typedef enum tp_team_kind {
+    TP_TEAM_COMMANDS = 0,  /* every player is driven by the command buffer of tp_match_step */
+    TP_TEAM_IDLE = 1,      /* players do nothing at all (tests) */
+    TP_TEAM_RANDOM = 2,    /* full skills; in possession it kicks to a uniformly random kick target */
+    TP_TEAM_SWITCHING = 3, /* all home positions on one side; passes up that side; forwards shoot */
+    TP_TEAM_FORWARD = 4,   /* full skills; kicks to the target nearest the opponent goal whose heur passes */
+    TP_TEAM_EXTERNAL = 5   /* full skills; each decision (which kick target) comes from the caller */
+} tp_team_kind;
+
+typedef enum tp_view_mode { TP_VIEW_NARROW = 0, TP_VIEW_NORMAL = 1, TP_VIEW_WIDE = 2 } tp_view_mode;
+
+typedef struct tp_team_def {
+    int32_t kind;                   /* tp_team_kind */
+    int32_t goalie;                 /* formation index of the goalie, 0..10, or -1 for none */
+    int32_t n_targets;              /* kick targets (the actions), 1..TP_MAX_TARGETS */
+    int32_t view_mode;              /* tp_view_mode */
+    int32_t switch_interval_cycles; /* switching team: cycles between changes of side; 0 = each half */
+    int32_t record_outcomes;        /* 1: keep an action-outcome record for each decision (tp_match_outcomes) */
+    int32_t perfect_vision;         /* 1: world models are the true state (tests and ablations) */
+    int32_t active;                 /* bit i set: formation position i is on the pitch; 0 = all 11 */
+    float formation[TP_TEAM_SIZE][2];   /* m, team frame: home positions before the shift with the ball */
+    float targets[TP_MAX_TARGETS][2];   /* m, team frame: kick targets (action a_i kicks toward targets[i]) */
+} tp_team_def;
+
+typedef struct tp_match_def {
+    tp_params params;     /* server and player parameters (tp_params_default) */
+    tp_team_def team[2];  /* team 0 attacks +x in the first half */
+    uint64_t seed;        /* all randomness of the match derives from this */
+    int32_t record;       /* 1: keep one tp_frame per cycle for replays (tp_match_recording) */
+    int32_t start_before_kick_off; /* 1: start in before_kick_off (players may move); 0: kick-off at once */
+} tp_match_def;
+
+/* Fills def with the preset's parameters, two teams of kind TP_TEAM_RANDOM in the default 4-3-3 with
+ * goalie 0, the 8 default kick targets and seed 0. */
+TP_API tp_status tp_match_def_default(tp_match_def *def, int32_t preset);
+
+typedef struct tp_match tp_match;
+
+/* Creates a match at its first kick-off. On failure *out is null and err (may be null) gets the reason. */
+TP_API tp_status tp_match_create(const tp_match_def *def, tp_match **out, char *err, size_t err_len);
+TP_API void tp_match_destroy(tp_match *match);               /* null is fine */
+TP_API const char *tp_match_last_error(const tp_match *match); /* "" after success */
+
+/* ------------------------------------------------------------------------------------------------ */
+/* Play modes. The mode's team is the team that takes the restart (or scored, for TP_MODE_GOAL). */
+#define TP_MODE_LIST(X)                \
+    X(TP_MODE_BEFORE_KICK_OFF, 0, "before_kick_off") \
+    X(TP_MODE_PLAY_ON, 1, "play_on")   \
+    X(TP_MODE_KICK_OFF, 2, "kick_off") \
+    X(TP_MODE_KICK_IN, 3, "kick_in")   \
+    X(TP_MODE_CORNER_KICK, 4, "corner_kick") \
+    X(TP_MODE_GOAL_KICK, 5, "goal_kick") \
+    X(TP_MODE_FREE_KICK, 6, "free_kick") \
+    X(TP_MODE_GOAL, 7, "goal")         \
+    X(TP_MODE_TIME_OVER, 8, "time_over")
+
+typedef enum tp_mode {
+#define TP_X_(name, value, text) name = value,
+    TP_MODE_LIST(TP_X_)
+#undef TP_X_
+    TP_MODE_COUNT
+} tp_mode;
+TP_API const char *tp_mode_name(int32_t mode); /* "kick_in"; "unknown" otherwise */
+
+/* The state: a struct of arrays owned by the match and rewritten in place every cycle. */
+typedef struct tp_state {
+    float player_pos[TP_NUM_PLAYERS][2];  /* m, field frame */
+    float player_vel[TP_NUM_PLAYERS][2];  /* m/cycle, field frame, after this cycle's decay */
+    float player_body[TP_NUM_PLAYERS];    /* deg, field frame */
+    float player_neck[TP_NUM_PLAYERS];    /* deg, relative to the body, [neck_min, neck_max] */
+    float player_stamina[TP_NUM_PLAYERS]; /* [0, stamina_max] */
+    float player_effort[TP_NUM_PLAYERS];  /* [effort_min, effort_max] */
+    float player_recovery[TP_NUM_PLAYERS];/* [recover_min, 1] */
+    float ball_pos[2];                    /* m, field frame */
+    float ball_vel[2];                    /* m/cycle, field frame, after this cycle's decay */
+    int32_t player_active[TP_NUM_PLAYERS];/* 1 on the pitch, 0 removed (drills, small-sided tests) */
+    int32_t player_kicked[TP_NUM_PLAYERS];/* 1 if the player's kick reached the ball this cycle */
+    int32_t cycle;         /* the clock: cycles since the first kick-off; 2 * half_cycles at time over */
+    int32_t half;          /* 1, 2, ... */
+    int32_t play_mode;     /* tp_mode */
+    int32_t mode_team;     /* team of the mode (restart taker, scorer), or -1 */
+    int32_t mode_cycles;   /* cycles spent in the current play mode */
+    int32_t score[2];      /* goals of team 0 and team 1 */
+    int32_t attack_sign[2];/* +1: the team attacks +x now; -1: it attacks -x */
+    int32_t last_touch;    /* player who touched the ball last, or -1 */
+    int32_t game_over;     /* 1 once the last half has ended */
+    int32_t substeps;      /* Box2D steps used for the last cycle (more when the ball is very fast) */
+} tp_state;
+
+TP_API const tp_state *tp_match_state(const tp_match *match); /* valid until tp_match_destroy */
+/* FNV-1a over the state, the referee's memory and the random streams: equal hashes, equal futures. */
+TP_API uint64_t tp_match_hash(const tp_match *match);
+
+/* ------------------------------------------------------------------------------------------------ */
+/* Commands: one per player per cycle, as the soccer server takes them (one body command, plus a neck turn). */
+typedef enum tp_command_kind {
+    TP_CMD_NONE = 0,  /* nothing (neck may still turn) */
+    TP_CMD_DASH = 1,  /* a = power in [power_min, power_max] */
+    TP_CMD_TURN = 2,  /* a = moment in [moment_min, moment_max] deg */
+    TP_CMD_KICK = 3,  /* a = power in [0, power_max], b = direction relative to the body in [-180, 180] deg */
+    TP_CMD_CATCH = 4, /* goalie only: b = direction relative to the body in [-180, 180] deg */
+    TP_CMD_MOVE = 5   /* before kick-off and after a goal only: a, b = target x, y in the team frame, m */
+} tp_command_kind;
+
+typedef struct tp_command {
+    int32_t kind;   /* tp_command_kind */
+    float a, b;     /* arguments, as above */
+    float neck;     /* turn_neck moment in [neck_moment_min, neck_moment_max] deg; 0 = none */
+} tp_command;
+
+/* Runs n_cycles cycles. commands holds n_cycles * TP_NUM_PLAYERS entries (cycle-major); entries of
+ * players not on a TP_TEAM_COMMANDS team must be TP_CMD_NONE with neck 0. commands may be null when no
+ * team is TP_TEAM_COMMANDS. The whole buffer is validated before the first cycle runs: on an error
+ * nothing has changed. Not allowed while decisions are pending. */
+TP_API tp_status tp_match_step(tp_match *match, const tp_command *commands, int32_t n_cycles);
+
+/* ------------------------------------------------------------------------------------------------ */
+/* Events, queued as they happen and taken with tp_match_events. */
+typedef enum tp_event_kind {
+    TP_EV_MODE = 0,    /* play mode changed: mode, team; x, y = ball */
+    TP_EV_GOAL = 1,    /* team scored; player = last touch; x, y = where the ball crossed the line */
+    TP_EV_RESTART = 2, /* a restart was awarded: mode = its kind, team = taker; x, y = ball placement */
+    TP_EV_TOUCH = 3,   /* the last touch changed: player, team */
+    TP_EV_CATCH = 4,   /* a goalie caught the ball: player, team */
+    TP_EV_OFFSIDE = 5, /* player (of team) was offside; the free kick goes to the other team */
+    TP_EV_HALF = 6,    /* a half ended: mode = the half that ended */
+    TP_EV_KICK = 7,    /* a kick reached the ball: player, team */
+    TP_EV_DECISION = 8 /* a decision was made: player, team; mode = the action */
+} tp_event_kind;
+
+typedef struct tp_event {
+    int32_t cycle, kind, team, player, mode;
+    float x, y;   /* m, field frame */
+} tp_event;
+
+/* Moves up to capacity of the oldest queued events into buf; *n_out gets the number moved. */
+TP_API tp_status tp_match_events(tp_match *match, tp_event *buf, int32_t capacity, int32_t *n_out);
+
+/* ------------------------------------------------------------------------------------------------ */
+/* Running with players' brains, decision points and action outcomes. */
+typedef enum tp_run_reason {
+    TP_RUN_CYCLES = 0,   /* max_cycles cycles ran */
+    TP_RUN_DECISION = 1, /* decisions are pending: answer them with tp_match_decide */
+    TP_RUN_GAME_OVER = 2 /* the last half has ended */
+} tp_run_reason;
+
+typedef struct tp_run_info {
+    int32_t reason;      /* tp_run_reason */
+    int32_t cycles_run;  /* cycles simulated by this call */
+    int32_t n_decisions; /* pending decisions (tp_match_decisions) */
+    int32_t n_outcomes;  /* closed outcome records waiting in tp_match_outcomes */
+} tp_run_info;
+
+/* What a player knows when it has the ball and must choose an action. Everything is the player's own
+ * world model, in its team frame. */
+typedef struct tp_decision {
+    int32_t player;        /* 0..21 */
+    int32_t team;          /* 0 or 1 */
+    int32_t position;      /* P(s): formation index 0..10 */
+    int32_t cycle;         /* clock at the decision */
+    int32_t mode;          /* play mode (play_on or one of the team's restarts) */
+    int32_t n_targets;     /* actions available */
+    float self_pos[2];     /* m */
+    float self_body;       /* deg */
+    float self_stamina;
+    float ball_pos[2];     /* m */
+    float ball_vel[2];     /* m/cycle */
+    float ball_conf;       /* [0,1] */
+    float mate_pos[TP_TEAM_SIZE][2]; /* m, by formation index (own entry = self) */
+    float mate_conf[TP_TEAM_SIZE];   /* [0,1]; 0 = never seen */
+    float opp_pos[TP_TEAM_SIZE][2];  /* m, by formation index of the opponent */
+    float opp_conf[TP_TEAM_SIZE];
+    float target_pos[TP_MAX_TARGETS][2]; /* m */
+    float heur[TP_MAX_TARGETS];          /* obstruction-free index of the kick line, [0,1] */
+    float dt_success[TP_MAX_TARGETS];    /* pass model's P(success), or -1 when the team has no model */
+} tp_decision;
+
+/* Runs cycles with every team's brain until a decision of a TP_TEAM_EXTERNAL team is pending, max_cycles
+ * have run, or the game is over. No team may be TP_TEAM_COMMANDS. If decisions are pending, answer
+ * them first. */
+TP_API tp_status tp_match_run(tp_match *match, int32_t max_cycles, tp_run_info *info);
+TP_API const tp_decision *tp_match_decisions(const tp_match *match); /* [n_decisions] pending ones */
+/* Answers the n pending decisions in order: actions[i] in [0, n_targets), feature_values[i] the
+ * learner's e(s, a) of the chosen action (kept in the outcome record; any int32). */
+TP_API tp_status tp_match_decide(tp_match *match, int32_t n, const int32_t *actions,
+                                 const int32_t *feature_values);
+/* The pass attributes of pending decision k for each of its targets: out[n_targets][TP_NUM_PASS_ATTRS]. */
+TP_API tp_status tp_match_pass_attrs(tp_match *match, int32_t k, float *out, int32_t capacity);
+
+typedef enum tp_outcome_case {
+    TP_OUTCOME_OUT = 1,    /* case 1: ball out of bounds (a goal included) at t + t_o */
+    TP_OUTCOME_RETURN = 2, /* case 2: the ball came back to the player at t + t_r */
+    TP_OUTCOME_TLIM = 3,   /* case 3: still in play at t + t_lim */
+    TP_OUTCOME_CUT = 4     /* the half or the game ended first (treat as case 3 over the shorter window) */
+} tp_outcome_case;
+
+/* One action and what the acting player observed after it, in its team frame at the time of the action. */
+typedef struct tp_outcome {
+    int32_t player, team, position, action, feature_value;
+    int32_t outcome_case;  /* tp_outcome_case */
+    int32_t t;             /* clock at the action */
+    int32_t duration;      /* t_o, t_r, t_lim, or the cut window, cycles */
+    int32_t restart_mode;  /* case 1: TP_MODE_GOAL, KICK_IN, CORNER_KICK or GOAL_KICK; else -1 */
+    int32_t restart_ours;  /* case 1: 1 if the player's team scored or takes the restart, 0 if the opponents do; else -1 */
+    int32_t n_samples;     /* samples of the ball's x in x_avg */
+    float x_t;             /* ball x at the action, m */
+    float x_avg;           /* mean of the sampled ball x (x_t when n_samples = 0), m */
+    float out_x, out_y;    /* case 1: where the ball left the pitch, m */
+} tp_outcome;
+
+/* Moves up to capacity closed records into buf, oldest first. */
+TP_API tp_status tp_match_outcomes(tp_match *match, tp_outcome *buf, int32_t capacity, int32_t *n_out);
+
+/* ------------------------------------------------------------------------------------------------ */
+/* The pass model (e = dt): a binary decision tree, evaluated in the core at each decision for every
+ * kick target. Node i tests attrs[feature] <= threshold -> left, else right; leaves have left = -1 and
+ * p_success = their class probability of "success". */
+typedef struct tp_pass_model_node {
+    int32_t feature;   /* attribute index 0..TP_NUM_PASS_ATTRS-1, -1 at leaves */
+    int32_t left, right;
+    float threshold;
+    float p_success;
+} tp_pass_model_node;
+
+/* Copies the tree into the match for team; n_nodes = 0 removes it. Nodes are checked (indices, no
+ * cycles: children must come after their parent). */
+TP_API tp_status tp_match_set_pass_model(tp_match *match, int32_t team, const tp_pass_model_node *nodes,
+                                         int32_t n_nodes);
+
+/* ------------------------------------------------------------------------------------------------ */
+/* The offline trainer, as in rcssserver: place objects and set play modes for constructed scenarios. */
+TP_API tp_status tp_match_trainer_ball(tp_match *match, float x, float y, float vx, float vy);
+TP_API tp_status tp_match_trainer_player(tp_match *match, int32_t player, float x, float y, float vx,
+                                         float vy, float body_deg);
+TP_API tp_status tp_match_trainer_mode(tp_match *match, int32_t mode, int32_t team);
+
+/* A copy of one player's world model, field frame. */
+typedef struct tp_world_model {
+    float self_pos[2];
+    float self_body, self_neck;
+    float ball_pos[2], ball_vel[2];
+    float ball_conf;
+    int32_t ball_seen_cycle;       /* clock of the last sight of the ball, -1 never */
+    float player_pos[TP_NUM_PLAYERS][2];  /* by player index 0..21 */
+    float player_conf[TP_NUM_PLAYERS];
+    int32_t player_seen_cycle[TP_NUM_PLAYERS];
+    int32_t sights;                /* sights received so far */
+} tp_world_model;
+TP_API tp_status tp_match_world_model(const tp_match *match, int32_t player, tp_world_model *out);
+
+/* ------------------------------------------------------------------------------------------------ */
+/* Replays: one frame per cycle when tp_match_def.record is 1. */
+typedef struct tp_frame {
+    int32_t cycle;
+    int16_t play_mode, mode_team;
+    int16_t score[2];
+    int16_t ball[2];                     /* cm, field frame */
+    int16_t pos[TP_NUM_PLAYERS][2];      /* cm, field frame */
+    int16_t body[TP_NUM_PLAYERS];        /* deg */
+    int16_t neck[TP_NUM_PLAYERS];        /* deg, relative to the body */
+    int16_t stamina[TP_NUM_PLAYERS];     /* rounded */
+    int16_t flags;                       /* bit 0: a player kicked in this cycle */
+    int16_t reserved;
+} tp_frame;
+
+/* Copies frames [first, first + capacity) of the recording into buf; *n_out gets the number copied and
+ * *total (may be null) the frames recorded so far. */
+TP_API tp_status tp_match_recording(const tp_match *match, int32_t first, tp_frame *buf, int32_t capacity,
+                                    int32_t *n_out, int32_t *total);
+
+/* ------------------------------------------------------------------------------------------------ */
+/* Passing drills (the training data of the pass model): a passer with the ball, teammates and opponents
+ * placed at random around it, everyone on the game skills; the passer kicks toward a target and the
+ * drill watches who gets the ball. */
+typedef struct tp_drill_def {
+    tp_params params;
+    uint64_t seed;
+    int32_t n_mates_min, n_mates_max;   /* teammates besides the passer, 0..10 */
+    int32_t n_opps_min, n_opps_max;     /* opponents, 0..11 (one of them may be a goalie) */
+    float region_min[2], region_max[2]; /* m, team frame: the passer is placed uniformly in this box */
+    float radius;                       /* m: others are placed within this distance of the passer */
+    int32_t n_targets;                  /* kick targets to choose from, 1..TP_MAX_TARGETS */
+    float targets[TP_MAX_TARGETS][2];   /* m, team frame */
+    int32_t target_mode;                /* 0: a random kick target; 1: a random teammate 50%, a kick target 50% */
+    int32_t warmup_cycles;              /* cycles of perception before the kick */
+    int32_t reach_radius_x100;          /* success when the ball gets this close to a point target, cm */
+} tp_drill_def;
+
+typedef enum tp_drill_label {
+    TP_DRILL_FAILURE = 0, /* an opponent got the ball first, or it went out, or nothing happened */
+    TP_DRILL_SUCCESS = 1  /* a teammate got it first, or it reached the target */
+} tp_drill_label;
+
+TP_API tp_status tp_drill_def_default(tp_drill_def *def, int32_t preset);
+/* Runs n drills numbered first..first+n-1 (drill k's randomness depends only on seed and k).
+ * attrs: [n][TP_NUM_PASS_ATTRS]; labels, heur: [n]; cycles: [n] cycles until the outcome; any of
+ * heur and cycles may be null. err gets the reason on failure. */
+TP_API tp_status tp_drills_run(const tp_drill_def *def, int64_t first, int32_t n, float *attrs,
+                               int32_t *labels, float *heur, int32_t *cycles, char *err, size_t err_len);
+
+/* ------------------------------------------------------------------------------------------------ */
+/* The benchmark floor: a bare Box2D loop with the match's bodies and step settings (22 players, ball,
+ * goal posts; random dashes and kicks). Returns its wall time and a hash of the final positions. */
+TP_API tp_status tp_bench_floor(const tp_params *params, int32_t cycles, uint64_t seed, double *seconds,
+                                uint64_t *hash);
+/* Seconds of a monotonic clock, for benchmarks. */
+TP_API double tp_clock_seconds(void);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* TPOT_TPOT_H */

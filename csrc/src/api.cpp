@@ -1,0 +1,278 @@
+// api.cpp -- the extern "C" boundary: null checks, exceptions caught, statuses returned.
+#include <new>
+
+#include "match.hpp"
+#include "tpot/tpot.h"
+
+#ifndef TPOT_VERSION
+#define TPOT_VERSION "0.0.0"
+#endif
+
+namespace tp {
+double clock_seconds();
+bool bench_floor(const tp_params &P, int cycles, uint64_t seed, double *seconds, uint64_t *hash);
+void drill_def_default(tp_drill_def &d, int preset);
+bool drills_run(const tp_drill_def &d, int64_t first, int n, float *attrs, int32_t *labels, float *heur,
+                int32_t *cycles, char *err, size_t en);
+}  // namespace tp
+
+struct tp_match {
+    tp::Match m;
+};
+
+using tp::Match;
+
+namespace {
+
+// Runs f (returning true on success) on a match; a false result is TP_ERR_ARG with the match's message
+// unless f chose another status; exceptions become statuses, never cross the boundary.
+template <class F>
+tp_status guarded(tp_match *h, F f, tp_status on_false = TP_ERR_ARG) {
+    if (!h) return TP_ERR_NULL;
+    try {
+        h->m.err[0] = 0;
+        return f(h->m) ? TP_OK : on_false;
+    } catch (const std::bad_alloc &) {
+        tp::fmt(h->m.err, sizeof h->m.err, "out of memory");
+        return TP_ERR_MEMORY;
+    } catch (...) {
+        tp::fmt(h->m.err, sizeof h->m.err, "internal error");
+        return TP_ERR_INTERNAL;
+    }
+}
+
+bool valid_preset(int32_t p) { return p == TP_PRESET_RCSS1998 || p == TP_PRESET_RCSS19; }
+
+}  // namespace
+
+extern "C" {
+
+TP_API int32_t tp_abi_version(void) { return TP_ABI_VERSION; }
+TP_API const char *tp_version_string(void) { return TPOT_VERSION; }
+
+TP_API const char *tp_status_name(tp_status s) {
+    switch (s) {
+#define TP_X_(name, value, summary) case name: return #name;
+        TP_STATUS_LIST(TP_X_)
+#undef TP_X_
+    }
+    return "TP_UNKNOWN";
+}
+
+TP_API const char *tp_mode_name(int32_t mode) {
+    switch (mode) {
+#define TP_X_(name, value, text) case value: return text;
+        TP_MODE_LIST(TP_X_)
+#undef TP_X_
+    }
+    return "unknown";
+}
+
+TP_API size_t tp_sizeof(int32_t which) {
+    switch (which) {
+    case TP_SIZEOF_PARAMS: return sizeof(tp_params);
+    case TP_SIZEOF_TEAM_DEF: return sizeof(tp_team_def);
+    case TP_SIZEOF_MATCH_DEF: return sizeof(tp_match_def);
+    case TP_SIZEOF_STATE: return sizeof(tp_state);
+    case TP_SIZEOF_COMMAND: return sizeof(tp_command);
+    case TP_SIZEOF_EVENT: return sizeof(tp_event);
+    case TP_SIZEOF_RUN_INFO: return sizeof(tp_run_info);
+    case TP_SIZEOF_DECISION: return sizeof(tp_decision);
+    case TP_SIZEOF_OUTCOME: return sizeof(tp_outcome);
+    case TP_SIZEOF_FRAME: return sizeof(tp_frame);
+    case TP_SIZEOF_WORLD_MODEL: return sizeof(tp_world_model);
+    case TP_SIZEOF_DRILL_DEF: return sizeof(tp_drill_def);
+    case TP_SIZEOF_PASS_MODEL_NODE: return sizeof(tp_pass_model_node);
+    default: return 0;
+    }
+}
+
+TP_API int32_t tp_param_count(void) { return tp::param_count(); }
+
+TP_API tp_status tp_param_info_get(int32_t index, tp_param_info *out) {
+    if (!out) return TP_ERR_NULL;
+    return tp::param_info(index, out) ? TP_OK : TP_ERR_RANGE;
+}
+
+TP_API tp_status tp_params_default(tp_params *out, int32_t preset) {
+    if (!out) return TP_ERR_NULL;
+    if (!valid_preset(preset)) return TP_ERR_RANGE;
+    tp::params_default(*out, preset);
+    return TP_OK;
+}
+
+TP_API tp_status tp_params_validate(const tp_params *p, char *err, size_t n) {
+    if (!p) return TP_ERR_NULL;
+    return tp::params_validate(*p, err, n) ? TP_OK : TP_ERR_RANGE;
+}
+
+TP_API tp_status tp_match_def_default(tp_match_def *def, int32_t preset) {
+    if (!def) return TP_ERR_NULL;
+    if (!valid_preset(preset)) return TP_ERR_RANGE;
+    std::memset(def, 0, sizeof *def);
+    tp::params_default(def->params, preset);
+    tp::default_team(def->team[0], def->params);
+    tp::default_team(def->team[1], def->params);
+    return TP_OK;
+}
+
+TP_API tp_status tp_match_create(const tp_match_def *def, tp_match **out, char *err, size_t n) {
+    if (!out) return TP_ERR_NULL;
+    *out = nullptr;
+    if (!def) { tp::fmt(err, n, "def is null"); return TP_ERR_NULL; }
+    try {
+        auto *h = new tp_match;
+        if (!h->m.init(*def, err, n)) {
+            delete h;
+            return TP_ERR_ARG;
+        }
+        *out = h;
+        if (err && n) err[0] = 0;
+        return TP_OK;
+    } catch (const std::bad_alloc &) {
+        tp::fmt(err, n, "out of memory");
+        return TP_ERR_MEMORY;
+    } catch (...) {
+        tp::fmt(err, n, "internal error");
+        return TP_ERR_INTERNAL;
+    }
+}
+
+TP_API void tp_match_destroy(tp_match *h) { delete h; }
+
+TP_API const char *tp_match_last_error(const tp_match *h) { return h ? h->m.err : "match is null"; }
+
+TP_API const tp_state *tp_match_state(const tp_match *h) { return h ? &h->m.st : nullptr; }
+
+TP_API uint64_t tp_match_hash(const tp_match *h) { return h ? h->m.hash() : 0; }
+
+TP_API tp_status tp_match_step(tp_match *h, const tp_command *cmds, int32_t n_cycles) {
+    return guarded(h, [&](Match &m) { return m.step(cmds, n_cycles); });
+}
+
+TP_API tp_status tp_match_run(tp_match *h, int32_t max_cycles, tp_run_info *info) {
+    return guarded(h, [&](Match &m) { return m.run(max_cycles, info); });
+}
+
+TP_API const tp_decision *tp_match_decisions(const tp_match *h) { return h ? h->m.decisions : nullptr; }
+
+TP_API tp_status tp_match_decide(tp_match *h, int32_t n, const int32_t *actions, const int32_t *features) {
+    return guarded(h, [&](Match &m) { return m.decide(n, actions, features); });
+}
+
+TP_API tp_status tp_match_pass_attrs(tp_match *h, int32_t k, float *out, int32_t capacity) {
+    return guarded(h, [&](Match &m) { return m.pass_attrs(k, out, capacity); });
+}
+
+TP_API tp_status tp_match_events(tp_match *h, tp_event *buf, int32_t cap, int32_t *n_out) {
+    return guarded(h, [&](Match &m) {
+        if (!n_out) return m.fail("n_out is null");
+        *n_out = 0;
+        if (cap < 0) return m.fail("capacity %d is negative", cap);
+        if (cap > 0 && !buf) return m.fail("buf is null");
+        size_t avail = m.events.size() - m.events_head;
+        size_t k = std::min(avail, size_t(cap));
+        if (k) std::memcpy(buf, m.events.data() + m.events_head, k * sizeof(tp_event));
+        m.events_head += k;
+        if (m.events_head == m.events.size()) { m.events.clear(); m.events_head = 0; }
+        *n_out = int32_t(k);
+        return true;
+    });
+}
+
+TP_API tp_status tp_match_outcomes(tp_match *h, tp_outcome *buf, int32_t cap, int32_t *n_out) {
+    return guarded(h, [&](Match &m) {
+        if (!n_out) return m.fail("n_out is null");
+        *n_out = 0;
+        if (cap < 0) return m.fail("capacity %d is negative", cap);
+        if (cap > 0 && !buf) return m.fail("buf is null");
+        size_t avail = m.outcomes.size() - m.outcomes_head;
+        size_t k = std::min(avail, size_t(cap));
+        if (k) std::memcpy(buf, m.outcomes.data() + m.outcomes_head, k * sizeof(tp_outcome));
+        m.outcomes_head += k;
+        if (m.outcomes_head == m.outcomes.size()) { m.outcomes.clear(); m.outcomes_head = 0; }
+        *n_out = int32_t(k);
+        return true;
+    });
+}
+
+TP_API tp_status tp_match_set_pass_model(tp_match *h, int32_t team, const tp_pass_model_node *nodes, int32_t n) {
+    return guarded(h, [&](Match &m) { return m.set_pass_model(team, nodes, n); });
+}
+
+TP_API tp_status tp_match_trainer_ball(tp_match *h, float x, float y, float vx, float vy) {
+    return guarded(h, [&](Match &m) { return m.trainer_ball(x, y, vx, vy); });
+}
+
+TP_API tp_status tp_match_trainer_player(tp_match *h, int32_t i, float x, float y, float vx, float vy, float body) {
+    return guarded(h, [&](Match &m) { return m.trainer_player(i, x, y, vx, vy, body); });
+}
+
+TP_API tp_status tp_match_trainer_mode(tp_match *h, int32_t mode, int32_t team) {
+    return guarded(h, [&](Match &m) { return m.trainer_mode(mode, team); });
+}
+
+TP_API tp_status tp_match_world_model(const tp_match *h, int32_t player, tp_world_model *out) {
+    auto *mh = const_cast<tp_match *>(h);
+    return guarded(mh, [&](Match &m) {
+        if (!out) return m.fail("out is null");
+        if (player < 0 || player >= TP_NUM_PLAYERS)
+            return m.fail("player index %d out of range 0..%d", player, TP_NUM_PLAYERS - 1);
+        m.world_model_copy(player, out);
+        return true;
+    });
+}
+
+TP_API tp_status tp_match_recording(const tp_match *h, int32_t first, tp_frame *buf, int32_t cap, int32_t *n_out,
+                                    int32_t *total) {
+    auto *mh = const_cast<tp_match *>(h);
+    return guarded(mh, [&](Match &m) {
+        if (!n_out) return m.fail("n_out is null");
+        *n_out = 0;
+        int32_t size = int32_t(m.recording.size());
+        if (total) *total = size;
+        if (first < 0 || cap < 0) return m.fail("first %d and capacity %d must not be negative", first, cap);
+        if (cap > 0 && !buf) return m.fail("buf is null");
+        if (first >= size) return true;
+        int32_t k = std::min(cap, size - first);
+        std::memcpy(buf, m.recording.data() + first, size_t(k) * sizeof(tp_frame));
+        *n_out = k;
+        return true;
+    });
+}
+
+TP_API tp_status tp_drill_def_default(tp_drill_def *def, int32_t preset) {
+    if (!def) return TP_ERR_NULL;
+    if (!valid_preset(preset)) return TP_ERR_RANGE;
+    tp::drill_def_default(*def, preset);
+    return TP_OK;
+}
+
+TP_API tp_status tp_drills_run(const tp_drill_def *def, int64_t first, int32_t n, float *attrs, int32_t *labels,
+                               float *heur, int32_t *cycles, char *err, size_t en) {
+    if (!def) { tp::fmt(err, en, "def is null"); return TP_ERR_NULL; }
+    try {
+        return tp::drills_run(*def, first, n, attrs, labels, heur, cycles, err, en) ? TP_OK : TP_ERR_ARG;
+    } catch (const std::bad_alloc &) {
+        tp::fmt(err, en, "out of memory");
+        return TP_ERR_MEMORY;
+    } catch (...) {
+        tp::fmt(err, en, "internal error");
+        return TP_ERR_INTERNAL;
+    }
+}
+
+TP_API tp_status tp_bench_floor(const tp_params *p, int32_t cycles, uint64_t seed, double *seconds, uint64_t *hash) {
+    if (!p) return TP_ERR_NULL;
+    if (cycles < 0) return TP_ERR_RANGE;
+    if (!tp::params_validate(*p, nullptr, 0)) return TP_ERR_RANGE;
+    try {
+        return tp::bench_floor(*p, cycles, seed, seconds, hash) ? TP_OK : TP_ERR_INTERNAL;
+    } catch (...) {
+        return TP_ERR_INTERNAL;
+    }
+}
+
+TP_API double tp_clock_seconds(void) { return tp::clock_seconds(); }
+
+}  // extern "C"

@@ -1,0 +1,192 @@
+// drills.cpp -- passing drills: the training data of the pass model (the layer below TPOT-RL).
+//
+// A drill: the passer (team 0) stands with the ball at its feet somewhere in the region; teammates and
+// opponents are placed uniformly within `radius` of it; everyone holds still for warmup_cycles while
+// perceiving (the passer sweeps its neck), so that the passer's world model is partial and noisy as in
+// a game. Then the passer kicks toward the drill's target with the game's kick skill, and every player
+// plays on with the game's skills. Success: a teammate gets the ball first, or the ball comes within
+// reach_radius of the target (a goal, when the target is the opponent goal). Failure: an opponent gets it
+// first, the ball goes out, or nothing decides within drill_max_cycles.
+#include <algorithm>
+#include <memory>
+
+#include "match.hpp"
+
+namespace tp {
+
+void drill_def_default(tp_drill_def &d, int preset) {
+    std::memset(&d, 0, sizeof d);
+    params_default(d.params, preset);
+    tp_team_def t;
+    default_team(t, d.params);
+    d.seed = 0;
+    d.n_mates_min = 1; d.n_mates_max = 5;
+    d.n_opps_min = 1; d.n_opps_max = 6;
+    float hl = d.params.pitch_length / 2, hw = d.params.pitch_width / 2;
+    d.region_min[0] = -hl + 10; d.region_min[1] = -hw + 4;
+    d.region_max[0] = hl - 10; d.region_max[1] = hw - 4;
+    d.radius = 25.0f;
+    d.n_targets = t.n_targets;
+    std::memcpy(d.targets, t.targets, sizeof t.targets);
+    d.target_mode = 0;
+    d.warmup_cycles = 6;
+    d.reach_radius_x100 = 300;
+}
+
+static bool validate_drill(const tp_drill_def &d, char *err, size_t n) {
+    if (!params_validate(d.params, err, n)) return false;
+    if (d.n_mates_min < 0 || d.n_mates_max > TP_TEAM_SIZE - 1 || d.n_mates_min > d.n_mates_max) {
+        fmt(err, n, "teammates %d..%d must lie within 0..10 with min <= max", d.n_mates_min, d.n_mates_max); return false;
+    }
+    if (d.n_opps_min < 0 || d.n_opps_max > TP_TEAM_SIZE || d.n_opps_min > d.n_opps_max) {
+        fmt(err, n, "opponents %d..%d must lie within 0..11 with min <= max", d.n_opps_min, d.n_opps_max); return false;
+    }
+    float hl = d.params.pitch_length / 2, hw = d.params.pitch_width / 2;
+    for (int k = 0; k < 2; ++k) {
+        float lim = k == 0 ? hl : hw;
+        if (!finite(d.region_min[k]) || !finite(d.region_max[k]) || d.region_min[k] > d.region_max[k] ||
+            std::fabs(d.region_min[k]) > lim || std::fabs(d.region_max[k]) > lim) {
+            fmt(err, n, "region %s range [%g, %g] must be ordered and on the pitch", k == 0 ? "x" : "y",
+                double(d.region_min[k]), double(d.region_max[k]));
+            return false;
+        }
+    }
+    if (!finite(d.radius) || d.radius <= 0 || d.radius > 200) { fmt(err, n, "radius %g outside (0, 200] m", double(d.radius)); return false; }
+    if (d.n_targets < 1 || d.n_targets > TP_MAX_TARGETS) { fmt(err, n, "n_targets %d outside 1..%d", d.n_targets, TP_MAX_TARGETS); return false; }
+    for (int a = 0; a < d.n_targets; ++a)
+        if (!finite(d.targets[a][0]) || !finite(d.targets[a][1]) || std::fabs(d.targets[a][0]) > hl + 1e-3f ||
+            std::fabs(d.targets[a][1]) > hw + 1e-3f) {
+            fmt(err, n, "targets[%d] is not on the pitch", a); return false;
+        }
+    if (d.target_mode < 0 || d.target_mode > 1) { fmt(err, n, "target_mode %d outside 0..1", d.target_mode); return false; }
+    if (d.warmup_cycles < 0 || d.warmup_cycles > 100) { fmt(err, n, "warmup_cycles %d outside 0..100", d.warmup_cycles); return false; }
+    if (d.reach_radius_x100 < 10 || d.reach_radius_x100 > 2000) { fmt(err, n, "reach_radius_x100 %d outside 10..2000 cm", d.reach_radius_x100); return false; }
+    return true;
+}
+
+// One drill; returns the label and fills attrs (team frame of the passer = field frame: team 0, half 1).
+static int run_drill(const tp_drill_def &d, int64_t index, float *attrs, float *heur, int *cycles_out) {
+    Rng r;
+    r.seed(d.seed, 0x1000 + uint64_t(index));
+    const float hl = d.params.pitch_length / 2, hw = d.params.pitch_width / 2;
+    // Who takes part: the passer is formation position 1..10 of team 0; mates and opponents random.
+    int n_mates = d.n_mates_min + r.below(d.n_mates_max - d.n_mates_min + 1);
+    int n_opps = d.n_opps_min + r.below(d.n_opps_max - d.n_opps_min + 1);
+    int order0[TP_TEAM_SIZE - 1], order1[TP_TEAM_SIZE];
+    for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) order0[k] = k + 1;
+    for (int k = 0; k < TP_TEAM_SIZE; ++k) order1[k] = k;
+    for (int k = TP_TEAM_SIZE - 2; k > 0; --k) std::swap(order0[k], order0[r.below(k + 1)]);
+    for (int k = TP_TEAM_SIZE - 1; k > 0; --k) std::swap(order1[k], order1[r.below(k + 1)]);
+    const int passer_f = order0[0];
+    int mask0 = 1 << passer_f, mask1 = 0;
+    for (int k = 0; k < n_mates; ++k) mask0 |= 1 << order0[1 + k];
+    for (int k = 0; k < n_opps; ++k) mask1 |= 1 << order1[k];
+
+    tp_match_def md;
+    std::memset(&md, 0, sizeof md);
+    md.params = d.params;
+    md.params.drop_ball_cycles = 0;
+    for (int t = 0; t < 2; ++t) {
+        default_team(md.team[t], md.params);
+        md.team[t].kind = TP_TEAM_RANDOM;
+        md.team[t].n_targets = d.n_targets;
+        std::memcpy(md.team[t].targets, d.targets, sizeof d.targets);
+    }
+    md.team[0].goalie = -1;
+    md.team[0].active = mask0;
+    md.team[1].goalie = 0;  // an opponent goalie takes part when position 0 was drawn
+    md.team[1].active = mask1;
+    md.seed = r.next();
+    auto m = std::make_unique<Match>();
+    char err[TP_ERROR_LEN];
+    if (!m->init(md, err, sizeof err)) return -1;
+    m->trainer_mode(TP_MODE_PLAY_ON, -1);
+
+    const int passer = passer_f;
+    Vec2 ps(r.uniform(d.region_min[0], d.region_max[0]), r.uniform(d.region_min[1], d.region_max[1]));
+    float pbody = r.uniform(-180, 180);
+    m->trainer_player(passer, ps.x, ps.y, 0, 0, pbody);
+    auto around = [&]() {
+        float rad = d.radius * std::sqrt(r.uniform()), ang = r.uniform(-180, 180);
+        Vec2 p = ps + polar(std::max(rad, 2.0f), ang);
+        return Vec2(clampf(p.x, -hl + 1, hl - 1), clampf(p.y, -hw + 1, hw - 1));
+    };
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+        if (i == passer || !m->st.player_active[i]) continue;
+        Vec2 p = around();
+        if (i == m->team[1].goalie_player) p = Vec2(hl - 1.5f, clampf(ps.y * 0.1f, -3, 3));
+        m->trainer_player(i, p.x, p.y, 0, 0, r.uniform(-180, 180));
+    }
+    Vec2 bp = ps + polar(m->P.player_size + m->P.ball_size + 0.4f * m->P.kickable_margin, pbody + r.uniform(-60, 60));
+    m->trainer_ball(bp.x, bp.y, 0, 0);
+
+    // Warm-up: everyone holds still and looks; the passer sweeps its neck across its view.
+    for (int c = 0; c < d.warmup_cycles; ++c) {
+        std::memset(m->cmd, 0, sizeof m->cmd);
+        float want = float(c % 3 - 1) * m->P.neck_max;
+        m->cmd[passer].neck = clampf(want - m->st.player_neck[passer], m->P.neck_moment_min, m->P.neck_moment_max);
+        m->cycle();
+    }
+    // The target: a kick target, or (target_mode 1, half the time) a teammate.
+    Vec2 target;
+    int mates[TP_TEAM_SIZE], nm = 0;
+    for (int k = 0; k < TP_TEAM_SIZE; ++k)
+        if (k != passer && m->st.player_active[k]) mates[nm++] = k;
+    if (d.target_mode == 1 && nm > 0 && r.uniform() < 0.5f) target = m->ppos(mates[r.below(nm)]);
+    else {
+        int a = r.below(d.n_targets);
+        target = Vec2(d.targets[a][0], d.targets[a][1]);
+    }
+    const Vec2 ball_wm = m->brain[passer].wm.ball.pos;
+    m->pass_attributes(passer, target, attrs);
+    if (heur) *heur = m->heur_index(passer, ball_wm, target);
+    const bool at_goal = target.x >= hl - 0.01f && std::fabs(target.y) < m->P.goal_width / 2;
+    float speed = at_goal ? m->P.power_max * m->P.kick_power_rate : m->kick_speed_for(dist(target, ball_wm));
+    if (m->P.ball_speed_max > 0) speed = std::min(speed, m->P.ball_speed_max);
+    m->start_kick(passer, target, speed);
+    m->team[0].last_kicker = passer;
+    m->team[0].last_kick_cycle = m->st.cycle;
+
+    const float reach2 = (d.reach_radius_x100 / 100.0f) * (d.reach_radius_x100 / 100.0f);
+    const float ka2 = m->kickable_area * m->kickable_area;
+    int label = TP_DRILL_FAILURE, c = 0;
+    for (c = 1; c <= d.params.drill_max_cycles; ++c) {
+        m->think();
+        m->cycle();
+        if (m->st.play_mode == TP_MODE_GOAL) { label = m->st.mode_team == 0 && at_goal ? 1 : 0; break; }
+        if (m->st.play_mode != TP_MODE_PLAY_ON) { label = 0; break; }  // out of bounds or a catch
+        Vec2 b = m->bpos();
+        if (!at_goal && dist2(b, target) <= reach2) { label = 1; break; }
+        // Who gets the ball first (the passer itself does not count).
+        float best = 1e18f;
+        int who = -1;
+        for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+            if (i == passer || !m->st.player_active[i]) continue;
+            float d2 = dist2(m->ppos(i), b);
+            if (d2 <= ka2 && d2 < best) { best = d2; who = i; }
+        }
+        if (who >= 0) { label = team_of(who) == 0 ? 1 : 0; break; }
+    }
+    if (cycles_out) *cycles_out = std::min(c, int(d.params.drill_max_cycles));
+    return label;
+}
+
+bool drills_run(const tp_drill_def &d, int64_t first, int n, float *attrs, int32_t *labels, float *heur,
+                int32_t *cycles, char *err, size_t en) {
+    if (!validate_drill(d, err, en)) return false;
+    if (n < 0) { fmt(err, en, "n %d is negative", n); return false; }
+    if (first < 0) { fmt(err, en, "first %lld is negative", (long long)first); return false; }
+    if (n > 0 && (!attrs || !labels)) { fmt(err, en, "attrs and labels must not be null"); return false; }
+    for (int k = 0; k < n; ++k) {
+        int cyc = 0;
+        float h = 0;
+        int label = run_drill(d, first + k, attrs + size_t(k) * TP_NUM_PASS_ATTRS, &h, &cyc);
+        if (label < 0) { fmt(err, en, "drill %lld could not be set up", (long long)(first + k)); return false; }
+        labels[k] = label;
+        if (heur) heur[k] = h;
+        if (cycles) cycles[k] = cyc;
+    }
+    return true;
+}
+
+}  // namespace tp

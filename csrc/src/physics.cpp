@@ -1,0 +1,303 @@
+// physics.cpp -- the soccer server's command and motion model on Box2D.
+#include <algorithm>
+
+#include "match.hpp"
+
+namespace tp {
+
+namespace {
+
+constexpr uintptr_t kBallTag = 100;
+
+// Collects ball-player contacts during a Box2D step; the touches are judged after the step.
+struct TouchListener : b2ContactListener {
+    int touched[TP_NUM_PLAYERS];
+    int n = 0;
+    void BeginContact(b2Contact *c) override {
+        uintptr_t a = c->GetFixtureA()->GetBody()->GetUserData().pointer;
+        uintptr_t b = c->GetFixtureB()->GetBody()->GetUserData().pointer;
+        if (a == kBallTag && b >= 1 && b <= TP_NUM_PLAYERS && n < TP_NUM_PLAYERS) touched[n++] = int(b - 1);
+        else if (b == kBallTag && a >= 1 && a <= TP_NUM_PLAYERS && n < TP_NUM_PLAYERS) touched[n++] = int(a - 1);
+    }
+};
+
+b2Body *make_circle(b2World *w, b2BodyType type, Vec2 pos, float radius, float mass, uintptr_t tag) {
+    b2BodyDef bd;
+    bd.type = type;
+    bd.position.Set(pos.x * kBox2dScale, pos.y * kBox2dScale);
+    bd.fixedRotation = true;
+    bd.allowSleep = false;
+    bd.userData.pointer = tag;
+    b2Body *b = w->CreateBody(&bd);
+    b2CircleShape shape;
+    shape.m_radius = radius * kBox2dScale;
+    b2FixtureDef fd;
+    fd.shape = &shape;
+    fd.friction = 0.0f;
+    fd.restitution = 0.0f;
+    float area = kPi * shape.m_radius * shape.m_radius;
+    fd.density = type == b2_staticBody ? 0.0f : mass / area;
+    b->CreateFixture(&fd);
+    return b;
+}
+
+// Adds the server's motion noise to v: uniform per axis (old servers) or a random polar vector.
+inline Vec2 noisy(Vec2 v, float rand, bool polar_noise, Rng &rng) {
+    if (rand <= 0) return v;
+    float r = rand * v.len();
+    if (r <= 0) return v;
+    if (polar_noise) return v + polar(rng.uniform(0, r), rng.uniform(-180, 180));
+    return {v.x + rng.uniform(-r, r), v.y + rng.uniform(-r, r)};
+}
+
+inline Vec2 clip_len(Vec2 v, float max) {
+    if (max <= 0) return v;
+    float l2 = v.len2();
+    if (l2 > max * max) return v * (max / std::sqrt(l2));
+    return v;
+}
+
+}  // namespace
+
+void Match::build_world() {
+    world = new b2World(b2Vec2(0, 0));
+    world->SetAllowSleeping(false);
+    world->SetContinuousPhysics(false);
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+        body_player[i] = make_circle(world, b2_dynamicBody, {0, 0}, P.player_size, P.player_mass, uintptr_t(i + 1));
+        if (!st.player_active[i]) {
+            // Removed players wait far outside the pitch, out of every collision.
+            body_player[i]->SetEnabled(false);
+            place_player(i, {0, half_wid + P.pitch_margin + 10.0f + float(i)}, 0);
+        }
+    }
+    body_ball = make_circle(world, b2_dynamicBody, {0, 0}, P.ball_size, P.ball_mass, kBallTag);
+    if (P.goal_post_radius > 0) {
+        for (int sx = -1; sx <= 1; sx += 2)
+            for (int sy = -1; sy <= 1; sy += 2)
+                make_circle(world, b2_staticBody, {sx * half_len, sy * (P.goal_width / 2 + P.goal_post_radius)},
+                            P.goal_post_radius, 0, 0);
+    }
+}
+
+void Match::place_player(int i, Vec2 pos, float body_deg) {
+    body_player[i]->SetTransform(b2Vec2(pos.x * kBox2dScale, pos.y * kBox2dScale), 0);
+    body_player[i]->SetLinearVelocity(b2Vec2(0, 0));
+    st.player_pos[i][0] = pos.x;
+    st.player_pos[i][1] = pos.y;
+    st.player_vel[i][0] = st.player_vel[i][1] = 0;
+    st.player_body[i] = norm_deg(body_deg);
+    st.player_neck[i] = 0;
+}
+
+void Match::place_ball(Vec2 pos, Vec2 vel) {
+    body_ball->SetTransform(b2Vec2(pos.x * kBox2dScale, pos.y * kBox2dScale), 0);
+    body_ball->SetLinearVelocity(b2Vec2(vel.x * kBox2dScale, vel.y * kBox2dScale));
+    st.ball_pos[0] = pos.x;
+    st.ball_pos[1] = pos.y;
+    st.ball_vel[0] = vel.x;
+    st.ball_vel[1] = vel.y;
+    prev_ball = pos;
+    accel_ball = Vec2();
+}
+
+bool Match::kickable(int i) const {
+    return dist2(ppos(i), bpos()) <= kickable_area * kickable_area;
+}
+
+bool Match::may_kick(int t) const {
+    int m = st.play_mode;
+    if (m == TP_MODE_PLAY_ON) return true;
+    return is_restart(m) && st.mode_team == t;
+}
+
+bool Match::in_own_penalty_area(int t, Vec2 p) const {
+    Vec2 q = to_team(t, p);
+    return q.x <= -half_len + P.penalty_area_length && q.x >= -half_len - 1.0f &&
+           std::fabs(q.y) <= P.penalty_area_width / 2;
+}
+
+void Match::apply_command(int i, const tp_command &c) {
+    const int t = team_of(i);
+    Vec2 pos = ppos(i);
+    float body = st.player_body[i];
+    switch (c.kind) {
+    case TP_CMD_DASH: {
+        float power = c.a;
+        float &stamina = st.player_stamina[i];
+        // Stamina pays for the dash (double when dashing backwards); a tired player dashes weaker.
+        float cost = power >= 0 ? power : -2.0f * power;
+        if (cost > stamina) {
+            power = power >= 0 ? stamina : -stamina / 2.0f;
+            cost = stamina;
+        }
+        stamina -= cost;
+        float a = st.player_effort[i] * power * P.dash_power_rate;
+        accel_player[i] += polar(a, body);
+        break;
+    }
+    case TP_CMD_TURN: {
+        float speed = pvel(i).len();
+        st.player_body[i] = norm_deg(body + c.a / (1.0f + P.inertia_moment * speed));
+        break;
+    }
+    case TP_CMD_KICK: {
+        if (!may_kick(t) || !kickable(i)) break;
+        Vec2 rel = bpos() - pos;
+        float d = rel.len();
+        float gap = std::max(0.0f, d - P.player_size - P.ball_size);
+        float dir_diff = d > 0 ? std::fabs(norm_deg(angle_deg(rel) - body)) : 0.0f;
+        float eff = c.a * P.kick_power_rate *
+                    (1.0f - 0.25f * dir_diff / 180.0f - 0.25f * gap / P.kickable_margin);
+        eff = std::max(0.0f, eff);
+        Vec2 acc = polar(eff, body + c.b);
+        if (P.kick_rand > 0 && eff > 0) {
+            float r = P.kick_rand * eff;
+            acc += Vec2(rng_motion.uniform(-r, r), rng_motion.uniform(-r, r));
+        }
+        const int mode_before = st.play_mode;
+        touch(i);
+        if (st.play_mode != mode_before) break;  // the touch was offside: the kick does not count
+        accel_ball += acc;
+        st.player_kicked[i] = 1;
+        ball_holder = -1;
+        event(TP_EV_KICK, t, i, st.play_mode, bpos());
+        if (is_restart(st.play_mode)) set_mode(TP_MODE_PLAY_ON, -1);
+        if (P.offside) mark_offside(*this, i);
+        break;
+    }
+    case TP_CMD_CATCH: {
+        if (i != team[t].goalie_player || st.play_mode != TP_MODE_PLAY_ON || catch_ban > 0) break;
+        if (!in_own_penalty_area(t, pos)) break;
+        // The catchable area: a rectangle catchable_area_l long and _w wide in the catch direction.
+        Vec2 rel = (bpos() - pos).rotated(-(body + c.b));
+        if (rel.x < 0 || rel.x > P.catchable_area_l + P.ball_size ||
+            std::fabs(rel.y) > P.catchable_area_w / 2 + P.ball_size)
+            break;
+        catch_ban = P.catch_ban_cycles;
+        if (P.catch_probability < 1 && rng_motion.uniform() >= P.catch_probability) break;
+        touch(i);
+        ball_holder = i;
+        event(TP_EV_CATCH, t, i, st.play_mode, bpos());
+        set_mode(TP_MODE_FREE_KICK, t);
+        break;
+    }
+    case TP_CMD_MOVE: {
+        Vec2 target = to_field(t, Vec2(c.a, c.b));
+        place_player(i, target, st.attack_sign[t] > 0 ? 0.0f : 180.0f);
+        break;
+    }
+    default:
+        break;
+    }
+    if (c.neck != 0) st.player_neck[i] = clampf(st.player_neck[i] + c.neck, P.neck_min, P.neck_max);
+}
+
+void Match::physics_step() {
+    const bool polar_noise = P.motion_noise_polar != 0;
+    float vmax = 0;
+    Vec2 vb = clip_len(bvel() + clip_len(accel_ball, P.ball_accel_max), P.ball_speed_max);
+    vb = noisy(vb, P.ball_rand, polar_noise, rng_motion);
+    // Beyond any server's reach, but keeps Box2D's inputs finite whatever the parameters.
+    vb = clip_len(vb, 200.0f);
+    vmax = vb.len();
+    body_ball->SetLinearVelocity(b2Vec2(vb.x * kBox2dScale, vb.y * kBox2dScale));
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+        if (!st.player_active[i]) continue;
+        Vec2 v = clip_len(pvel(i) + clip_len(accel_player[i], P.player_accel_max), P.player_speed_max);
+        v = clip_len(noisy(v, P.player_rand, polar_noise, rng_motion), 200.0f);
+        vmax = std::max(vmax, v.len());
+        body_player[i]->SetLinearVelocity(b2Vec2(v.x * kBox2dScale, v.y * kBox2dScale));
+        accel_player[i] = Vec2();
+    }
+    accel_ball = Vec2();
+    // Box2D moves a body at most b2_maxTranslation units per step: split fast cycles.
+    const float per_step = 0.95f * b2_maxTranslation / kBox2dScale;
+    int n = vmax <= per_step ? 1 : std::min(kMaxSubsteps, int(std::ceil(vmax / per_step)));
+    TouchListener listener;
+    world->SetContactListener(&listener);
+    for (int s = 0; s < n; ++s) world->Step(1.0f / float(n), kVelocityIterations, kPositionIterations);
+    world->SetContactListener(nullptr);
+    st.substeps = n;
+
+    const float inv = 1.0f / kBox2dScale;
+    const float px = half_len + P.pitch_margin, py = half_wid + P.pitch_margin;
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+        if (!st.player_active[i]) continue;
+        b2Vec2 p = body_player[i]->GetPosition(), v = body_player[i]->GetLinearVelocity();
+        float x = p.x * inv, y = p.y * inv;
+        if (std::fabs(x) > px || std::fabs(y) > py) {
+            x = clampf(x, -px, px);
+            y = clampf(y, -py, py);
+            body_player[i]->SetTransform(b2Vec2(x * kBox2dScale, y * kBox2dScale), 0);
+        }
+        st.player_pos[i][0] = x;
+        st.player_pos[i][1] = y;
+        st.player_vel[i][0] = v.x * inv * P.player_decay;
+        st.player_vel[i][1] = v.y * inv * P.player_decay;
+    }
+    prev_ball = bpos();
+    b2Vec2 p = body_ball->GetPosition(), v = body_ball->GetLinearVelocity();
+    st.ball_pos[0] = p.x * inv;
+    st.ball_pos[1] = p.y * inv;
+    st.ball_vel[0] = v.x * inv * P.ball_decay;
+    st.ball_vel[1] = v.y * inv * P.ball_decay;
+    for (int k = 0; k < listener.n; ++k) touch(listener.touched[k]);
+}
+
+void Match::update_stamina() {
+    const float smax = P.stamina_max;
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+        if (!st.player_active[i]) continue;
+        float &s = st.player_stamina[i], &e = st.player_effort[i], &r = st.player_recovery[i];
+        if (s <= P.recover_dec_thr * smax) r = std::max(P.recover_min, r - P.recover_dec);
+        if (s <= P.effort_dec_thr * smax) e = std::max(P.effort_min, e - P.effort_dec);
+        if (s >= P.effort_inc_thr * smax) e = std::min(P.effort_max, e + P.effort_inc);
+        s = std::min(smax, s + r * P.stamina_inc_max);
+    }
+}
+
+void Match::cycle() {
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) st.player_kicked[i] = 0;
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i)
+        if (st.player_active[i]) apply_command(i, cmd[i]);
+    if (st.play_mode == TP_MODE_BEFORE_KICK_OFF || st.play_mode == TP_MODE_TIME_OVER) {
+        // The ball and the clock stand still; players may still turn and move.
+        accel_ball = Vec2();
+        body_ball->SetLinearVelocity(b2Vec2(0, 0));
+    }
+    physics_step();
+    referee();
+    update_stamina();
+    time_ms += P.cycle_ms;
+    advance_clock();
+    perceive();
+    update_records();
+    if (def.record) record_frame();
+}
+
+void Match::record_frame() {
+    tp_frame f;
+    std::memset(&f, 0, sizeof f);
+    auto cm = [](float v) { return int16_t(clampf(std::round(v * 100.0f), -32767.0f, 32767.0f)); };
+    f.cycle = st.cycle;
+    f.play_mode = int16_t(st.play_mode);
+    f.mode_team = int16_t(st.mode_team);
+    f.score[0] = int16_t(std::min(st.score[0], 32767));
+    f.score[1] = int16_t(std::min(st.score[1], 32767));
+    f.ball[0] = cm(st.ball_pos[0]);
+    f.ball[1] = cm(st.ball_pos[1]);
+    int kicked = 0;
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+        f.pos[i][0] = cm(st.player_pos[i][0]);
+        f.pos[i][1] = cm(st.player_pos[i][1]);
+        f.body[i] = int16_t(std::lround(st.player_body[i]));
+        f.neck[i] = int16_t(std::lround(st.player_neck[i]));
+        f.stamina[i] = int16_t(clampf(std::round(st.player_stamina[i]), 0.0f, 32767.0f));
+        kicked |= st.player_kicked[i];
+    }
+    f.flags = int16_t(kicked);
+    recording.push_back(f);
+}
+
+}  // namespace tp

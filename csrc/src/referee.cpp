@@ -1,0 +1,236 @@
+// referee.cpp -- play modes, goals, restarts and their placements, the clock, halves, offside.
+#include <algorithm>
+
+#include "match.hpp"
+
+namespace tp {
+
+namespace {
+constexpr size_t kMaxQueuedEvents = size_t(1) << 20;
+inline float sgn(float v) { return v < 0 ? -1.0f : 1.0f; }
+}  // namespace
+
+void Match::event(int kind, int t, int player, int mode, Vec2 at) {
+    if (events.size() - events_head >= kMaxQueuedEvents) return;  // nobody is reading: stop queueing
+    events.push_back(tp_event{st.cycle, kind, t, player, mode, at.x, at.y});
+}
+
+void Match::set_mode(int mode, int t) {
+    if (st.play_mode == mode && st.mode_team == t) return;
+    st.play_mode = mode;
+    st.mode_team = t;
+    st.mode_cycles = 0;
+    mode_fresh = true;
+    if (mode != TP_MODE_FREE_KICK) ball_holder = -1;
+    if (mode != TP_MODE_PLAY_ON) std::fill(std::begin(offside_mark), std::end(offside_mark), false);
+    event(TP_EV_MODE, t, -1, mode, bpos());
+}
+
+void Match::touch(int i) {
+    const int t = team_of(i);
+    if (P.offside && offside_mark[i] && st.play_mode == TP_MODE_PLAY_ON) {
+        Vec2 at = ppos(i);
+        at.x = clampf(at.x, -half_len, half_len);
+        at.y = clampf(at.y, -half_wid, half_wid);
+        event(TP_EV_OFFSIDE, t, i, st.play_mode, at);
+        award_restart(TP_MODE_FREE_KICK, 1 - t, at, at, false);
+        return;
+    }
+    if (st.last_touch < 0 || team_of(st.last_touch) != t)
+        std::fill(std::begin(offside_mark), std::end(offside_mark), false);
+    if (st.last_touch != i) {
+        st.last_touch = i;
+        event(TP_EV_TOUCH, t, i, st.play_mode, bpos());
+    }
+}
+
+// At a kick by player `kicker`, its teammates in an offside position are marked: in the opponents'
+// half, ahead of the ball and of the second-last opponent. Touching the ball while marked is offside.
+static void mark_offside_impl(Match &m, int kicker) {
+    const int t = team_of(kicker), o = 1 - t;
+    float first = -1e9f, second = -1e9f;  // the two opponents nearest their own goal line, team frame x
+    for (int k = 0; k < TP_TEAM_SIZE; ++k) {
+        int j = o * TP_TEAM_SIZE + k;
+        if (!m.st.player_active[j]) continue;
+        float x = m.to_team(t, m.ppos(j)).x;
+        if (x > first) { second = first; first = x; }
+        else if (x > second) second = x;
+    }
+    float ball_x = m.to_team(t, m.bpos()).x;
+    for (int k = 0; k < TP_TEAM_SIZE; ++k) {
+        int j = t * TP_TEAM_SIZE + k;
+        if (j == kicker || !m.st.player_active[j]) continue;
+        float x = m.to_team(t, m.ppos(j)).x;
+        m.offside_mark[j] = x > 0 && x > ball_x && x > second;
+    }
+}
+
+void Match::award_restart(int mode, int t, Vec2 ball_at, Vec2 out_at, bool out_of_bounds) {
+    place_ball(ball_at, Vec2());
+    event(TP_EV_RESTART, t, -1, mode, ball_at);
+    if (out_of_bounds) close_all_records(TP_OUTCOME_OUT, mode, t, out_at);
+    set_mode(mode, t);
+    clear_opponents();
+}
+
+Vec2 Match::kick_off_position(int t, int f, bool kicker) const {
+    if (kicker) return {-(P.player_size + P.ball_size + 0.3f * P.kickable_margin), 0.0f};
+    const float *h = team[t].def.formation[f];
+    return {std::min(h[0], -1.0f - P.player_size), h[1]};
+}
+
+void Match::kick_off(int t) {
+    // The kick-off taker: the active outfield player whose kick-off spot is nearest the centre.
+    int kicker_f = -1;
+    float best = 1e9f;
+    for (int f = 0; f < TP_TEAM_SIZE; ++f) {
+        int i = t * TP_TEAM_SIZE + f;
+        if (!st.player_active[i] || i == team[t].goalie_player) continue;
+        float d = kick_off_position(t, f, false).len2();
+        if (d < best) { best = d; kicker_f = f; }
+    }
+    for (int k = 0; k < 2; ++k) {
+        for (int f = 0; f < TP_TEAM_SIZE; ++f) {
+            int i = k * TP_TEAM_SIZE + f;
+            if (!st.player_active[i]) continue;
+            Vec2 p = to_field(k, kick_off_position(k, f, k == t && f == kicker_f));
+            place_player(i, p, st.attack_sign[k] > 0 ? 0.0f : 180.0f);
+            brain[i].kicking = false;
+        }
+    }
+    place_ball(Vec2(), Vec2());
+    ball_holder = -1;
+    event(TP_EV_RESTART, t, -1, TP_MODE_KICK_OFF, Vec2());
+    set_mode(TP_MODE_KICK_OFF, t);
+    clear_opponents();
+}
+
+void Match::clear_opponents() {
+    if (!is_restart(st.play_mode) || st.mode_team < 0 || P.clear_distance <= 0) return;
+    const int o = 1 - st.mode_team;
+    const Vec2 b = bpos();
+    const float r = P.clear_distance;
+    for (int k = 0; k < TP_TEAM_SIZE; ++k) {
+        int i = o * TP_TEAM_SIZE + k;
+        if (!st.player_active[i]) continue;
+        Vec2 p = ppos(i), d = p - b;
+        bool moved = false;
+        float l2 = d.len2();
+        if (l2 < r * r) {
+            Vec2 u = l2 > 1e-6f ? d * (1.0f / std::sqrt(l2)) : to_field(o, Vec2(-1, 0));
+            p = b + u * (r + 0.01f);
+            moved = true;
+        }
+        if (st.play_mode == TP_MODE_KICK_OFF && to_team(o, p).x > -0.01f) {
+            Vec2 q = to_team(o, p);
+            q.x = -0.5f - P.player_size;
+            p = to_field(o, q);
+            moved = true;
+        }
+        if (moved) {
+            float px = half_len + P.pitch_margin, py = half_wid + P.pitch_margin;
+            p.x = clampf(p.x, -px, px);
+            p.y = clampf(p.y, -py, py);
+            // Pushed against the edge of the playing area: slide along it until out of the circle.
+            Vec2 e = p - b;
+            if (e.len2() < r * r) {
+                float dy = clampf(e.y, -r, r), dx = std::sqrt(std::max(0.0f, r * r - dy * dy)) + 0.01f;
+                p.x = clampf(b.x + (e.x >= 0 ? dx : -dx), -px, px);
+                if (dist2(p, b) < r * r) p.x = clampf(b.x - (e.x >= 0 ? dx : -dx), -px, px);
+            }
+            body_player[i]->SetTransform(b2Vec2(p.x * kBox2dScale, p.y * kBox2dScale), 0);
+            body_player[i]->SetLinearVelocity(b2Vec2(0, 0));
+            st.player_pos[i][0] = p.x;
+            st.player_pos[i][1] = p.y;
+            st.player_vel[i][0] = st.player_vel[i][1] = 0;
+        }
+    }
+}
+
+void Match::referee() {
+    const int mode = st.play_mode;
+    if (ball_holder >= 0) {
+        // A goalie holding the ball carries it in front of its body.
+        if (mode == TP_MODE_FREE_KICK && st.mode_team == team_of(ball_holder)) {
+            int g = ball_holder;
+            Vec2 at = ppos(g) + polar(P.player_size + P.ball_size + 0.2f * P.kickable_margin, st.player_body[g]);
+            place_ball(at, Vec2());
+        } else {
+            ball_holder = -1;
+        }
+    }
+    if (mode == TP_MODE_BEFORE_KICK_OFF || mode == TP_MODE_GOAL || mode == TP_MODE_TIME_OVER) return;
+    const Vec2 b = bpos(), a = prev_ball;
+    const int lt = st.last_touch >= 0 ? team_of(st.last_touch) : -1;
+    if (std::fabs(b.x) > half_len) {
+        const float sx = sgn(b.x);
+        float t = b.x != a.x ? (sx * half_len - a.x) / (b.x - a.x) : 1.0f;
+        t = clampf(t, 0.0f, 1.0f);
+        const float yc = a.y + t * (b.y - a.y);
+        const Vec2 out_at(sx * half_len, clampf(yc, -half_wid, half_wid));
+        const int attacker = st.attack_sign[0] == int(sx) ? 0 : 1, defender = 1 - attacker;
+        if (std::fabs(yc) < P.goal_width / 2) {
+            st.score[attacker] += 1;
+            event(TP_EV_GOAL, attacker, st.last_touch, TP_MODE_GOAL, out_at);
+            close_all_records(TP_OUTCOME_OUT, TP_MODE_GOAL, attacker, out_at);
+            place_ball(Vec2(sx * (half_len + 1.0f), yc), Vec2());
+            set_mode(TP_MODE_GOAL, attacker);
+        } else if (lt == defender) {
+            Vec2 at(sx * (half_len - P.corner_kick_margin), sgn(yc) * (half_wid - P.corner_kick_margin));
+            award_restart(TP_MODE_CORNER_KICK, attacker, at, out_at, true);
+        } else {
+            Vec2 at(sx * (half_len - P.goal_area_length), sgn(yc) * (P.goal_area_width / 2));
+            award_restart(TP_MODE_GOAL_KICK, defender, at, out_at, true);
+        }
+    } else if (std::fabs(b.y) > half_wid) {
+        const float sy = sgn(b.y);
+        float t = b.y != a.y ? (sy * half_wid - a.y) / (b.y - a.y) : 1.0f;
+        t = clampf(t, 0.0f, 1.0f);
+        const float xc = clampf(a.x + t * (b.x - a.x), -half_len, half_len);
+        const Vec2 at(xc, sy * half_wid);
+        // The team that did not touch it last throws in; untouched, the team defending that half.
+        int taker = lt >= 0 ? 1 - lt : (xc * float(st.attack_sign[0]) > 0 ? 1 : 0);
+        award_restart(TP_MODE_KICK_IN, taker, at, at, true);
+    } else if (is_restart(st.play_mode)) {
+        clear_opponents();
+    }
+}
+
+void Match::advance_clock() {
+    if (st.play_mode == TP_MODE_BEFORE_KICK_OFF || st.play_mode == TP_MODE_TIME_OVER) return;
+    st.cycle += 1;
+    // A mode set during this cycle has lasted no full cycle yet.
+    if (!mode_fresh) st.mode_cycles += 1;
+    mode_fresh = false;
+    if (catch_ban > 0) catch_ban -= 1;
+    if (st.play_mode == TP_MODE_GOAL && st.mode_cycles >= P.after_goal_cycles) {
+        kick_off(1 - st.mode_team);
+    } else if (is_restart(st.play_mode) && P.drop_ball_cycles > 0 && st.mode_cycles >= P.drop_ball_cycles) {
+        set_mode(TP_MODE_PLAY_ON, -1);  // a restart not taken in time: the ball is dropped where it is
+    }
+    if (st.cycle >= st.half * P.half_cycles) {
+        event(TP_EV_HALF, -1, -1, st.half, bpos());
+        close_all_records(TP_OUTCOME_CUT, -1, -1, Vec2());
+        if (st.half < P.halves) {
+            st.half += 1;
+            if (P.side_change) {
+                st.attack_sign[0] = -st.attack_sign[0];
+                st.attack_sign[1] = -st.attack_sign[1];
+            }
+            for (int i = 0; i < TP_NUM_PLAYERS; ++i) {  // the half-time break restores the players
+                st.player_stamina[i] = P.stamina_max;
+                st.player_effort[i] = P.effort_max;
+                st.player_recovery[i] = 1.0f;
+                brain[i].wm.ball.seen = -1;
+            }
+            kick_off((st.half - 1) % 2);
+        } else {
+            set_mode(TP_MODE_TIME_OVER, -1);
+            st.game_over = 1;
+        }
+    }
+}
+
+void mark_offside(Match &m, int kicker) { mark_offside_impl(m, kicker); }
+
+}  // namespace tp

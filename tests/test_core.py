@@ -1,0 +1,482 @@
+"""The soccer server in the core: parameters, physics against the server's formulas, the referee,
+determinism, bad arguments, and the binding's views."""
+
+import gc
+import math
+import weakref
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+import tpot
+from tpot import _core
+from tpot.match import CoreError, Match, Team, make_params, param_table
+from conftest import clear_pitch, commands_match, one
+
+DASH, TURN, KICK, CATCH, MOVE = 1, 2, 3, 4, 5
+
+
+# ---- library and parameters ----------------------------------------------------------------------
+
+def test_library_version_and_abi():
+    assert _core.lib.tp_abi_version() == _core.ABI_VERSION
+    assert tpot.__version__ == "0.1.0"
+    assert _core.lib.tp_status_name(3) == b"TP_ERR_RANGE"
+    assert _core.lib.tp_mode_name(3) == b"kick_in"
+
+
+def test_presets_hold_the_servers_defaults():
+    old, new = make_params("rcss-1998"), make_params("rcss-19")
+    assert (old.ball_decay, new.ball_decay) == pytest.approx((0.96, 0.94))
+    assert (old.player_size, new.player_size) == pytest.approx((0.8, 0.3))
+    assert (old.dash_power_rate, new.dash_power_rate) == pytest.approx((0.01, 0.006))
+    assert (old.kick_power_rate, new.kick_power_rate) == pytest.approx((0.016, 0.027))
+    assert (old.kickable_margin, new.kickable_margin) == pytest.approx((1.0, 0.7))
+    assert (old.stamina_max, new.stamina_max) == (2000.0, 8000.0)
+    assert (old.ball_speed_max, new.ball_speed_max) == pytest.approx((0.0, 3.0))
+    assert old.half_cycles == new.half_cycles == 3000
+    assert old.offside == 0
+    names = [p.name for p in param_table()]
+    assert len(names) == len(set(names)) and "pitch_length" in names
+
+
+def test_param_overrides_are_checked():
+    assert make_params(overrides={"offside": 1}).offside == 1
+    with pytest.raises(KeyError, match="did you mean 'ball_decay'"):
+        make_params(overrides={"ball_decya": 0.9})
+    with pytest.raises(ValueError, match=r"ball_decay = 1.5 is outside \[0, 1\] 1/cycle"):
+        make_params(overrides={"ball_decay": 1.5})
+    with pytest.raises(ValueError, match="must be an integer"):
+        make_params(overrides={"half_cycles": 2.5})
+    with pytest.raises(CoreError, match="goal_width must be smaller than pitch_width"):
+        make_params(overrides={"goal_width": 60.0, "pitch_width": 50.0})
+
+
+def test_bad_match_def_is_refused_by_the_core():
+    d = _core.new_match_def()
+    d.team[1].kind = 9
+    with pytest.raises(CoreError, match=r"team 1: kind 9 is not a tp_team_kind \(0..5\)"):
+        _core.MatchHandle(d)
+    d = _core.new_match_def()
+    d.team[0].formation[3][0] = float("nan")
+    with pytest.raises(CoreError, match=r"team 0: formation\[3\] = \(nan, -7\) is not on the pitch"):
+        _core.MatchHandle(d)
+    d = _core.new_match_def()
+    d.params.ball_decay = 3.0
+    with pytest.raises(CoreError, match=r"parameter ball_decay = 3 is outside \[0, 1\] 1/cycle"):
+        _core.MatchHandle(d)
+
+
+# ---- physics: the server's formulas ---------------------------------------------------------------
+
+def test_dash_from_rest():
+    # accel = effort * power * dash_power_rate = 1.0 m/cycle^2; the player moves 1.0 m, then v *= 0.4.
+    m = commands_match()
+    clear_pitch(m, keep=(1,))
+    m.place_player(1, -20, 0, body=0)
+    m.step(one(DASH, 100, player=1))
+    assert m.state.player_pos[1] == pytest.approx((-19.0, 0.0), abs=1e-5)
+    assert m.state.player_vel[1] == pytest.approx((0.4, 0.0), abs=1e-6)
+    assert m.state.player_stamina[1] == pytest.approx(2000 - 100 + 20)  # capped at the max, so -100 + 20
+    m.step(one(DASH, 100, player=1))
+    assert m.state.player_pos[1] == pytest.approx((-17.6, 0.0), abs=1e-5)
+    assert m.state.player_vel[1] == pytest.approx((0.56, 0.0), abs=1e-6)
+    assert m.state.player_stamina[1] == pytest.approx(1840)
+
+
+def test_backward_dash_costs_double_stamina():
+    m = commands_match()
+    clear_pitch(m, keep=(1,))
+    m.place_player(1, -20, 0, body=0)
+    m.step(one(DASH, -30, player=1))
+    assert m.state.player_pos[1] == pytest.approx((-20.3, 0.0), abs=1e-5)
+    assert m.state.player_stamina[1] == pytest.approx(2000 - 60 + 20)
+
+
+def test_turn_slows_with_speed():
+    m = commands_match()
+    clear_pitch(m, keep=(1,))
+    m.place_player(1, -20, 0, vx=0.5, vy=0.0, body=0)
+    m.step(one(TURN, 90, player=1))
+    assert m.state.player_body[1] == pytest.approx(90 / (1 + 5.0 * 0.5))
+
+
+def test_kick_effective_power():
+    # eff = power * kick_power_rate * (1 - 0.25 * dir_diff / 180 - 0.25 * gap / kickable_margin)
+    m = commands_match()
+    clear_pitch(m, keep=(2,))
+    m.place_player(2, 0, -30, body=0)
+    gap = 0.5
+    m.place_ball(0.8 + 0.085 + gap, -30)
+    m.step(one(KICK, 100, 0, player=2))
+    eff = 100 * 0.016 * (1 - 0.25 * gap / 1.0)
+    assert m.state.ball_pos == pytest.approx((0.8 + 0.085 + gap + eff, -30), abs=1e-5)
+    assert m.state.ball_vel == pytest.approx((eff * 0.96, 0), abs=1e-6)
+    assert m.state.last_touch == 2
+
+
+def test_kick_off_the_body_direction_loses_power():
+    m = commands_match()
+    clear_pitch(m, keep=(2,))
+    m.place_player(2, 0, -30, body=0)
+    m.place_ball(0, -30 + 0.8 + 0.085)       # gap 0, 90 deg to the left of the body
+    m.step(one(KICK, 100, 90, player=2))     # kicked further to the left
+    eff = 100 * 0.016 * (1 - 0.25 * 90 / 180)
+    assert m.state.ball_vel[1] == pytest.approx(eff * 0.96, abs=1e-5)
+
+
+def test_ball_out_of_reach_is_not_kicked():
+    m = commands_match()
+    clear_pitch(m, keep=(2,))
+    m.place_player(2, 0, -30, body=0)
+    m.place_ball(0.8 + 0.085 + 1.01, -30)
+    m.step(one(KICK, 100, 0, player=2))
+    assert m.state.ball_vel == pytest.approx((0, 0))
+
+
+@pytest.mark.parametrize("k", [1, 7, 40])
+def test_ball_decay_over_k_cycles(k):
+    m = commands_match()
+    clear_pitch(m)
+    v0, d = 1.2, 0.96
+    m.place_ball(-40, 0, v0, 0)
+    m.step(Match.commands(k))
+    # Each cycle: pos += v, then v *= decay.
+    assert m.state.ball_vel[0] == pytest.approx(v0 * d ** k, rel=1e-5)
+    assert m.state.ball_pos[0] == pytest.approx(-40 + v0 * (1 - d ** k) / (1 - d), abs=1e-4)
+
+
+def test_full_power_kick_keeps_its_speed_beyond_box2ds_translation_cap():
+    # Box2D moves a body at most 2 units per step; a 10 m/cycle kick must still travel 10 m.
+    m = commands_match({"kick_power_rate": 0.1})
+    clear_pitch(m, keep=(2,))
+    m.place_player(2, -40, 0, body=0)
+    m.place_ball(-40 + 0.8 + 0.085, 0)
+    m.step(one(KICK, 100, 0, player=2))
+    assert m.state.substeps >= 3
+    assert m.state.ball_pos[0] == pytest.approx(-40 + 0.885 + 10.0, abs=1e-3)
+    assert m.state.ball_vel[0] == pytest.approx(10.0 * 0.96, abs=1e-4)
+
+
+def test_rcss19_speed_limit_and_polar_noise():
+    m = Match(Team("commands"), Team("commands"), preset="rcss-19", params={"ball_rand": 0.0})
+    m.set_play_mode("play_on")
+    clear_pitch(m)
+    m.place_ball(-40, 0, 5.0, 0)      # over ball_speed_max = 3.0
+    m.step(Match.commands(1))
+    assert m.state.ball_pos[0] == pytest.approx(-37.0, abs=1e-4)
+    assert m.state.ball_vel[0] == pytest.approx(3.0 * 0.94, abs=1e-5)
+
+
+def test_motion_noise_is_bounded_and_seeded():
+    def run(seed):
+        m = Match(Team("commands"), Team("commands"), seed=seed)
+        m.set_play_mode("play_on")
+        clear_pitch(m)
+        m.place_ball(-40, 0, 1.0, 0)
+        m.step(Match.commands(1))
+        return m.state.ball_pos.copy()
+    a, b, c = run(1), run(1), run(2)
+    assert (a == b).all() and (a != c).any()
+    assert abs(a[0] - (-39.0)) <= 0.05 + 1e-6 and abs(a[1]) <= 0.05 + 1e-6   # rand * |v| per axis
+
+
+def test_stamina_effort_and_recovery_fall_below_their_thresholds():
+    m = commands_match()
+    clear_pitch(m, keep=(1,))
+    m.place_player(1, -50, 0, body=0)
+    m.step(one(DASH, 100, player=1, n=40))
+    # 40 dashes: stamina falls by 80 a cycle (100 spent, 20 recovered) until it crosses 0.4 * 2000.
+    assert m.state.player_effort[1] < 1.0
+    assert m.state.player_stamina[1] < 0.4 * 2000
+
+
+def test_players_and_ball_collide():
+    m = commands_match()
+    clear_pitch(m, keep=(3,))
+    m.place_player(3, 0, 0, body=0)
+    m.place_ball(-5, 0, 1.5, 0)
+    m.step(Match.commands(10))
+    assert m.state.ball_pos[0] < -0.8       # stopped at the player's body, not through it
+    assert m.state.last_touch == 3
+
+
+# ---- referee -----------------------------------------------------------------------------------------
+
+def modes(m):
+    ev = m.events()
+    return [(_core.EVENT_NAMES[e["kind"]], _core.MODE_NAMES[e["mode"]], int(e["team"]), round(float(e["x"]), 2),
+             round(float(e["y"]), 2)) for e in ev if e["kind"] in (_core.EVENT["restart"], _core.EVENT["goal"])]
+
+
+def kick_toward(m, player, x, y, ball, power=100):
+    """Places `player` behind the ball facing (x, y) and kicks."""
+    bx, by = ball
+    ang = math.degrees(math.atan2(y - by, x - bx))
+    px, py = bx - 0.9 * math.cos(math.radians(ang)), by - 0.9 * math.sin(math.radians(ang))
+    m.place_player(player, px, py, body=ang)
+    m.place_ball(bx, by)
+    m.step(one(KICK, power, 0, player=player))
+
+
+def run_until_restart(m, limit=200):
+    for _ in range(limit):
+        m.step(Match.commands(1))
+        if m.play_mode != "play_on":
+            return
+
+
+def test_kick_in_for_the_other_team_at_the_crossing_point():
+    m = commands_match()
+    clear_pitch(m, keep=(5,))
+    m.events()
+    kick_toward(m, 5, 10, 40, (10, 30))
+    run_until_restart(m)
+    assert m.play_mode == "kick_in" and m.state.mode_team == 1
+    assert m.state.ball_pos == pytest.approx((10, 34), abs=0.05)
+    assert modes(m) == [("restart", "kick_in", 1, 10.0, 34.0)]
+
+
+def test_goal_kick_when_the_attackers_played_it_over():
+    m = commands_match()
+    clear_pitch(m, keep=(9,))
+    m.events()
+    kick_toward(m, 9, 60, 20, (45, 15))       # team 0 attacks +x: over the opponents' line, wide
+    run_until_restart(m)
+    assert (m.play_mode, m.state.mode_team) == ("goal_kick", 1)
+    assert m.state.ball_pos == pytest.approx((52.5 - 5.5, 18.32 / 2), abs=1e-4)
+
+
+def test_corner_kick_when_the_defenders_played_it_over():
+    m = commands_match()
+    clear_pitch(m, keep=(14,))
+    kick_toward(m, 14, 60, -20, (45, -15))    # a player of team 1 over its own goal line
+    run_until_restart(m)
+    assert (m.play_mode, m.state.mode_team) == ("corner_kick", 0)
+    assert m.state.ball_pos == pytest.approx((52.5 - 1.0, -(34 - 1.0)), abs=1e-4)
+
+
+def test_opponents_are_kept_away_from_a_restart():
+    m = commands_match()
+    clear_pitch(m, keep=(5,))
+    m.place_player(12, 12, 30)               # an opponent near where the ball will go out
+    m.place_player(13, 6, 28)
+    kick_toward(m, 16, 10, 40, (10, 31))     # team 1 kicks it out: kick-in for team 0
+    run_until_restart(m)
+    assert (m.play_mode, m.state.mode_team) == ("kick_in", 0)
+    m.step(Match.commands(1))
+    ball = m.state.ball_pos
+    for i in range(11, 22):
+        assert np.hypot(*(m.state.player_pos[i] - ball)) >= 9.15 - 1e-3
+
+
+def test_goal_pause_and_kick_off_for_the_conceding_team():
+    m = commands_match()
+    clear_pitch(m, keep=(9,))
+    m.events()
+    kick_toward(m, 9, 60, 0, (45, 0))
+    run_until_restart(m)
+    assert m.score == (1, 0) and m.play_mode == "goal" and m.state.mode_team == 0
+    ev = modes(m)
+    assert ev[0][:3] == ("goal", "goal", 0) and ev[0][3] == pytest.approx(52.5)
+    m.step(Match.commands(49))
+    assert m.play_mode == "goal"
+    m.step(Match.commands(1))
+    assert (m.play_mode, m.state.mode_team) == ("kick_off", 1)
+    assert m.state.ball_pos == pytest.approx((0, 0))
+    pos, sign = m.state.player_pos, m.state.attack_sign
+    for i in range(22):
+        assert pos[i][0] * sign[i // 11] <= 0.0     # everyone in its own half
+    assert m.state.last_touch == 9
+
+
+def test_halves_side_change_and_time_over():
+    m = Match(Team("idle"), Team("idle"), params={"half_cycles": 30})
+    assert tuple(m.state.attack_sign) == (1, -1)
+    m.step(None, 29)
+    assert m.state.half == 1
+    m.step(None, 1)
+    assert m.state.half == 2 and tuple(m.state.attack_sign) == (-1, 1)
+    assert (m.play_mode, m.state.mode_team) == ("kick_off", 1)
+    m.step(None, 30)
+    assert m.game_over and m.play_mode == "time_over" and m.cycle == 60
+    with pytest.raises(CoreError, match="the game is over"):
+        m.step(None, 1)
+
+
+def test_goalie_catches_inside_its_area_only():
+    m = commands_match()
+    clear_pitch(m, keep=(0,))
+    m.place_player(0, -48, 0, body=0)
+    m.place_ball(-47, 0)
+    m.step(one(CATCH, 0, 0, player=0))
+    assert (m.play_mode, m.state.mode_team) == ("free_kick", 0)
+    m = commands_match()
+    clear_pitch(m, keep=(0,))
+    m.place_player(0, -30, 0, body=0)
+    m.place_ball(-29, 0)
+    m.step(one(CATCH, 0, 0, player=0))
+    assert m.play_mode == "play_on"
+    with pytest.raises(CoreError, match=r"only the goalie \(player 0\) may catch"):
+        m.step(one(CATCH, 0, 0, player=3))
+
+
+def test_offside_when_enabled():
+    m = commands_match({"offside": 1})
+    clear_pitch(m, keep=(6, 10))
+    for k in range(14, 22):
+        m.place_player(k, -45 + 3 * k, -37)   # the rest of team 1 far behind the play
+    for k, y in zip(range(11, 14), (-10, 0, 10)):
+        m.place_player(k, 30, y)              # the last defenders of team 1 at x = 30
+    m.place_player(10, 40, 5)                 # a forward of team 0 behind them
+    m.events()
+    kick_toward(m, 6, 40, 5, (20, 5))
+    for _ in range(40):
+        m.step(Match.commands(1))
+        if m.play_mode != "play_on":
+            break
+    kinds = [_core.EVENT_NAMES[e["kind"]] for e in m.events()]
+    assert "offside" in kinds
+    assert (m.play_mode, m.state.mode_team) == ("free_kick", 1)
+
+
+# ---- determinism ------------------------------------------------------------------------------------
+
+def scripted(seed=7, cycles=600):
+    m = Match(Team("commands"), Team("commands"), seed=seed)
+    rng = np.random.default_rng(seed)
+    c = Match.commands(cycles)
+    c["kind"] = rng.integers(0, 4, size=c.shape)
+    c["a"] = np.where(c["kind"] == TURN, rng.uniform(-180, 180, c.shape), rng.uniform(0, 100, c.shape))
+    c["b"] = rng.uniform(-180, 180, c.shape)
+    m.step(c)
+    return m
+
+
+
+
+def test_same_seed_same_hash():
+    assert scripted().hash == scripted().hash
+    assert scripted(seed=8).hash != scripted().hash
+
+
+def test_golden_hash():
+    # Pinned: a change here means the simulation changed; say so in the commit and update it.
+    assert scripted().hash == GOLDEN_SCRIPTED_HASH
+    m = Match(Team("random"), Team("switching"), seed=3, params={"half_cycles": 1000})
+    m.play()
+    assert (m.score, m.hash) == GOLDEN_GAME
+
+
+GOLDEN_SCRIPTED_HASH = 4955690315109407478
+GOLDEN_GAME = ((0, 2), 13459602328050836378)
+
+
+# ---- bad input across the ABI -----------------------------------------------------------------------
+
+def test_command_errors_name_the_cycle_player_and_range():
+    m = commands_match()
+    with pytest.raises(CoreError, match=r"cycle 0, player 4: dash power 150 outside \[-30, 100\]"):
+        m.step(one(DASH, 150, player=4))
+    with pytest.raises(CoreError, match=r"cycle 0, player 4: an argument is not a finite number"):
+        m.step(one(DASH, float("nan"), player=4))
+    with pytest.raises(CoreError, match=r"command kind 17 is not a tp_command_kind"):
+        m.step(one(17, player=4))
+    with pytest.raises(CoreError, match=r"move is allowed only before kick-off or after a goal"):
+        m.step(one(MOVE, -10, 0, player=4))
+    c = one(DASH, 50, player=4, n=3)
+    c["a"][2, 4] = 101
+    with pytest.raises(CoreError, match=r"cycle 2, player 4"):
+        m.step(c)
+    m2 = Match(Team("random"), Team("commands"))
+    with pytest.raises(CoreError, match=r"player 1: the player is random, so its command must be TP_CMD_NONE"):
+        m2.step(one(DASH, 50, player=1))
+    with pytest.raises(CoreError, match=r"team 1 is of kind commands: drive it with tp_match_step"):
+        m2.run(10)
+
+
+def test_trainer_errors():
+    m = commands_match()
+    with pytest.raises(CoreError, match=r"player index 23 out of range 0..21"):
+        m.place_player(23, 0, 0)
+    with pytest.raises(CoreError, match=r"ball position \(1e\+06, 0\) is off the pitch"):
+        m.place_ball(1e6, 0)
+    with pytest.raises(CoreError, match=r"must be finite"):
+        m.place_ball(float("inf"), 0)
+
+
+finite_or_not = st.one_of(st.floats(allow_nan=True, allow_infinity=True, width=32),
+                          st.floats(-200, 200, width=32))
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.tuples(st.integers(-2, 7), finite_or_not, finite_or_not, finite_or_not), min_size=22,
+                max_size=22 * 4),
+       st.integers(0, 21))
+def test_random_command_buffers_never_crash(cmds, seed):
+    m = Match(Team("commands"), Team("commands"), seed=seed)
+    m.set_play_mode("play_on")
+    n = len(cmds) // 22
+    buf = Match.commands(n)
+    for k, (kind, a, b, neck) in enumerate(cmds[:n * 22]):
+        buf[k // 22, k % 22] = (kind, a, b, neck)
+    before = m.hash
+    try:
+        m.step(buf)
+    except CoreError as err:
+        assert str(err) and err.status == "TP_ERR_ARG"
+        assert m.hash == before          # a refused buffer changed nothing
+    else:
+        assert m.cycle == n
+        assert np.isfinite(m.state.player_pos).all() and np.isfinite(m.state.ball_pos).all()
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(width=32), st.floats(width=32), st.floats(width=32), st.floats(width=32))
+def test_random_trainer_arguments_never_crash(x, y, vx, vy):
+    m = commands_match()
+    try:
+        m.place_ball(x, y, vx, vy)
+        m.place_player(5, x, y, vx, vy, body=vx)
+    except CoreError as err:
+        assert str(err)
+    m.step(Match.commands(2))
+    assert np.isfinite(m.state.ball_pos).all()
+
+
+# ---- the binding's views ------------------------------------------------------------------------------
+
+def test_state_views_are_views_and_read_only():
+    m = commands_match()
+    view = m.state.ball_pos
+    assert not view.flags.writeable and not view.flags.owndata
+    m.place_ball(-10, 5, 1.0, 0)
+    assert tuple(view) == (-10.0, 5.0)        # the same memory, rewritten in place
+    m.step(Match.commands(1))
+    assert view[0] == pytest.approx(-9.0, abs=0.06)
+    with pytest.raises(ValueError):
+        view[0] = 3.0
+
+
+def test_views_keep_the_match_alive():
+    m = commands_match()
+    pos = m.state.player_pos
+    handle = weakref.ref(m._handle)
+    expected = pos.copy()
+    del m
+    gc.collect()
+    assert handle() is not None               # the view holds the handle...
+    assert (pos == expected).all()            # ...and the memory is still the match's
+    del pos
+    gc.collect()
+    assert handle() is None                   # and nothing else does: the match is freed
+
+
+def test_missing_library_gives_a_clear_import_error(tmp_path):
+    import subprocess
+    import sys
+    env = {"TPOT_CORE_LIB": str(tmp_path / "nowhere.so"), "PATH": "/usr/bin:/bin"}
+    r = subprocess.run([sys.executable, "-c", "import tpot"], capture_output=True, text=True, env=env)
+    assert r.returncode != 0
+    assert "libtpot_core.so was not found" in r.stderr and "pip install ." in r.stderr

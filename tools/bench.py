@@ -1,0 +1,145 @@
+#!/usr/bin/env python3
+"""Benchmarks of tpot-rl. Each prints its figures and, as its last line, one JSON object.
+
+    python tools/bench.py core      # the soccer server alone vs a bare Box2D loop
+    python tools/bench.py match     # full games with perception and skills; Python-driven decisions
+    python tools/bench.py decision  # the learner's per-decision cost in Python
+    python tools/bench.py pass-dt   # passing drills per second, pass-model evaluation per decision
+    python tools/bench.py league    # a small league with 1 and 2 worker processes
+
+Every figure is the median of --repeats runs; each comparison is measured in the same process, with
+its baseline interleaved, because these machines are noisy.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from tpot import _core  # noqa: E402
+from tpot.match import Match, Team, make_params  # noqa: E402
+
+CYCLES = 6000
+
+
+def median_ms(samples):
+    return statistics.median(samples) * 1000.0
+
+
+def script(seed: int, cycles: int = CYCLES) -> np.ndarray:
+    """The fixed random script: every player dashes, turns or kicks every cycle."""
+    rng = np.random.default_rng(seed)
+    c = Match.commands(cycles)
+    c["kind"] = rng.integers(1, 4, size=c.shape)
+    dash = rng.uniform(-30, 100, c.shape)
+    turn = rng.uniform(-180, 180, c.shape)
+    kick = rng.uniform(0, 100, c.shape)
+    c["a"] = np.where(c["kind"] == 1, dash, np.where(c["kind"] == 2, turn, kick))
+    c["b"] = rng.uniform(-180, 180, c.shape)
+    return c
+
+
+def floor_seconds(params, seed) -> float:
+    seconds, _ = _core.bench_floor(params, CYCLES, seed)
+    return seconds
+
+
+def bench_core(repeats: int) -> dict:
+    params = make_params()
+    cmds = script(1)
+    ours, floor = [], []
+    for r in range(repeats):
+        floor.append(floor_seconds(params, r))
+        m = Match(Team("commands"), Team("commands"), seed=r)
+        t0 = time.perf_counter()
+        m.step(cmds)
+        ours.append(time.perf_counter() - t0)
+    ours_ms, floor_ms = median_ms(ours), median_ms(floor)
+    res = {
+        "benchmark": "core",
+        "cycles": CYCLES,
+        "repeats": repeats,
+        "game_ms": round(ours_ms, 2),
+        "floor_ms": round(floor_ms, 2),
+        "cycles_per_s": round(CYCLES / (ours_ms / 1000.0)),
+        "floor_cycles_per_s": round(CYCLES / (floor_ms / 1000.0)),
+        "ratio": round(ours_ms / floor_ms, 3),
+    }
+    print(f"core: {CYCLES} cycles, 22 players dashing/turning/kicking by a fixed script")
+    print(f"  ours   {ours_ms:8.1f} ms  {res['cycles_per_s']:>8} cycles/s")
+    print(f"  floor  {floor_ms:8.1f} ms  {res['floor_cycles_per_s']:>8} cycles/s  (bare Box2D, same bodies and steps)")
+    print(f"  ratio  {res['ratio']:.3f}  (target <= 1.5; >= 40000 cycles/s)")
+    return res
+
+
+def _python_random_policy(seed):
+    rng = np.random.default_rng(seed)
+
+    def decide(match, decisions):
+        return [int(rng.integers(0, d["n_targets"])) for d in decisions]
+    return decide
+
+
+def bench_match(repeats: int) -> dict:
+    params = make_params()
+    native, driven, floor = [], [], []
+    decisions = 0
+    for r in range(repeats):
+        floor.append(floor_seconds(params, r))
+        m = Match(Team("random"), Team("switching"), seed=r)
+        t0 = time.perf_counter()
+        m.play()
+        native.append(time.perf_counter() - t0)
+        m = Match(Team("external"), Team("switching"), seed=r)
+        policy = _python_random_policy(r)
+        count = [0]
+
+        def counting(match, decs, policy=policy, count=count):
+            count[0] += len(decs)
+            return policy(match, decs)
+        t0 = time.perf_counter()
+        m.play(counting)
+        driven.append(time.perf_counter() - t0)
+        decisions += count[0]
+    native_ms, driven_ms, floor_ms = median_ms(native), median_ms(driven), median_ms(floor)
+    res = {
+        "benchmark": "match",
+        "repeats": repeats,
+        "game_ms": round(native_ms, 1),
+        "floor_game_ms": round(floor_ms, 1),
+        "ratio": round(native_ms / floor_ms, 3),
+        "python_driven_game_ms": round(driven_ms, 1),
+        "python_driven_ratio": round(driven_ms / native_ms, 3),
+        "decisions_per_game": round(decisions / repeats, 1),
+    }
+    print("match: a full 6000-cycle game, random vs switching, perception and skills for all 22")
+    print(f"  all native      {native_ms:8.1f} ms")
+    print(f"  floor           {floor_ms:8.1f} ms   ratio {res['ratio']:.3f} (target <= 2.0)")
+    print(f"  Python-driven   {driven_ms:8.1f} ms   ratio {res['python_driven_ratio']:.3f} (target <= 1.3), "
+          f"{res['decisions_per_game']} decisions per game")
+    return res
+
+
+BENCHES = {"core": bench_core, "match": bench_match}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("which", choices=sorted(BENCHES))
+    ap.add_argument("--repeats", type=int, default=5, help="runs per figure (median), default 5")
+    args = ap.parse_args(argv)
+    res = BENCHES[args.which](args.repeats)
+    print(json.dumps(res))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,355 @@
+"""A soccer match in the core: teams, parameters, stepping, decision points, events and outcomes.
+
+    >>> from tpot.match import Match, Team
+    >>> m = Match(Team("random"), Team("switching"), seed=1)
+    >>> m.play()                       # both teams native: one call runs the whole game
+    >>> m.score
+    (3, 1)
+
+Everything the core owns is reached through views: ``m.state`` is the live ``tp_state`` (its arrays are
+read-only numpy views, rewritten in place each cycle). Coordinates are metres in the field frame
+(team 0 attacks +x in the first half); decisions and outcomes are in the acting team's frame.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import difflib
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from . import _core
+from ._core import CoreError
+
+__all__ = ["Match", "Team", "Params", "RunResult", "CoreError", "param_table", "make_params", "DEFAULT_TARGETS",
+           "DEFAULT_FORMATION"]
+
+PRESETS = tuple(_core.PRESETS)
+
+
+def param_table() -> list[_core.ParamInfo]:
+    """Every parameter of the core with its unit, range, documentation and preset defaults."""
+    return list(_core.PARAMS)
+
+
+def _suggest(name: str, options) -> str:
+    close = difflib.get_close_matches(name, list(options), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def make_params(preset: str = "rcss-1998", overrides: Mapping[str, float] | None = None) -> _core.Params:
+    """The preset's parameters with overrides applied and checked (CoreError / KeyError / ValueError)."""
+    if preset not in _core.PRESETS:
+        raise ValueError(f"unknown preset {preset!r}; choose one of {', '.join(_core.PRESETS)}"
+                         f"{_suggest(preset, _core.PRESETS)}")
+    d = _core.new_match_def(preset)
+    params = d.params
+    for name, value in (overrides or {}).items():
+        info = _core.PARAM_BY_NAME.get(name)
+        if info is None:
+            raise KeyError(f"unknown parameter {name!r}{_suggest(name, _core.PARAM_BY_NAME)}")
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise ValueError(f"parameter {name} must be a number, got {value!r}")
+        if info.type == "i" and float(value) != int(value):
+            raise ValueError(f"parameter {name} must be an integer, got {value!r}")
+        if not (info.min <= float(value) <= info.max):
+            unit = f" {info.unit}" if info.unit else ""
+            raise ValueError(f"parameter {name} = {value} is outside [{info.min:g}, {info.max:g}]{unit}")
+        setattr(params, name, int(value) if info.type == "i" else float(value))
+    _core.validate_params(params)
+    return params
+
+
+Params = _core.Params
+
+_DEFAULT_TEAM = _core.new_match_def().team[0]
+DEFAULT_FORMATION = np.array([list(p) for p in _DEFAULT_TEAM.formation], np.float32)
+DEFAULT_TARGETS = np.array([list(p) for p in _DEFAULT_TEAM.targets][:_DEFAULT_TEAM.n_targets], np.float32)
+
+
+@dataclass
+class Team:
+    """How one side is played.
+
+    kind: ``commands`` (raw commands from :meth:`Match.step`), ``idle``, ``random``, ``switching``,
+    ``forward`` or ``external`` (decisions answered from Python). formation: 11 home positions, team frame
+    (default 4-3-3); targets: the kick targets = the actions (default the 8 markers of Fig. 1(a)).
+    """
+
+    kind: str = "random"
+    formation: Sequence[Sequence[float]] | None = None
+    targets: Sequence[Sequence[float]] | None = None
+    goalie: int = 0
+    view: str = "normal"
+    switch_interval_cycles: int = 0
+    record_outcomes: bool | None = None
+    perfect_vision: bool = False
+    active: Sequence[int] | None = None
+    name: str = ""
+
+    def fill(self, td: _core.TeamDef, pitch_scale: tuple[float, float]) -> None:
+        if self.kind not in _core.TEAM_KINDS:
+            raise ValueError(f"unknown team kind {self.kind!r}{_suggest(self.kind, _core.TEAM_KINDS)}")
+        if self.view not in _core.VIEW_MODES:
+            raise ValueError(f"unknown view {self.view!r}{_suggest(self.view, _core.VIEW_MODES)}")
+        td.kind = _core.TEAM_KINDS[self.kind]
+        td.goalie = int(self.goalie)
+        td.view_mode = _core.VIEW_MODES[self.view]
+        td.switch_interval_cycles = int(self.switch_interval_cycles)
+        rec = self.kind == "external" if self.record_outcomes is None else bool(self.record_outcomes)
+        td.record_outcomes = int(rec)
+        td.perfect_vision = int(bool(self.perfect_vision))
+        if self.active is not None:
+            mask = 0
+            for f in self.active:
+                if not 0 <= int(f) < _core.TEAM_SIZE:
+                    raise ValueError(f"active position {f} outside 0..10")
+                mask |= 1 << int(f)
+            if mask == 0:
+                raise ValueError("a team needs at least one active position")
+            td.active = mask
+        sx, sy = pitch_scale
+        formation = self.formation if self.formation is not None else DEFAULT_FORMATION * (sx, sy)
+        targets = self.targets if self.targets is not None else DEFAULT_TARGETS * (sx, sy)
+        f = np.asarray(formation, np.float64)
+        if f.shape != (_core.TEAM_SIZE, 2):
+            raise ValueError(f"formation must be 11 (x, y) positions, got shape {f.shape}")
+        for k in range(_core.TEAM_SIZE):
+            td.formation[k][0], td.formation[k][1] = float(f[k, 0]), float(f[k, 1])
+        t = np.asarray(targets, np.float64)
+        if t.ndim != 2 or t.shape[1] != 2 or not 1 <= len(t) <= _core.MAX_TARGETS:
+            raise ValueError(f"targets must be 1..{_core.MAX_TARGETS} (x, y) points, got shape {t.shape}")
+        td.n_targets = len(t)
+        for k in range(len(t)):
+            td.targets[k][0], td.targets[k][1] = float(t[k, 0]), float(t[k, 1])
+
+
+@dataclass
+class RunResult:
+    reason: str             # "cycles", "decision" or "game_over"
+    cycles_run: int
+    n_decisions: int
+    n_outcomes: int
+    decisions: np.ndarray = field(repr=False, default=None)  # structured array view, len n_decisions
+
+
+_REASONS = ("cycles", "decision", "game_over")
+
+
+class Match:
+    """One game between two teams in the core."""
+
+    def __init__(self, home: Team | str = "random", away: Team | str = "random", *, preset: str = "rcss-1998",
+                 params: Mapping[str, float] | _core.Params | None = None, seed: int = 0, record: bool = False,
+                 start_before_kick_off: bool = False):
+        home = Team(home) if isinstance(home, str) else home
+        away = Team(away) if isinstance(away, str) else away
+        d = _core.new_match_def(preset)
+        if isinstance(params, _core.Params):
+            ctypes.memmove(ctypes.byref(d.params), ctypes.byref(params), ctypes.sizeof(params))
+        else:
+            p = make_params(preset, params)
+            ctypes.memmove(ctypes.byref(d.params), ctypes.byref(p), ctypes.sizeof(p))
+        # Default formations and targets follow the pitch's size.
+        scale = (d.params.pitch_length / 105.0, d.params.pitch_width / 68.0)
+        for k, team in enumerate((home, away)):
+            team.fill(d.team[k], scale)
+        d.seed = int(seed) & 0xFFFFFFFFFFFFFFFF
+        d.record = int(bool(record))
+        d.start_before_kick_off = int(bool(start_before_kick_off))
+        self.teams = (home, away)
+        self.preset = preset
+        self._def = d
+        self._handle = _core.MatchHandle(d)
+        self._state = _core.state_struct(self._handle)
+        self._decisions = np.ctypeslib.as_array(_core.decisions_struct(self._handle)).view(_core.DECISION_DTYPE)
+        self._decisions.flags.writeable = False
+        self._run_info = _core.RunInfo()
+        self._actions = np.zeros(_core.NUM_PLAYERS, np.int32)
+        self._features = np.zeros(_core.NUM_PLAYERS, np.int32)
+        self._cmd_buf = None
+        self.state = MatchState(self._state)
+
+    # ---- basic facts ----
+    @property
+    def params(self) -> _core.Params:
+        return self._def.params
+
+    @property
+    def cycle(self) -> int:
+        return self._state.cycle
+
+    @property
+    def score(self) -> tuple[int, int]:
+        return self._state.score[0], self._state.score[1]
+
+    @property
+    def play_mode(self) -> str:
+        return _core.MODE_NAMES[self._state.play_mode]
+
+    @property
+    def game_over(self) -> bool:
+        return bool(self._state.game_over)
+
+    @property
+    def hash(self) -> int:
+        return int(_core.lib.tp_match_hash(self._handle.ptr))
+
+    # ---- running ----
+    @staticmethod
+    def commands(n_cycles: int = 1) -> np.ndarray:
+        """An all-``none`` command buffer [n_cycles, 22] (fields kind, a, b, neck) to fill in."""
+        return np.zeros((n_cycles, _core.NUM_PLAYERS), _core.COMMAND_DTYPE)
+
+    def step(self, commands: np.ndarray | None = None, cycles: int | None = None) -> None:
+        """Runs cycles with a command buffer [n, 22] (or, for native teams only, ``commands=None``)."""
+        if commands is None:
+            n = 1 if cycles is None else int(cycles)
+            _core.lib.tp_match_step(self._handle.ptr, None, n)
+            return
+        buf = np.ascontiguousarray(commands, _core.COMMAND_DTYPE)
+        if buf.ndim == 1:
+            buf = buf.reshape(1, -1)
+        if buf.ndim != 2 or buf.shape[1] != _core.NUM_PLAYERS:
+            raise ValueError(f"commands must have shape (n_cycles, 22), got {buf.shape}")
+        n = buf.shape[0] if cycles is None else int(cycles)
+        if n > buf.shape[0]:
+            raise ValueError(f"cycles={n} but the buffer holds {buf.shape[0]}")
+        _core.lib.tp_match_step(self._handle.ptr, buf.ctypes.data, n)
+
+    def run(self, max_cycles: int = 1 << 30) -> RunResult:
+        """Runs with the teams' brains until a decision is pending, max_cycles have run, or the game ends."""
+        info = self._run_info
+        _core.lib.tp_match_run(self._handle.ptr, int(max_cycles), ctypes.byref(info))
+        return RunResult(_REASONS[info.reason], info.cycles_run, info.n_decisions, info.n_outcomes,
+                         self._decisions[:info.n_decisions])
+
+    def run_raw(self, max_cycles: int = 1 << 30) -> _core.RunInfo:
+        """:meth:`run` without building a result object (the decision loop's fast path)."""
+        _core.lib.tp_match_run(self._handle.ptr, max_cycles, ctypes.byref(self._run_info))
+        return self._run_info
+
+    @property
+    def decisions(self) -> np.ndarray:
+        """All 22 decision slots (structured, read-only); the first ``n_decisions`` of the last run are live."""
+        return self._decisions
+
+    def decide(self, actions: Sequence[int], features: Sequence[int] | None = None) -> None:
+        """Answers the pending decisions in order (actions index the team's targets)."""
+        n = len(actions)
+        if n > _core.NUM_PLAYERS:
+            raise ValueError("more answers than players")
+        self._actions[:n] = actions
+        if features is not None:
+            self._features[:n] = features
+        else:
+            self._features[:n] = 0
+        _core.lib.tp_match_decide(self._handle.ptr, n, self._actions.ctypes.data, self._features.ctypes.data)
+
+    def pass_attributes(self, k: int) -> np.ndarray:
+        """The [n_targets, 200] pass attributes of pending decision k."""
+        n_targets = int(self._decisions[k]["n_targets"])
+        out = np.zeros((n_targets, _core.NUM_PASS_ATTRS), np.float32)
+        _core.lib.tp_match_pass_attrs(self._handle.ptr, k, out.ctypes.data, out.size)
+        return out
+
+    def play(self, decide=None) -> tuple[int, int]:
+        """Plays the game to its end. ``decide(match, decisions) -> actions`` answers external teams."""
+        while True:
+            info = self.run_raw()
+            if info.reason == _core.RUN_DECISION:
+                if decide is None:
+                    raise RuntimeError("an external team needs a decide function")
+                self.decide(decide(self, self._decisions[:info.n_decisions]))
+            elif info.reason == _core.RUN_GAME_OVER:
+                return self.score
+
+    # ---- what happened ----
+    def events(self, capacity: int = 4096) -> np.ndarray:
+        """Takes the queued events (structured array: cycle, kind, team, player, mode, x, y)."""
+        chunks = []
+        n = ctypes.c_int32()
+        while True:
+            buf = np.zeros(capacity, _core.EVENT_DTYPE)
+            _core.lib.tp_match_events(self._handle.ptr, buf.ctypes.data, capacity, ctypes.byref(n))
+            chunks.append(buf[:n.value])
+            if n.value < capacity:
+                break
+        return np.concatenate(chunks)
+
+    def outcomes(self, capacity: int = 256) -> np.ndarray:
+        """Takes the closed action-outcome records (structured array, see tp_outcome)."""
+        chunks = []
+        n = ctypes.c_int32()
+        while True:
+            buf = np.zeros(capacity, _core.OUTCOME_DTYPE)
+            _core.lib.tp_match_outcomes(self._handle.ptr, buf.ctypes.data, capacity, ctypes.byref(n))
+            chunks.append(buf[:n.value])
+            if n.value < capacity:
+                break
+        return np.concatenate(chunks)
+
+    def recording(self) -> np.ndarray:
+        """Every recorded frame so far (needs ``record=True``)."""
+        n, total = ctypes.c_int32(), ctypes.c_int32()
+        _core.lib.tp_match_recording(self._handle.ptr, 0, None, 0, ctypes.byref(n), ctypes.byref(total))
+        buf = np.zeros(total.value, _core.FRAME_DTYPE)
+        if total.value:
+            _core.lib.tp_match_recording(self._handle.ptr, 0, buf.ctypes.data, total.value, ctypes.byref(n),
+                                         ctypes.byref(total))
+        return buf
+
+    def world_model(self, player: int) -> dict:
+        """A copy of one player's world model (field frame)."""
+        wm = _core.WorldModel()
+        _core.lib.tp_match_world_model(self._handle.ptr, int(player), ctypes.byref(wm))
+        return {
+            "self_pos": np.array(wm.self_pos), "self_body": wm.self_body, "self_neck": wm.self_neck,
+            "ball_pos": np.array(wm.ball_pos), "ball_vel": np.array(wm.ball_vel), "ball_conf": wm.ball_conf,
+            "ball_seen_cycle": wm.ball_seen_cycle,
+            "player_pos": np.ctypeslib.as_array(wm.player_pos).copy(),
+            "player_conf": np.ctypeslib.as_array(wm.player_conf).copy(),
+            "player_seen_cycle": np.ctypeslib.as_array(wm.player_seen_cycle).copy(),
+            "sights": wm.sights,
+        }
+
+    def set_pass_model(self, team: int, nodes: np.ndarray | None) -> None:
+        """Loads a pass-evaluation tree (structured array of tp_pass_model_node) for one team; None removes it."""
+        if nodes is None or len(nodes) == 0:
+            _core.lib.tp_match_set_pass_model(self._handle.ptr, int(team), None, 0)
+            return
+        buf = np.ascontiguousarray(nodes, _core.PASS_NODE_DTYPE)
+        _core.lib.tp_match_set_pass_model(self._handle.ptr, int(team), buf.ctypes.data, len(buf))
+
+    # ---- the trainer (constructed scenarios) ----
+    def place_ball(self, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> None:
+        _core.lib.tp_match_trainer_ball(self._handle.ptr, x, y, vx, vy)
+
+    def place_player(self, player: int, x: float, y: float, vx: float = 0.0, vy: float = 0.0,
+                     body: float = 0.0) -> None:
+        _core.lib.tp_match_trainer_player(self._handle.ptr, int(player), x, y, vx, vy, body)
+
+    def set_play_mode(self, mode: str, team: int = -1) -> None:
+        if mode not in _core.MODE:
+            raise ValueError(f"unknown play mode {mode!r}{_suggest(mode, _core.MODE)}")
+        _core.lib.tp_match_trainer_mode(self._handle.ptr, _core.MODE[mode], int(team))
+
+
+class MatchState:
+    """Read-only numpy views of the live tp_state (no copies; they keep the match's memory alive)."""
+
+    _ARRAYS = ("player_pos", "player_vel", "player_body", "player_neck", "player_stamina", "player_effort",
+               "player_recovery", "ball_pos", "ball_vel", "player_active", "player_kicked", "score", "attack_sign")
+    _SCALARS = ("cycle", "half", "play_mode", "mode_team", "mode_cycles", "last_touch", "game_over", "substeps")
+
+    def __init__(self, st: _core.State):
+        self._st = st
+        for name in self._ARRAYS:
+            setattr(self, name, _core.view(getattr(st, name)))
+
+    def __getattr__(self, name):
+        if name in MatchState._SCALARS:
+            return getattr(self._st, name)
+        raise AttributeError(name)
