@@ -82,7 +82,8 @@ class _ParamInfoC(ctypes.Structure):
 class TeamDef(ctypes.Structure):
     _fields_ = [("kind", c_int32), ("goalie", c_int32), ("n_targets", c_int32), ("view_mode", c_int32),
                 ("switch_interval_cycles", c_int32), ("record_outcomes", c_int32), ("perfect_vision", c_int32),
-                ("active", c_int32), ("formation", (c_float * 2) * TEAM_SIZE),
+                ("active", c_int32), ("t_lim_cycles", c_int32), ("sample_cycles", c_int32),
+                ("formation", (c_float * 2) * TEAM_SIZE),
                 ("targets", (c_float * 2) * MAX_TARGETS)]
 
 

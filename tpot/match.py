@@ -87,6 +87,8 @@ class Team:
     record_outcomes: bool | None = None
     perfect_vision: bool = False
     active: Sequence[int] | None = None
+    t_lim_cycles: int = 300
+    sample_cycles: int = 10
     name: str = ""
 
     def fill(self, td: _core.TeamDef, pitch_scale: tuple[float, float]) -> None:
@@ -101,6 +103,8 @@ class Team:
         rec = self.kind == "external" if self.record_outcomes is None else bool(self.record_outcomes)
         td.record_outcomes = int(rec)
         td.perfect_vision = int(bool(self.perfect_vision))
+        td.t_lim_cycles = int(self.t_lim_cycles)
+        td.sample_cycles = int(self.sample_cycles)
         if self.active is not None:
             mask = 0
             for f in self.active:

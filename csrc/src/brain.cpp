@@ -338,7 +338,7 @@ void Match::open_record(int i, int action, int feature) {
     r.open = true;
     r.left = false;
     r.x_sum = 0;
-    r.next_sample = st.cycle + P.outcome_sample_cycles;
+    r.next_sample = st.cycle + team[t].def.sample_cycles;
     r.rec.player = i;
     r.rec.team = t;
     r.rec.position = i % TP_TEAM_SIZE;
@@ -386,7 +386,7 @@ void Match::update_records() {
                 r.x_sum += to_team(team_of(i), w.ball.pos).x;
                 r.rec.n_samples += 1;
             }
-            r.next_sample += P.outcome_sample_cycles;
+            r.next_sample += team[team_of(i)].def.sample_cycles;
         }
         bool has_ball = wm_kickable(i);
         if (!r.left) {
@@ -395,7 +395,7 @@ void Match::update_records() {
             close_record(i, TP_OUTCOME_RETURN, -1, -1, Vec2());
             continue;
         }
-        if (st.cycle - r.rec.t >= P.outcome_t_lim) close_record(i, TP_OUTCOME_TLIM, -1, -1, Vec2());
+        if (st.cycle - r.rec.t >= team[team_of(i)].def.t_lim_cycles) close_record(i, TP_OUTCOME_TLIM, -1, -1, Vec2());
     }
 }
 

@@ -52,6 +52,11 @@ bool validate_team(const tp_team_def &t, int k, const tp_params &p, char *err, s
     if ((t.record_outcomes & ~1) || (t.perfect_vision & ~1)) {
         fmt(err, n, "team %d: record_outcomes and perfect_vision must be 0 or 1", k); return false;
     }
+    if (t.t_lim_cycles < 0 || t.t_lim_cycles > 1000000 || t.sample_cycles < 0 || t.sample_cycles > 100000) {
+        fmt(err, n, "team %d: t_lim_cycles %d and sample_cycles %d must lie in 0..1000000 and 0..100000", k,
+            t.t_lim_cycles, t.sample_cycles);
+        return false;
+    }
     if (t.active < 0 || t.active > 0x7FF) {
         fmt(err, n, "team %d: active mask 0x%x has bits beyond the 11 positions", k, unsigned(t.active)); return false;
     }
@@ -92,6 +97,8 @@ bool Match::init(const tp_match_def &d, char *e, size_t n) {
     for (int k = 0; k < 2; ++k) {
         team[k].def = d.team[k];
         if (team[k].def.active == 0) team[k].def.active = 0x7FF;
+        if (team[k].def.t_lim_cycles == 0) team[k].def.t_lim_cycles = 300;
+        if (team[k].def.sample_cycles == 0) team[k].def.sample_cycles = 10;
         int g = team[k].def.goalie;
         team[k].goalie_player = (g >= 0 && (team[k].def.active >> g & 1)) ? k * TP_TEAM_SIZE + g : -1;
         for (int f = 0; f < TP_TEAM_SIZE; ++f) {

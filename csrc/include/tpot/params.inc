@@ -97,6 +97,4 @@ TP_PARAM(F, shoot_range,            28.0f,   28.0f,    0.0f,   150.0f, "m", "the
 TP_PARAM(F, heur_base_width,         1.0f,    1.0f,    0.0f,    20.0f, "m", "heur: an opponent nearer the kick line than this at the kicker obstructs it")
 TP_PARAM(F, heur_width_slope,        0.35f,   0.35f,   0.0f,     5.0f, "m/m", "heur: the obstructing width grows by this per metre along the line")
 TP_PARAM(F, heur_max_length,        40.0f,   40.0f,    1.0f,   200.0f, "m", "heur: only this first stretch of the kick line is examined")
-TP_PARAM(I, outcome_t_lim,         300,     300,       1,   100000,    "cycles", "t_lim: an action-outcome record closes at the latest this long after the action")
-TP_PARAM(I, outcome_sample_cycles,  10,      10,       1,    10000,    "cycles", "the acting player samples the ball's x this often while the record is open")
 TP_PARAM(I, drill_max_cycles,      120,     120,      10,    10000,    "cycles", "a passing drill gives up after this many cycles after the kick")

@@ -118,6 +118,8 @@ typedef struct tp_team_def {
     int32_t record_outcomes;        /* 1: keep an action-outcome record for each decision (tp_match_outcomes) */
     int32_t perfect_vision;         /* 1: world models are the true state (tests and ablations) */
     int32_t active;                 /* bit i set: formation position i is on the pitch; 0 = all 11 */
+    int32_t t_lim_cycles;           /* t_lim: an outcome record closes at the latest this long after the action; 0 = 300 */
+    int32_t sample_cycles;          /* the acting player samples the ball's x this often for x_avg; 0 = 10 */
     float formation[TP_TEAM_SIZE][2];   /* m, team frame: home positions before the shift with the ball */
     float targets[TP_MAX_TARGETS][2];   /* m, team frame: kick targets (action a_i kicks toward targets[i]) */
 } tp_team_def;

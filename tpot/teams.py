@@ -1,0 +1,204 @@
+"""Teams that play in a match: the scripted ones of the core, and TPOT-RL learners driven from Python.
+
+A *spec* says what a team is (plain data, what a league's YAML becomes and what a worker receives); a
+*runtime* (:func:`make_runtime`) is the live object with its learner, which plays game after game so
+that learning carries over. The TPOT-RL runtime answers the core's decision points: for each, the
+feature e(s, a) of every action, the partition P(s) = the player's formation position, the learner's
+choice; and it turns the core's action-outcome records into rewards R and updates eq. (1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from . import _core
+from .features import make_feature
+from .learner import PAPER_SCHEDULE, LearnerConfig, Schedule, TPOTLearner
+from .match import DEFAULT_TARGETS, Team
+from .reward import RewardConfig
+
+SCRIPTED_KINDS = ("random", "switching", "forward", "idle")
+
+
+@dataclass(frozen=True)
+class ScriptedSpec:
+    """A team played entirely in the core: random, switching, forward or idle."""
+
+    name: str
+    kind: str = "random"
+    switch_interval_cycles: int = 0
+    formation: tuple | None = None
+    targets: tuple | None = None
+    goalie: int = 0
+    view: str = "normal"
+
+
+@dataclass(frozen=True)
+class TPOTSpec:
+    """A TPOT-RL team: the feature e and |U|, the filter W, eq. 1's alpha, exploration, the empty-B(s)
+    policy, the reward's t_lim, phi and r_o, and the team's formation and kick targets (the actions)."""
+
+    name: str
+    feature: str = "none"
+    n_values: int | None = None
+    W: tuple[int, ...] | None = None
+    alpha: float = 0.02
+    exploration: str = "epsilon"
+    schedule: tuple[tuple[float, float], ...] = PAPER_SCHEDULE
+    empty: str = "random"
+    t_lim: int = 300
+    sample_cycles: int = 10
+    phi: float = 10.0
+    r_o: tuple[tuple[str, float], ...] = ()
+    heur_threshold: float = 0.5
+    pass_model: str = "default"
+    formation: tuple | None = None
+    targets: tuple | None = None
+    goalie: int = 0
+    view: str = "normal"
+    frozen_from: str | None = None     # a saved table: the team plays it greedily and does not learn
+
+    def resolved_n_values(self) -> int:
+        if self.n_values is not None:
+            return int(self.n_values)
+        return 1 if self.feature == "none" else 2
+
+    def resolved_W(self) -> tuple[int, ...]:
+        if self.W is not None:
+            return tuple(self.W)
+        return (self.resolved_n_values() - 1,)   # keep the likely successes
+
+    def n_actions(self) -> int:
+        return len(self.targets) if self.targets is not None else len(DEFAULT_TARGETS)
+
+    def learner_config(self) -> LearnerConfig:
+        return LearnerConfig(n_actions=self.n_actions(), n_values=self.resolved_n_values(),
+                             n_partitions=_core.TEAM_SIZE, W=self.resolved_W(), alpha=self.alpha,
+                             exploration=self.exploration, schedule=Schedule(tuple(self.schedule)), empty=self.empty)
+
+    def reward_config(self, half_length: float = 52.5) -> RewardConfig:
+        return RewardConfig(t_lim=self.t_lim, phi=self.phi, half_length=half_length, **dict(self.r_o))
+
+
+def spec_team(spec, pitch_scale=(1.0, 1.0)) -> Team:
+    """The core's view of a spec (tpot.match.Team)."""
+    if isinstance(spec, ScriptedSpec):
+        return Team(spec.kind, formation=spec.formation, targets=spec.targets, goalie=spec.goalie, view=spec.view,
+                    switch_interval_cycles=spec.switch_interval_cycles, name=spec.name)
+    return Team("external", formation=spec.formation, targets=spec.targets, goalie=spec.goalie, view=spec.view,
+                record_outcomes=True, t_lim_cycles=spec.t_lim, sample_cycles=spec.sample_cycles, name=spec.name)
+
+
+class ScriptedRuntime:
+    learning = False
+
+    def __init__(self, spec: ScriptedSpec):
+        self.spec = spec
+        self.learner = None
+
+    def team(self) -> Team:
+        return spec_team(self.spec)
+
+    def begin_game(self, match, side: int, game: float, seed: int) -> None:
+        pass
+
+    def summary(self) -> dict:
+        return {}
+
+
+class TPOTRuntime:
+    """A TPOT-RL team across games: its learner, feature and reward."""
+
+    def __init__(self, spec: TPOTSpec, seed: int = 0, learner: TPOTLearner | None = None):
+        self.spec = spec
+        if learner is None and spec.frozen_from:
+            learner = TPOTLearner.load(spec.frozen_from, seed=seed)
+        self.learner = learner or TPOTLearner(spec.learner_config(), seed=seed)
+        if self.learner.config.n_actions != spec.n_actions():
+            raise ValueError(f"team {spec.name}: the table has {self.learner.config.n_actions} actions, the team "
+                             f"{spec.n_actions()} targets")
+        self.feature = make_feature(spec.feature, spec.resolved_n_values(), seed=seed,
+                                    heur_threshold=spec.heur_threshold)
+        if self.feature.n_values != self.learner.config.n_values:
+            raise ValueError(f"team {spec.name}: feature {spec.feature} has {self.feature.n_values} values, the "
+                             f"table {self.learner.config.n_values}")
+        self.reward = spec.reward_config()
+        self.learning = spec.frozen_from is None
+        self.learner.learning = self.learning
+        self.n_actions = spec.n_actions()
+        self._pass_nodes = None
+        self.rewards_this_game: list[float] = []
+
+    def team(self) -> Team:
+        return spec_team(self.spec)
+
+    def set_learning(self, on: bool) -> None:
+        self.learning = on and self.spec.frozen_from is None
+        self.learner.learning = self.learning
+
+    def begin_game(self, match, side: int, game: float, seed: int) -> None:
+        """Before each game: the schedule's clock, fresh random streams, the pass model for e = dt."""
+        self.learner.game = float(game)
+        self.learner.set_seed(seed)
+        if hasattr(self.feature, "set_seed"):
+            self.feature.set_seed(seed + 1)
+        self.reward = replace(self.reward, half_length=float(match.params.pitch_length) / 2)
+        if self.spec.feature == "dt":
+            if self._pass_nodes is None:
+                from .passmodel import load_nodes
+                self._pass_nodes = load_nodes(self.spec.pass_model)
+            match.set_pass_model(side, self._pass_nodes)
+        self.rewards_this_game = []
+
+    def decide(self, decision) -> tuple[int, int]:
+        """One decision point: (action, e(s, action))."""
+        n = self.n_actions
+        e = self.feature.values(decision, n)
+        a = self.learner.choose(int(decision["position"]), e)
+        return a, e[a]
+
+    def reinforce(self, records) -> None:
+        """Rewards from closed outcome records, and eq. (1)."""
+        rew = self.reward
+        for rec in records:
+            r = rew.reward_of(rec)
+            self.rewards_this_game.append(r)
+            self.learner.update(int(rec["position"]), int(rec["action"]), int(rec["feature_value"]), r)
+
+    def summary(self) -> dict:
+        return {}
+
+
+def make_runtime(spec, seed: int = 0):
+    return ScriptedRuntime(spec) if isinstance(spec, ScriptedSpec) else TPOTRuntime(spec, seed=seed)
+
+
+def load_frozen_spec(path: str | Path, name: str | None = None) -> TPOTSpec:
+    """A frozen team from a saved table: its spec comes from the table's metadata."""
+    import json
+    with open(path, encoding="utf-8") as f:
+        doc = json.load(f)
+    meta = doc.get("meta", {}).get("spec")
+    if meta is None:
+        raise ValueError(f"{path}: the table has no team spec in its metadata")
+    meta = dict(meta)
+    meta.pop("type", None)
+    meta["name"] = name or meta.get("name", Path(path).stem)
+    meta["frozen_from"] = str(path)
+    for k in ("W", "formation", "targets"):
+        if meta.get(k) is not None:
+            meta[k] = tuple(tuple(x) if isinstance(x, list) else x for x in meta[k])
+    meta["schedule"] = tuple(tuple(p) for p in meta.get("schedule", PAPER_SCHEDULE))
+    meta["r_o"] = tuple(tuple(p) for p in meta.get("r_o", ()))
+    return TPOTSpec(**meta)
+
+
+def spec_to_dict(spec) -> dict:
+    from dataclasses import asdict
+    d = asdict(spec)
+    d["type"] = "scripted" if isinstance(spec, ScriptedSpec) else "tpot-rl"
+    return d
