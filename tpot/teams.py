@@ -174,7 +174,29 @@ class TPOTRuntime:
 
 
 def make_runtime(spec, seed: int = 0):
-    return ScriptedRuntime(spec) if isinstance(spec, ScriptedSpec) else TPOTRuntime(spec, seed=seed)
+    """The live team for a spec (each spec class knows its runtime)."""
+    return spec.runtime(seed)
+
+
+ScriptedSpec.runtime = lambda self, seed=0: ScriptedRuntime(self)
+TPOTSpec.runtime = lambda self, seed=0: TPOTRuntime(self, seed=seed)
+
+# The team kinds a league can name: kind -> (spec class, fixed fields). Other modules add theirs with
+# register_team_kind (the baselines do).
+TEAM_KINDS: dict[str, tuple[type, dict]] = {
+    "random": (ScriptedSpec, {"kind": "random"}),
+    "switching": (ScriptedSpec, {"kind": "switching"}),
+    "forward": (ScriptedSpec, {"kind": "forward"}),
+    "idle": (ScriptedSpec, {"kind": "idle"}),
+    "tpot-rl": (TPOTSpec, {}),
+}
+
+
+def register_team_kind(kind: str, spec_class: type, **fixed) -> None:
+    """Makes `kind` available to leagues: a dataclass spec with a `name` field and a `runtime(seed)` method."""
+    if kind in TEAM_KINDS:
+        raise ValueError(f"team kind {kind!r} is registered already")
+    TEAM_KINDS[kind] = (spec_class, dict(fixed))
 
 
 def load_frozen_spec(path: str | Path, name: str | None = None) -> TPOTSpec:
