@@ -364,13 +364,13 @@ def test_same_seed_same_hash():
 def test_golden_hash():
     # Pinned: a change here means the simulation changed; say so in the commit and update it.
     assert scripted().hash == GOLDEN_SCRIPTED_HASH
-    m = Match(Team("random"), Team("switching"), seed=3, params={"half_cycles": 1000})
+    m = Match(Team("random"), Team("switching"), seed=4, params={"half_cycles": 1000})
     m.play()
     assert (m.score, m.hash) == GOLDEN_GAME
 
 
-GOLDEN_SCRIPTED_HASH = 4955690315109407478
-GOLDEN_GAME = ((0, 2), 13459602328050836378)
+GOLDEN_SCRIPTED_HASH = 8871808238171244549
+GOLDEN_GAME = ((0, 1), 10162739326104567104)
 
 
 # ---- bad input across the ABI -----------------------------------------------------------------------

@@ -128,7 +128,61 @@ def bench_match(repeats: int) -> dict:
     return res
 
 
-BENCHES = {"core": bench_core, "match": bench_match}
+def bench_decision(repeats: int) -> dict:
+    """The learner's cost per decision in Python: features e(s, a) for all actions, B(s), the choice."""
+    from tpot.game import play_game
+    from tpot.teams import ScriptedSpec, TPOTSpec
+
+    out = {"benchmark": "decision", "repeats": repeats}
+    print("decision: features to chosen action, per decision, in Python (TPOT-RL team vs switching)")
+    for feature in ("none", "rand", "heur"):
+        spec = TPOTSpec("tpot", feature=feature)
+        rt = spec.runtime(0)
+        opp = ScriptedSpec("switching", kind="switching").runtime(0)
+        # Real decisions from a game, replayed through the learner many times.
+        captured = []
+        orig = rt.decide
+
+        def capture(d, orig=orig):
+            captured.append(d.copy())
+            return orig(d)
+        rt.decide = capture
+        play_game((rt, opp), seed=1, game=50)
+        rt.decide = orig
+        per = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            for _ in range(20):
+                for d in captured:
+                    rt.decide(d)
+            per.append((time.perf_counter() - t0) / (20 * len(captured)))
+        us = statistics.median(per) * 1e6
+        out[f"decide_us_{feature}"] = round(us, 2)
+        print(f"  e = {feature:5s} {us:6.2f} us per decision ({len(captured)} decisions of a real game)")
+    # The whole round trip per decision inside a learning game: the game's time over a native game's.
+    native, learning, n_dec = [], [], 0
+    for r in range(repeats):
+        m = Match(Team("random"), Team("switching"), seed=r)
+        t0 = time.perf_counter()
+        m.play()
+        native.append(time.perf_counter() - t0)
+        rt = TPOTSpec("tpot", feature="heur").runtime(r)
+        opp = ScriptedSpec("switching", kind="switching").runtime(r)
+        t0 = time.perf_counter()
+        res = play_game((rt, opp), seed=r, game=10)
+        learning.append(time.perf_counter() - t0)
+        n_dec += res.stats[0]["decisions"]
+    n_dec /= repeats
+    extra_us = (statistics.median(learning) - statistics.median(native)) / n_dec * 1e6
+    out.update({"learning_game_ms": round(median_ms(learning), 1), "native_game_ms": round(median_ms(native), 1),
+                "decisions_per_game": round(n_dec, 1), "round_trip_us": round(extra_us, 1),
+                "decide_us": out["decide_us_heur"]})
+    print(f"  learning game (e = heur) {out['learning_game_ms']} ms vs all-native {out['native_game_ms']} ms: "
+          f"{extra_us:.1f} us per decision all told ({n_dec:.0f} decisions)   (target: decide <= 30 us)")
+    return out
+
+
+BENCHES = {"core": bench_core, "match": bench_match, "decision": bench_decision}
 
 
 def main(argv=None) -> int:

@@ -61,11 +61,32 @@ bool Match::wm_kickable(int i) const {
     return dist2(w.self_pos, w.ball.pos) <= r * r;
 }
 
-float Match::kick_speed_for(float d) const {
-    float v = P.pass_end_speed + d * (1.0f - P.ball_decay);
+// The speed a kick needs for the ball to stop d metres away under ball decay (d = v0 / (1 - decay)),
+// within what one kick can give.
+float Match::kick_speed_for(float d) const { return capped_kick_speed(d * (1.0f - P.ball_decay)); }
+
+// A pass to a teammate arrives with pass_end_speed left: v0 = v_end + d (1 - decay).
+float Match::pass_speed_for(float d) const {
+    return capped_kick_speed(P.pass_end_speed + d * (1.0f - P.ball_decay));
+}
+
+float Match::capped_kick_speed(float v) const {
     float vmax = P.power_max * P.kick_power_rate;
     if (P.ball_speed_max > 0) vmax = std::min(vmax, P.ball_speed_max);
     return std::min(v, vmax);
+}
+
+// A formation position in the team frame; the switching team squeezes the whole formation's width into
+// one half of the pitch, and changes that half every switch interval (default: each half).
+Vec2 Match::formation_point(int t, int f) const {
+    const TeamRuntime &T = team[t];
+    Vec2 base(T.def.formation[f][0], T.def.formation[f][1]);
+    if (T.def.kind == TP_TEAM_SWITCHING && f != T.def.goalie) {
+        int interval = T.def.switch_interval_cycles > 0 ? T.def.switch_interval_cycles : P.half_cycles;
+        float side = (st.cycle / interval) % 2 == 0 ? 1.0f : -1.0f;
+        base.y = side * (2.0f + (base.y + half_wid) * (half_wid - 4.0f) / (2.0f * half_wid));
+    }
+    return base;
 }
 
 Vec2 Match::home_position(int i) const {
@@ -73,14 +94,8 @@ Vec2 Match::home_position(int i) const {
     const TeamRuntime &T = team[t];
     const WorldModel &w = brain[i].wm;
     if (i == T.goalie_player) return to_field(t, Vec2(-half_len + 1.5f, 0));
-    Vec2 base(T.def.formation[f][0], T.def.formation[f][1]);
+    Vec2 base = formation_point(t, f);
     const bool sw = T.def.kind == TP_TEAM_SWITCHING;
-    if (sw) {
-        int interval = T.def.switch_interval_cycles > 0 ? T.def.switch_interval_cycles : P.half_cycles;
-        float side = (st.cycle / interval) % 2 == 0 ? 1.0f : -1.0f;
-        // The whole formation's width squeezed into one half of the pitch's width.
-        base.y = side * (2.0f + (base.y + half_wid) * (half_wid - 4.0f) / (2.0f * half_wid));
-    }
     Vec2 b = w.ball.seen >= 0 ? to_team(t, w.ball.pos) : Vec2();
     Vec2 h(base.x + P.formation_shift_x * b.x, base.y + (sw ? 0.0f : P.formation_shift_y * b.y));
     h.x = clampf(h.x, -half_len + 1.0f, half_len - 1.0f);
@@ -276,7 +291,7 @@ void Match::choose_native(int i, int &action, Vec2 &target, float &speed, bool &
         if (best >= 0) {
             Vec2 q = to_team(t, w.player[best].pos) + Vec2(1.5f, 0);
             target = q;
-            speed = kick_speed_for(dist(q, B));
+            speed = pass_speed_for(dist(q, B));
         } else {
             target = Vec2(std::min(S.x + 25.0f, half_len - 10.0f), side * std::min(20.0f, half_wid - 4.0f));
             speed = kick_speed_for(dist(target, B));
@@ -423,6 +438,15 @@ void Match::think_player(int i) {
         }
         b.kicking = false;
     }
+    // A goalie catches what it can inside its penalty area (not its own kick), before playing it.
+    if (goalie && mode == TP_MODE_PLAY_ON && catch_ban == 0 && w.ball.seen >= 0 && st.cycle - w.ball.seen <= 2 &&
+        !(T.last_kicker == i && st.cycle - T.last_kick_cycle < kChaseCooldown) &&
+        in_own_penalty_area(t, w.self_pos) && dist(w.ball.pos, w.self_pos) <= 0.9f * P.catchable_area_l) {
+        c.kind = TP_CMD_CATCH;
+        c.b = norm_deg(angle_deg(w.ball.pos - w.self_pos) - w.self_body);
+        cmd[i] = c;
+        return;
+    }
     if (kick_now) {
         // Possession starts: a decision point.
         int action = -1, feature = 0;
@@ -468,20 +492,17 @@ void Match::think_player(int i) {
         return;
     }
 
-    if (goalie && mode == TP_MODE_PLAY_ON && catch_ban == 0 && w.ball.seen >= 0 && st.cycle - w.ball.seen <= 2 &&
-        in_own_penalty_area(t, w.self_pos) && dist(w.ball.pos, w.self_pos) <= 0.9f * P.catchable_area_l) {
-        c.kind = TP_CMD_CATCH;
-        c.b = norm_deg(angle_deg(w.ball.pos - w.self_pos) - w.self_body);
-        cmd[i] = c;
-        return;
-    }
-
     if (mode == TP_MODE_GOAL || mode == TP_MODE_BEFORE_KICK_OFF || mode == TP_MODE_KICK_OFF) {
         bool taker = mode == TP_MODE_KICK_OFF && st.mode_team == t && ball_fresh &&
                      dist(w.self_pos, w.ball.pos) < 5.0f;
         if (taker) c = go_to(i, w.ball.pos, kickable_area - 0.5f, chase_power(*this, i), true);
-        else c = go_to(i, to_field(t, kick_off_position(t, i % TP_TEAM_SIZE, false)), 1.0f,
-                       positioning_power(*this, i), true);
+        else {
+            int kicking = mode == TP_MODE_KICK_OFF ? st.mode_team
+                        : mode == TP_MODE_GOAL ? 1 - st.mode_team : (st.half - 1) % 2;
+            Vec2 spots[TP_TEAM_SIZE];
+            kick_off_spots(t, kicking, spots);
+            c = go_to(i, to_field(t, spots[i % TP_TEAM_SIZE]), 1.0f, positioning_power(*this, i), true);
+        }
     } else if (!ball_fresh) {
         // Search: turn a view's width at a time, starting toward where the ball was last believed to be
         // and keeping that sense of rotation until it is found.

@@ -158,7 +158,18 @@ bool Match::trainer_ball(float x, float y, float vx, float vy) {
     if (vx * vx + vy * vy > 100.0f * 100.0f) return fail("ball speed %g exceeds 100 m/cycle", double(std::sqrt(vx * vx + vy * vy)));
     place_ball(Vec2(x, y), Vec2(vx, vy));
     ball_holder = -1;
+    refresh_after_trainer(true);
     return true;
+}
+
+// After the trainer moved something, players with perfect vision see it at once; the others' estimate
+// of the ball is void until their next sight (it jumped).
+void Match::refresh_after_trainer(bool ball_moved) {
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+        if (!st.player_active[i] || !perceives(team_of(i))) continue;
+        if (team[team_of(i)].def.perfect_vision) perfect_sight(i);
+        else if (ball_moved) brain[i].wm.ball.seen = -1;
+    }
 }
 
 bool Match::trainer_player(int i, float x, float y, float vx, float vy, float body) {
@@ -179,6 +190,8 @@ bool Match::trainer_player(int i, float x, float y, float vx, float vy, float bo
     brain[i].wm.self_vel = Vec2(vx, vy);
     brain[i].wm.self_body = st.player_body[i];
     brain[i].wm.self_neck = 0;
+    brain[i].wm.player[i].pos = Vec2(x, y);
+    refresh_after_trainer(false);
     return true;
 }
 

@@ -160,7 +160,7 @@ bool Match::init(const tp_match_def &d, char *e, size_t n) {
     prev_ball = bpos();
     // Before the kick-off every player has had a look at the pitch.
     for (int i = 0; i < TP_NUM_PLAYERS; ++i)
-        if (st.player_active[i] && brain_team(team_of(i))) {
+        if (st.player_active[i] && perceives(team_of(i))) {
             brain[i].wm.self_pos = ppos(i);
             brain[i].wm.self_body = st.player_body[i];
             if (team[team_of(i)].def.perfect_vision) perfect_sight(i); else sight(i);

@@ -96,6 +96,7 @@ public:
     bool trainer_ball(float x, float y, float vx, float vy);
     bool trainer_player(int i, float x, float y, float vx, float vy, float body);
     bool trainer_mode(int mode, int team);
+    void refresh_after_trainer(bool ball_moved);
     uint64_t hash() const;
     void world_model_copy(int player, tp_world_model *out) const;
     bool pass_attrs(int k, float *out, int capacity);
@@ -173,6 +174,7 @@ public:
     Vec2 bpos() const { return {st.ball_pos[0], st.ball_pos[1]}; }
     Vec2 bvel() const { return {st.ball_vel[0], st.ball_vel[1]}; }
     bool brain_team(int t) const { return team[t].def.kind != TP_TEAM_COMMANDS && team[t].def.kind != TP_TEAM_IDLE; }
+    bool perceives(int t) const { return team[t].def.kind != TP_TEAM_COMMANDS; }  // idle players still look
     void record_frame();
 
     // ---- perception (perception.cpp) ----
@@ -198,12 +200,15 @@ public:
     tp_command intercept(int i, int &k_out);
     int own_intercept(int i, Vec2 *path) const;
     Vec2 home_position(int i) const;     // field frame
-    Vec2 kick_off_position(int t, int f, bool kicking) const; // team frame
+    Vec2 formation_point(int t, int f) const;                    // team frame
+    int kick_off_spots(int t, int kicking_team, Vec2 *spots) const; // team frame
     tp_command goalie_play(int i, bool fastest);
     float neck_toward(int i, const tp_command &body_cmd);
     bool wm_kickable(int i) const;
     void fill_decision(int i, tp_decision &d);
-    float kick_speed_for(float distance) const;
+    float kick_speed_for(float distance) const;   // to stop at a point
+    float pass_speed_for(float distance) const;   // to reach a teammate with pass_end_speed left
+    float capped_kick_speed(float v) const;
     void open_record(int i, int action, int feature);
     void close_record(int i, int outcome_case, int restart_mode, int restart_ours, Vec2 out_pos);
     void update_records();

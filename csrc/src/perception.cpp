@@ -157,7 +157,7 @@ void Match::sight(int i) {
 
 void Match::perceive() {
     for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
-        if (!st.player_active[i] || !brain_team(team_of(i))) continue;
+        if (!st.player_active[i] || !perceives(team_of(i))) continue;
         Brain &b = brain[i];
         WorldModel &w = b.wm;
         predict_world_model(i);

@@ -73,28 +73,44 @@ void Match::award_restart(int mode, int t, Vec2 ball_at, Vec2 out_at, bool out_o
     clear_opponents();
 }
 
-Vec2 Match::kick_off_position(int t, int f, bool kicker) const {
-    if (kicker) return {-(P.player_size + P.ball_size + 0.3f * P.kickable_margin), 0.0f};
-    const float *h = team[t].def.formation[f];
-    return {std::min(h[0], -1.0f - P.player_size), h[1]};
+// Where team t's players stand at a kick-off by kicking_team (team frame): their home positions pulled
+// into their own half; the other team's also out of the centre circle; players that would overlap are
+// spread along y; the kicking team's player nearest the centre stands at the ball. Returns that
+// player's formation index for the kicking team (-1 otherwise).
+int Match::kick_off_spots(int t, int kicking_team, Vec2 *spots) const {
+    const float r_clear = P.clear_distance + 0.5f, gap = 2.0f * P.player_size + 0.3f;
+    int kicker = -1;
+    float best = 1e18f;
+    for (int f = 0; f < TP_TEAM_SIZE; ++f) {
+        Vec2 p = formation_point(t, f);
+        p.x = std::min(p.x, -1.0f - P.player_size);
+        if (t != kicking_team && p.len() < r_clear) {
+            p = p.len2() > 1e-6f ? p * (r_clear / p.len()) : Vec2(-r_clear, 0);
+            p.x = std::min(p.x, -1.0f - P.player_size);
+        }
+        for (int g = 0; g < f; ++g) {  // spread players that would stand on each other
+            int guard = 0;
+            while (dist2(p, spots[g]) < gap * gap && guard++ < 40) p.y += (p.y >= 0 ? gap : -gap);
+        }
+        spots[f] = p;
+        int i = t * TP_TEAM_SIZE + f;
+        if (t == kicking_team && st.player_active[i] && i != team[t].goalie_player && p.len2() < best) {
+            best = p.len2();
+            kicker = f;
+        }
+    }
+    if (kicker >= 0) spots[kicker] = Vec2(-(P.player_size + P.ball_size + 0.3f * P.kickable_margin), 0.0f);
+    return kicker;
 }
 
 void Match::kick_off(int t) {
-    // The kick-off taker: the active outfield player whose kick-off spot is nearest the centre.
-    int kicker_f = -1;
-    float best = 1e9f;
-    for (int f = 0; f < TP_TEAM_SIZE; ++f) {
-        int i = t * TP_TEAM_SIZE + f;
-        if (!st.player_active[i] || i == team[t].goalie_player) continue;
-        float d = kick_off_position(t, f, false).len2();
-        if (d < best) { best = d; kicker_f = f; }
-    }
     for (int k = 0; k < 2; ++k) {
+        Vec2 spots[TP_TEAM_SIZE];
+        kick_off_spots(k, t, spots);
         for (int f = 0; f < TP_TEAM_SIZE; ++f) {
             int i = k * TP_TEAM_SIZE + f;
             if (!st.player_active[i]) continue;
-            Vec2 p = to_field(k, kick_off_position(k, f, k == t && f == kicker_f));
-            place_player(i, p, st.attack_sign[k] > 0 ? 0.0f : 180.0f);
+            place_player(i, to_field(k, spots[f]), st.attack_sign[k] > 0 ? 0.0f : 180.0f);
             brain[i].kicking = false;
         }
     }

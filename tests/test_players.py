@@ -1,0 +1,356 @@
+"""Players in the core: perception and world models, skills, formation, decision points, action outcomes
+and the scripted teams, in constructed scenarios."""
+
+import numpy as np
+import pytest
+
+from tpot import _core
+from tpot.match import Match, Team
+from conftest import QUIET
+
+
+def kickable_area(m):
+    p = m.params
+    return p.player_size + p.ball_size + p.kickable_margin
+
+
+def dist(a, b):
+    return float(np.hypot(*(np.asarray(a) - np.asarray(b))))
+
+
+# ---- perception -------------------------------------------------------------------------------------
+
+def looker(**team_kw):
+    """Player 5 alone in an idle team 0 (it looks, does not move); objects placed by the trainer."""
+    m = Match(Team("idle", active=[5], **team_kw), Team("idle", active=[1, 2]), seed=3)
+    m.set_play_mode("play_on")
+    return m
+
+
+def test_nothing_is_seen_behind_beyond_three_metres():
+    m = looker()
+    m.place_player(5, 0, 0, body=0)
+    m.place_player(12, -2.5, 0.5)      # behind, within visible_distance = 3 m: sensed
+    m.place_player(13, -6.0, 0.0)      # behind, 6 m: not seen
+    m.place_ball(20, 0)                # ahead in the cone: seen
+    placed = m.cycle
+    m.step(None, 3)
+    w = m.world_model(5)
+    now = m.cycle
+    assert now - w["player_seen_cycle"][12] <= 2
+    assert w["player_seen_cycle"][13] <= placed          # not seen since it was put behind
+    assert dist(w["player_pos"][13], (-6, 0)) > 3
+    assert w["ball_conf"] == pytest.approx(1.0, abs=0.02)
+    assert dist(w["player_pos"][12], m.state.player_pos[12]) < 0.3
+
+
+def test_seen_distances_are_quantised_like_the_server():
+    m = looker(perfect_vision=False)
+    m.place_player(5, 0, 0, body=0)
+    m.place_player(12, 30.0, 0.0)
+    m.step(None, 3)
+    w = m.world_model(5)
+    # 30 m: ln 30 = 3.401 -> 3.4; exp(3.4) = 29.96 -> 30.0 at 0.1 m.
+    d = np.exp(np.round(np.log(30.0) / 0.1) * 0.1)
+    assert dist(w["player_pos"][12], (0, 0)) == pytest.approx(np.round(d * 10) / 10, abs=0.02)
+
+
+def test_world_model_goes_stale():
+    m = looker()
+    m.place_player(5, 0, 0, body=0)
+    m.place_player(12, 10.0, 2.0)
+    m.step(None, 3)
+    w0 = m.world_model(5)
+    assert w0["player_conf"][12] == pytest.approx(1.0, abs=0.02)
+    m.place_player(12, -20.0, 0.0)     # now behind, far: out of sight
+    m.step(None, 20)
+    w = m.world_model(5)
+    age = m.cycle - w["player_seen_cycle"][12]
+    assert age >= 19
+    assert w["player_conf"][12] == pytest.approx(0.99 ** age, rel=1e-4)
+    assert dist(w["player_pos"][12], (10, 2)) < 1.5     # it still believes the old place
+
+
+def test_a_ball_that_should_be_seen_and_is_not_is_forgotten():
+    m = looker(perfect_vision=False)
+    m.place_player(5, 0, 0, body=0)
+    m.place_ball(15, 0)
+    m.step(None, 3)
+    assert m.world_model(5)["ball_conf"] > 0.9
+    m.place_ball(-30, 0)               # jumps behind the player: its estimate in front is void
+    m.step(None, 3)
+    assert m.world_model(5)["ball_seen_cycle"] == -1 and m.world_model(5)["ball_conf"] == 0
+
+
+# ---- skills -------------------------------------------------------------------------------------------
+
+def lone_player(kind="external", seed=1, params=None, **kw):
+    m = Match(Team(kind, active=[5], **kw), Team("idle", active=[3]), seed=seed, params=params)
+    m.set_play_mode("play_on")
+    m.place_player(14, 40, 30)
+    return m
+
+
+def test_intercept_reaches_a_rolling_ball():
+    # The ball rolls past 8 m to the side; the player reaches it where its analytic prediction says.
+    m = lone_player(kind="random", perfect_vision=True)
+    m.place_player(5, 0, -8, body=90)
+    m.place_ball(-20, 0, 1.4, 0)
+    ka = kickable_area(m)
+    got = None
+    for c in range(60):
+        m.step(None, 1)
+        if dist(m.state.ball_pos, m.state.player_pos[5]) <= ka:
+            got = m.cycle
+            break
+    assert got is not None and got <= 25
+    assert abs(m.state.ball_pos[1]) < 1.0      # taken on the ball's line, not chased from behind
+
+
+def pass_error(seed, ball_rand):
+    """A kick from (-29, 5) to the point (-10, 20), the kicker removed after it: where does the ball stop?"""
+    m = Match(Team("external", active=[5], perfect_vision=True, targets=[[-10.0, 20.0]]), Team("idle", active=[3]),
+              seed=seed, params={"ball_rand": ball_rand})
+    m.set_play_mode("play_on")
+    m.place_player(14, 40, -30)
+    m.place_player(5, -30, 5, body=0)
+    m.place_ball(-29.0, 5)
+    assert m.run(5).reason == "decision"
+    m.decide([0])
+    m.run(3)
+    m.place_player(5, -50, -30)            # out of the way: the ball rolls on its own
+    for _ in range(200):
+        if np.hypot(*m.state.ball_vel) < 0.01:
+            break
+        m.run(1)
+    return dist(m.state.ball_pos, (-10, 20))
+
+
+def test_a_kick_lands_near_its_target():
+    # Without noise the kick skill puts the ball where it should stop (v0 = d (1 - decay)).
+    assert max(pass_error(s, 0.0) for s in range(3)) < 0.5
+    # With the old server's noise (uniform per axis, +-ball_rand |v| each cycle) the spread is what that noise
+    # gives: compare with a Monte Carlo of the same motion model.
+    errs = np.array([pass_error(s, 0.05) for s in range(12)])
+    rng = np.random.default_rng(0)
+    d = np.hypot(19.0, 15.0)
+    mc = []
+    for _ in range(2000):
+        pos, v = np.zeros(2), np.array([19.0, 15.0]) / d * d * 0.04
+        while np.hypot(*v) >= 0.01:
+            r = 0.05 * np.hypot(*v)
+            v = v + rng.uniform(-r, r, 2)
+            pos += v
+            v *= 0.96
+        mc.append(np.hypot(*(pos - (19.0, 15.0))))
+    expected = float(np.mean(mc))
+    assert 0.5 * expected < errs.mean() < 1.6 * expected, (errs.mean(), expected)
+
+
+def test_shot_goes_in_an_empty_goal():
+    m = Match(Team("external", active=[9], perfect_vision=True), Team("idle", active=[3]), seed=2)
+    m.set_play_mode("play_on")
+    m.place_player(14, 0, -30)
+    m.place_player(9, 35, 3, body=0)
+    m.place_ball(36, 3)
+    r = m.run(5)
+    assert r.reason == "decision"
+    m.decide([0])                           # target 0: the opponent goal
+    for _ in range(100):
+        r = m.run(1)
+        if m.score != (0, 0):
+            break
+    assert m.score == (1, 0)
+
+
+# ---- decision points ---------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("perfect", [True, False])
+def test_decision_fires_when_possession_starts(perfect):
+    m = lone_player(perfect_vision=perfect, seed=4)
+    m.place_player(5, 0, 0, body=0)
+    m.place_ball(12, 0.5, -0.8, 0)
+    ka = kickable_area(m)
+    first_kickable = None
+    for _ in range(60):
+        before = dist(m.state.ball_pos, m.state.player_pos[5])
+        if first_kickable is None and before <= ka - 0.05:
+            first_kickable = m.cycle
+        r = m.run(1)
+        if r.reason == "decision":
+            break
+    assert r.reason == "decision"
+    d = r.decisions[0]
+    assert (d["player"], d["team"], d["position"]) == (5, 0, 5)
+    assert d["n_targets"] == 8
+    # The decision comes at the first cycle the ball is within the kickable area of the player's own view.
+    kick_dist = dist(m.state.ball_pos, m.state.player_pos[5])
+    assert kick_dist <= ka
+    if first_kickable is None:
+        first_kickable = m.cycle
+    if perfect:
+        assert d["cycle"] == first_kickable
+    else:
+        assert first_kickable <= d["cycle"] <= first_kickable + 1
+    assert d["ball_conf"] > 0.9
+    assert d["self_pos"] == pytest.approx(m.state.player_pos[5], abs=1e-4)   # team 0, first half: same frame
+    assert (0 <= d["heur"][:8]).all() and (d["heur"][:8] <= 1).all()
+    assert (d["dt_success"][:8] == -1).all()                                 # no pass model loaded
+    with pytest.raises(_core.CoreError, match="decisions are pending"):
+        m.run(1)
+    m.decide([3])
+    r = m.run(3)
+    assert r.reason == "cycles"
+
+
+def test_decision_views_are_in_the_team_frame():
+    m = Match(Team("idle", active=[1]), Team("external", active=[5], perfect_vision=True), seed=1)
+    m.set_play_mode("play_on")
+    m.place_player(16, -10, 5, body=180)    # team 1 attacks -x: its frame is the field turned 180 deg
+    m.place_ball(-11, 5)
+    r = m.run(5)
+    assert r.reason == "decision"
+    d = r.decisions[0]
+    assert d["self_pos"] == pytest.approx((10, -5), abs=1e-4)
+    assert d["self_body"] == pytest.approx(0.0, abs=1e-3)
+    assert d["ball_pos"] == pytest.approx((11, -5), abs=0.01)
+    assert d["target_pos"][0] == pytest.approx((52.5, 0))
+
+
+# ---- action outcomes ---------------------------------------------------------------------------------
+
+def drive(m, answers, cycles):
+    """Runs; answers every decision with answers(decision) -> action; collects outcome records."""
+    recs = []
+    for _ in range(cycles):
+        r = m.run(1)
+        if r.reason == "decision":
+            m.decide([answers(d) for d in r.decisions], [7] * r.n_decisions)
+        recs.extend(m.outcomes().tolist())
+        if m.game_over:
+            break
+    return recs
+
+
+def test_outcome_case_1_out_of_bounds():
+    m = Match(Team("external", active=[5], perfect_vision=True, targets=[[0.0, 38.0]]), Team("idle", active=[3]),
+              seed=1, params=QUIET)
+    m.set_play_mode("play_on")
+    m.place_player(14, 40, -30)
+    m.place_player(5, 0, 31.5, body=90)
+    m.place_ball(0, 32.5)
+    recs = drive(m, lambda d: 0, 40)
+    kick_in = [e for e in m.events() if e["kind"] == _core.EVENT["restart"] and e["mode"] == _core.MODE["kick_in"]]
+    assert len(kick_in) == 1 and len(recs) >= 1
+    rec = dict(zip(_core.OUTCOME_DTYPE.names, recs[0]))
+    assert rec["outcome_case"] == _core.OUTCOME_OUT
+    assert rec["restart_mode"] == _core.MODE["kick_in"] and rec["restart_ours"] == 0    # we kicked it out
+    assert rec["t"] + rec["duration"] == kick_in[0]["cycle"]
+    assert rec["feature_value"] == 7 and rec["action"] == 0 and rec["position"] == 5
+    assert rec["x_t"] == pytest.approx(0.0, abs=0.1) and rec["out_y"] == pytest.approx(34.0)
+
+
+def test_outcome_case_2_ball_back_to_the_player():
+    # Player 5 passes to player 6, who passes straight back.
+    targets = [[10.0, 0.0], [-10.0, 0.0]]
+    m = Match(Team("external", active=[5, 6], perfect_vision=True, targets=targets), Team("idle", active=[3]),
+              seed=2, params=QUIET)
+    m.set_play_mode("play_on")
+    m.place_player(14, 40, -30)
+    m.place_player(5, -10, 0, body=0)
+    m.place_player(6, 10, 0, body=180)
+    m.place_ball(-9.0, 0)
+    recs = drive(m, lambda d: 0 if d["player"] == 5 else 1, 150)
+    mine = [dict(zip(_core.OUTCOME_DTYPE.names, r)) for r in recs]
+    first = next(r for r in mine if r["player"] == 5)
+    assert first["outcome_case"] == _core.OUTCOME_RETURN
+    decisions = [e for e in m.events() if e["kind"] == _core.EVENT["decision"] and e["player"] == 5]
+    assert len(decisions) >= 2
+    assert first["t"] == decisions[0]["cycle"]
+    assert first["t"] + first["duration"] == decisions[1]["cycle"]    # closed when the ball came back
+    assert first["duration"] < 300
+
+
+def test_outcome_case_3_t_lim_and_the_x_samples():
+    m = Match(Team("external", active=[5], perfect_vision=True, targets=[[30.0, 0.0]], t_lim_cycles=40,
+                   sample_cycles=10),
+              Team("idle", active=[3]), seed=3, params=QUIET)
+    m.set_play_mode("play_on")
+    m.place_player(14, 40, -30)
+    m.place_player(5, -10, 0, body=0)
+    m.place_ball(-9.0, 0)
+    recs = drive(m, lambda d: 0, 12)       # it kicks; then the record runs until t_lim
+    m2 = []
+    for _ in range(60):
+        r = m.run(1)
+        if r.reason == "decision":
+            m.decide([0])
+        m2.extend(m.outcomes().tolist())
+        if m2:
+            break
+    rec = dict(zip(_core.OUTCOME_DTYPE.names, (recs + m2)[0]))
+    assert rec["outcome_case"] == _core.OUTCOME_TLIM
+    assert rec["duration"] == 40
+    assert rec["n_samples"] == 4
+    assert rec["x_avg"] > rec["x_t"]       # the ball went forward
+
+
+def test_records_are_cut_at_half_time():
+    m = Match(Team("external", active=[5], perfect_vision=True, targets=[[30.0, 0.0]]), Team("idle", active=[3]),
+              seed=3, params=dict(QUIET, half_cycles=40))
+    m.set_play_mode("play_on")
+    m.place_player(14, 40, -30)
+    m.place_player(5, -10, 0, body=0)
+    m.place_ball(-9.0, 0)
+    recs = drive(m, lambda d: 0, 41)
+    assert any(r[_core.OUTCOME_DTYPE.names.index("outcome_case")] == _core.OUTCOME_CUT for r in recs)
+
+
+# ---- scripted teams ----------------------------------------------------------------------------------
+
+def test_random_team_kicks_to_uniformly_random_targets():
+    counts = np.zeros(8)
+    for seed in range(3):
+        m = Match(Team("random"), Team("random"), seed=seed)
+        m.play()
+        ev = m.events()
+        dec = ev[ev["kind"] == _core.EVENT["decision"]]
+        counts += np.bincount(dec["mode"], minlength=8)[:8]
+    share = counts / counts.sum()
+    assert counts.sum() > 500
+    assert (abs(share - 1 / 8) < 0.04).all()
+
+
+def test_switching_team_stays_on_one_side_and_switches():
+    m = Match(Team("switching"), Team("random"), seed=5, params={"half_cycles": 600}, record=True)
+    m.play()
+    fr = m.recording()
+    y = fr["pos"][:, 1:11, 1] / 100.0            # outfield players of team 0, field frame
+    first = y[100:600]                           # first half: team frame = field frame
+    second = -y[700:1200]                        # second half: team 0's frame is the field turned 180 deg
+    assert (first > 0).mean() > 0.9              # side +1 of its own frame...
+    assert (second < 0).mean() > 0.9             # ...then side -1
+
+
+def test_switching_interval_is_a_parameter():
+    m = Match(Team("switching", switch_interval_cycles=300), Team("random"), seed=5, params={"half_cycles": 1200},
+              record=True)
+    m.play()
+    y = m.recording()["pos"][:, 1:11, 1] / 100.0
+    assert np.median(y[200:290]) > 0 and np.median(y[500:590]) < 0 and np.median(y[800:890]) > 0
+
+
+def test_idle_team_does_nothing():
+    m = Match(Team("idle"), Team("idle"), seed=1)
+    start = m.state.player_pos.copy()
+    m.step(None, 50)
+    assert (m.state.player_pos == start).all()
+
+
+def test_switching_beats_random_and_games_are_lively():
+    goals = np.zeros(2)
+    for seed in range(3):
+        m = Match(Team("switching"), Team("random"), seed=seed)
+        m.play()
+        goals += m.score
+    assert goals[0] > goals[1]
