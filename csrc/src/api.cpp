@@ -233,7 +233,7 @@ TP_API tp_status tp_match_recording(const tp_match *h, int32_t first, tp_frame *
         if (total) *total = size;
         if (first < 0 || cap < 0) return m.fail("first %d and capacity %d must not be negative", first, cap);
         if (cap > 0 && !buf) return m.fail("buf is null");
-        if (first >= size) return true;
+        if (first >= size || cap == 0) return true;
         int32_t k = std::min(cap, size - first);
         std::memcpy(buf, m.recording.data() + first, size_t(k) * sizeof(tp_frame));
         *n_out = k;

@@ -73,16 +73,17 @@ void Match::sight(int i) {
 
     // Pass 1, branch-free over all objects: which ones does this sight show? Index 22 is the ball.
     float rx[TP_NUM_PLAYERS + 1], ry[TP_NUM_PLAYERS + 1], rd2[TP_NUM_PLAYERS + 1];
-    int visible[TP_NUM_PLAYERS + 1];
-    for (int j = 0; j <= TP_NUM_PLAYERS; ++j) {
-        float ox = j < TP_NUM_PLAYERS ? st.player_pos[j][0] : st.ball_pos[0];
-        float oy = j < TP_NUM_PLAYERS ? st.player_pos[j][1] : st.ball_pos[1];
-        float x = ox - self.x, y = oy - self.y;
-        float d2 = x * x + y * y, dot = x * fdir.x + y * fdir.y;
+    unsigned char visible[TP_NUM_PLAYERS + 1];
+    const float fx = fdir.x, fy = fdir.y, sx = self.x, sy = self.y;
+    auto classify = [&](int j, float ox, float oy) {
+        float x = ox - sx, y = oy - sy;
+        float d2 = x * x + y * y, dot = x * fx + y * fy;
         bool cone = wide_cone ? (dot >= 0.0f) | (dot * dot <= d2 * c2) : (dot > 0.0f) & (dot * dot >= d2 * c2);
         rx[j] = x; ry[j] = y; rd2[j] = d2;
-        visible[j] = int(all_round | cone | (d2 <= near2));
-    }
+        visible[j] = (unsigned char)(all_round | cone | (d2 <= near2));
+    };
+    for (int j = 0; j < TP_NUM_PLAYERS; ++j) classify(j, st.player_pos[j][0], st.player_pos[j][1]);
+    classify(TP_NUM_PLAYERS, st.ball_pos[0], st.ball_pos[1]);
     visible[i] = 0;
     // The server's view of an object at rel from the player: quantised distance and direction.
     auto observe = [&](int j, float &d) {
@@ -135,15 +136,18 @@ void Match::sight(int i) {
                                P.unum_too_far_length - d);
         int entry = j;
         if (!unum_known) {
-            // Known team, unknown number: the nearest estimate of that team not yet updated in this sight.
-            int base = team_of(j) * TP_TEAM_SIZE;
+            // Known team, unknown number: the nearest estimate of that team not yet updated in this sight
+            // (never-seen estimates come last, in index order).
+            const int base = team_of(j) * TP_TEAM_SIZE, now = st.cycle;
             float best = 1e18f;
             entry = -1;
             for (int k = base; k < base + TP_TEAM_SIZE; ++k) {
                 const Estimate &e = w.player[k];
-                if (k == i || e.seen == st.cycle) continue;
-                float e2 = e.seen < 0 ? 1e12f : dist2(e.pos, pos);
-                if (e2 < best) { best = e2; entry = k; }
+                float dx = e.pos.x - pos.x, dy = e.pos.y - pos.y;
+                float e2 = e.seen < 0 ? 1e12f + float(k) : dx * dx + dy * dy;
+                bool ok = (k != i) & (e.seen != now) & (e2 < best);
+                best = ok ? e2 : best;
+                entry = ok ? k : entry;
             }
             if (entry < 0) continue;
         }
