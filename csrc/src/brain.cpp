@@ -98,7 +98,8 @@ Vec2 Match::home_position(int i) const {
     const bool sw = T.def.kind == TP_TEAM_SWITCHING;
     Vec2 b = w.ball.seen >= 0 ? to_team(t, w.ball.pos) : Vec2();
     Vec2 h(base.x + P.formation_shift_x * b.x, base.y + (sw ? 0.0f : P.formation_shift_y * b.y));
-    h.x = clampf(h.x, -half_len + 1.0f, half_len - 1.0f);
+    // Outfield players do not retreat into their own goal area, nor wait on the opponents' goal line.
+    h.x = clampf(h.x, -half_len + P.penalty_area_length * 0.6f, half_len - P.penalty_area_length * 0.5f);
     h.y = clampf(h.y, -half_wid + 1.0f, half_wid - 1.0f);
     return to_field(t, h);
 }
