@@ -10,6 +10,7 @@ pytest.importorskip("pettingzoo")
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 from pettingzoo.test import parallel_api_test, parallel_seed_test  # noqa: E402
 
+from tpot import _core  # noqa: E402
 from tpot.baselines import forward_choice  # noqa: E402
 from tpot.env import SoccerParallelEnv, gym_env, observation_layout, parallel_env  # noqa: E402
 from tpot.teams import ScriptedSpec  # noqa: E402
@@ -175,7 +176,6 @@ def test_bad_actions_are_refused():
 
 
 def test_a_pass_model_fills_dt_success():
-    from tpot import _core
     leaf = np.zeros(1, _core.PASS_NODE_DTYPE)
     leaf["feature"], leaf["left"], leaf["right"], leaf["p_success"] = -1, -1, -1, 0.75
     env = parallel_env(params=SHORT, opponent="random", pass_model=leaf)
@@ -214,3 +214,18 @@ def test_forward_choice_rule():
 
 def test_env_class_is_exported():
     assert isinstance(parallel_env(params=SHORT), SoccerParallelEnv)
+
+
+def test_gym_team_steps_once_per_decision_of_the_team():
+    env = gym_env(params={"half_cycles": 600}, opponent="switching")
+    obs, info = env.reset(seed=2)
+    steps, total, from_outcomes, truncated = 0, 0.0, 0.0, False
+    while not truncated:
+        obs, reward, _, truncated, info = env.step(env.action_space.sample())
+        steps += 1
+        total += reward
+        from_outcomes += sum(o["reward"] for o in info["outcomes"])
+    ev = env.par.match.events()
+    decisions = ev[(ev["kind"] == _core.EVENT["decision"]) & (ev["team"] == 0)]
+    assert steps == len(decisions) > 20
+    assert total == pytest.approx(from_outcomes)
