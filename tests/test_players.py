@@ -354,3 +354,13 @@ def test_switching_beats_random_and_games_are_lively():
         m.play()
         goals += m.score
     assert goals[0] > goals[1]
+
+
+def test_a_python_driven_team_replays_the_native_one_exactly():
+    # The same rule decided in the core (kind forward) or answered from Python gives the same game, bit for bit.
+    from tpot.baselines import forward_choice
+    native = Match(Team("forward"), Team("switching"), seed=2, params={"half_cycles": 1000})
+    native.play()
+    driven = Match(Team("external", record_outcomes=False), Team("switching"), seed=2, params={"half_cycles": 1000})
+    driven.play(lambda m, decs: [forward_choice(d["heur"][:8], d["target_pos"][:8, 0]) for d in decs])
+    assert driven.hash == native.hash and driven.score == native.score

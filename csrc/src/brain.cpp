@@ -484,9 +484,9 @@ void Match::think_player(int i) {
         start_kick(i, to_field(t, target), speed);
         c = kick_skill(i);
         b.kick_cycles = 1;
-        if (!dribble) {
-            T.last_kicker = i;
-            T.last_kick_cycle = st.cycle;
+        if (!dribble) {  // "I passed": teammates hear it from the next cycle on, whatever their order
+            T.said_kicker = i;
+            T.said_kick_cycle = st.cycle;
         }
         c.neck = neck_toward(i, c);
         cmd[i] = c;
@@ -567,10 +567,21 @@ void Match::think_player(int i) {
     cmd[i] = c;
 }
 
+// Messages said while thinking are heard once every player has thought.
+void Match::deliver_messages() {
+    for (TeamRuntime &T : team) {
+        if (T.said_kicker < 0) continue;
+        T.last_kicker = T.said_kicker;
+        T.last_kick_cycle = T.said_kick_cycle;
+        T.said_kicker = -1;
+    }
+}
+
 bool Match::think() {
     if (n_resume > 0) {
         for (int k = 0; k < n_resume; ++k) think_player(resume_players[k]);
         n_resume = 0;
+        deliver_messages();
         return true;
     }
     n_pending = 0;
@@ -581,6 +592,7 @@ bool Match::think() {
         if (kind == TP_TEAM_IDLE) { cmd[i] = tp_command{}; continue; }
         think_player(i);
     }
+    deliver_messages();
     return n_pending == 0;
 }
 

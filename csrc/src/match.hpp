@@ -76,6 +76,7 @@ struct TeamRuntime {
     int line[TP_TEAM_SIZE] = {};               // 0 goalie, 1 defence, 2 midfield, 3 attack (by formation x)
     int last_kicker = -1;                      // the teammate who said "I passed" (its pass is left to others)
     int last_kick_cycle = -1000;
+    int said_kicker = -1, said_kick_cycle = -1000;  // said this cycle, heard from the next
 };
 
 class Match {
@@ -192,6 +193,7 @@ public:
 
     // ---- brains (brain.cpp) ----
     bool think();                        // false: decisions are pending
+    void deliver_messages();
     void think_player(int i);
     void choose_native(int i, int &action, Vec2 &target, float &speed, bool &dribble);
     void start_kick(int i, Vec2 target_field, float speed);
