@@ -480,3 +480,15 @@ def test_missing_library_gives_a_clear_import_error(tmp_path):
     r = subprocess.run([sys.executable, "-c", "import tpot"], capture_output=True, text=True, env=env)
     assert r.returncode != 0
     assert "libtpot_core.so was not found" in r.stderr and "pip install ." in r.stderr
+
+
+def test_world_models_in_one_call():
+    m = Match(Team("random"), Team("random"), seed=2)
+    m.step(None, 5)
+    many = m.world_models([3, 14, 3])
+    one = m.world_model(14)
+    assert many["ball_conf"][1] == pytest.approx(one["ball_conf"])
+    assert (many["player_pos"][1] == one["player_pos"]).all()
+    assert (many[0] == many[2]).all()
+    with pytest.raises(CoreError, match=r"players\[1\] = 22 out of range 0..21"):
+        m.world_models([0, 22])

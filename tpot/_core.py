@@ -149,6 +149,7 @@ class Frame(ctypes.Structure):
 
 
 COMMAND_DTYPE = np.dtype(Command)
+WORLD_MODEL_DTYPE = np.dtype(WorldModel)
 EVENT_DTYPE = np.dtype(Event)
 OUTCOME_DTYPE = np.dtype(Outcome)
 FRAME_DTYPE = np.dtype(Frame)
@@ -242,6 +243,7 @@ _FUNCTIONS = [
     ("tp_match_trainer_player", _status, [_h, c_int32, c_float, c_float, c_float, c_float, c_float], _check_match),
     ("tp_match_trainer_mode", _status, [_h, c_int32, c_int32], _check_match),
     ("tp_match_world_model", _status, [_h, c_int32, POINTER(WorldModel)], _check_match),
+    ("tp_match_world_models", _status, [_h, c_void_p, c_int32, c_void_p], _check_match),
     ("tp_match_recording", _status, [_h, c_int32, c_void_p, c_int32, POINTER(c_int32), POINTER(c_int32)],
      _check_match),
     ("tp_drill_def_default", _status, [c_void_p, c_int32], _check_plain),

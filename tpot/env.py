@@ -116,21 +116,6 @@ def _scripted_team(opponent) -> Team:
     raise TypeError(f"opponent must be None, a scripted kind name or a ScriptedSpec, got {type(opponent).__name__}")
 
 
-class _WorldModels:
-    """A reusable buffer of tp_world_model structs, one per agent, refilled in place (field frame)."""
-
-    def __init__(self, n: int):
-        self._buf = (_core.WorldModel * n)()
-        self._view = np.ctypeslib.as_array(self._buf)
-
-    def read(self, match: Match, players: np.ndarray) -> np.ndarray:
-        # The core has no batched call for world models: one call per player into the shared buffer.
-        get, ptr, buf = _core.lib.tp_match_world_model, match._handle.ptr, self._buf
-        for k, i in enumerate(players.tolist()):
-            get(ptr, i, buf[k])
-        return self._view
-
-
 class SoccerParallelEnv(ParallelEnv):
     """The 11-vs-11 match, one agent per controlled player (see the module's docstring for the semantics).
 
@@ -169,9 +154,8 @@ class SoccerParallelEnv(ParallelEnv):
         self.half_width = float(probe.params.pitch_width) / 2
         self._stamina_max = float(probe.params.stamina_max)
         self._game_cycles = 2 * int(probe.params.half_cycles)
-        td = probe._def.team[self.controlled_teams[0]]
-        self.n_targets = int(td.n_targets)
-        self.targets = np.array([[td.targets[k][0], td.targets[k][1]] for k in range(self.n_targets)], np.float32)
+        self.targets = probe.targets(self.controlled_teams[0])
+        self.n_targets = len(self.targets)
         self.targets.flags.writeable = False
         self.reward_config = replace(self.reward_config, half_length=self.half_length)
 
@@ -192,7 +176,7 @@ class SoccerParallelEnv(ParallelEnv):
         block = np.arange(_core.TEAM_SIZE)
         self._mate_index = np.array([block + t * _core.TEAM_SIZE for t in self._teams])
         self._opp_index = np.array([block + (1 - t) * _core.TEAM_SIZE for t in self._teams])
-        self._world_models = _WorldModels(len(self._players))
+        self._wm_buffer = np.zeros(len(self._players), _core.WORLD_MODEL_DTYPE)
         self._mask_on, self._mask_off = np.ones(self.n_targets, np.int8), np.zeros(self.n_targets, np.int8)
         self._obs_spaces = {a: spaces.Box(low, high, dtype=np.float32) for a in self.possible_agents}
         self._act_spaces = {a: spaces.Discrete(self.n_targets) for a in self.possible_agents}
@@ -298,7 +282,7 @@ class SoccerParallelEnv(ParallelEnv):
         S = self.obs_slices
         T = _core.TEAM_SIZE
         players = self._players
-        wm = self._world_models.read(self.match, players)
+        wm = self.match.world_models(players, self._wm_buffer)
         n = len(players)
         rows = np.arange(n)
         sign = st.attack_sign[self._teams].astype(np.float64)            # [n]: +1 attacks +x now

@@ -319,6 +319,22 @@ class Match:
             "sights": wm.sights,
         }
 
+    def world_models(self, players, out: np.ndarray | None = None) -> np.ndarray:
+        """The world models of several players in one call (structured array of tp_world_model, field frame);
+        pass `out` (a buffer of WORLD_MODEL_DTYPE) to have it refilled in place."""
+        idx = np.ascontiguousarray(players, np.int32)
+        if out is None:
+            out = np.zeros(len(idx), _core.WORLD_MODEL_DTYPE)
+        elif out.dtype != _core.WORLD_MODEL_DTYPE or len(out) < len(idx) or not out.flags.c_contiguous:
+            raise ValueError("out must be a contiguous WORLD_MODEL_DTYPE buffer at least as long as players")
+        _core.lib.tp_match_world_models(self._handle.ptr, idx.ctypes.data, len(idx), out.ctypes.data)
+        return out[:len(idx)]
+
+    def targets(self, team: int) -> np.ndarray:
+        """A team's kick targets (its actions), team frame, [n_targets, 2]."""
+        td = self._def.team[int(team)]
+        return np.array([[td.targets[k][0], td.targets[k][1]] for k in range(td.n_targets)], np.float32)
+
     def set_pass_model(self, team: int, nodes: np.ndarray | None) -> None:
         """Loads a pass-evaluation tree (structured array of tp_pass_model_node) for one team; None removes it."""
         if nodes is None or len(nodes) == 0:

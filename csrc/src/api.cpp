@@ -223,6 +223,19 @@ TP_API tp_status tp_match_world_model(const tp_match *h, int32_t player, tp_worl
     });
 }
 
+TP_API tp_status tp_match_world_models(const tp_match *h, const int32_t *players, int32_t n, tp_world_model *out) {
+    auto *mh = const_cast<tp_match *>(h);
+    return guarded(mh, [&](Match &m) {
+        if (n < 0 || n > 1 << 20) return m.fail("n %d outside 0..%d", n, 1 << 20);
+        if (n > 0 && (!players || !out)) return m.fail("players and out must not be null");
+        for (int k = 0; k < n; ++k)
+            if (players[k] < 0 || players[k] >= TP_NUM_PLAYERS)
+                return m.fail("players[%d] = %d out of range 0..%d", k, players[k], TP_NUM_PLAYERS - 1);
+        for (int k = 0; k < n; ++k) m.world_model_copy(players[k], out + k);
+        return true;
+    });
+}
+
 TP_API tp_status tp_match_recording(const tp_match *h, int32_t first, tp_frame *buf, int32_t cap, int32_t *n_out,
                                     int32_t *total) {
     auto *mh = const_cast<tp_match *>(h);

@@ -349,6 +349,8 @@ typedef struct tp_world_model {
     int32_t sights;                /* sights received so far */
 } tp_world_model;
 TP_API tp_status tp_match_world_model(const tp_match *match, int32_t player, tp_world_model *out);
+/* The world models of n players at once: out[k] for players[k]. */
+TP_API tp_status tp_match_world_models(const tp_match *match, const int32_t *players, int32_t n, tp_world_model *out);
 
 /* ------------------------------------------------------------------------------------------------ */
 /* Replays: one frame per cycle when tp_match_def.record is 1. */
