@@ -1,0 +1,175 @@
+"""Replays: the compact file round trip, the rcg log (written and parsed back, frame conversions by
+hand), the GIF, and the HTML page opened in a real headless Chromium whose screenshot shows the pitch
+and both teams."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from tpot import _core
+from tpot.match import Match, Team
+from tpot.replay import Replay, ReplayError, read_rcg, team0_attack_sign, write_rcg
+from tpot.replay_view import DEFAULT_COLORS, PITCH_COLORS, write_gif, write_html
+
+ROOT = Path(__file__).resolve().parents[1]
+HALF = 200   # cycles per half: a 401-frame game
+
+
+@pytest.fixture(scope="module")
+def rep():
+    m = Match(Team("random", name="Randoms"), Team("switching", name="Switchers"), seed=3, record=True,
+              params={"half_cycles": HALF})
+    m.play()
+    return Replay.from_match(m, seed=3, notes={"run": 0, "phase": "training", "game": 7})
+
+
+def test_recording_covers_the_game(rep):
+    f = rep.frames
+    assert len(f) == 2 * HALF + 1 and list(f["cycle"][:3]) == [0, 1, 2] and int(f["cycle"][-1]) == 2 * HALF
+    assert _core.MODE_NAMES[f["play_mode"][0]] == "kick_off" and f["mode_team"][0] == 0
+    assert _core.MODE_NAMES[f["play_mode"][HALF]] == "kick_off" and f["mode_team"][HALF] == 1   # 2nd half
+    assert _core.MODE_NAMES[f["play_mode"][-1]] == "time_over"
+    assert rep.teams == ("Randoms", "Switchers") and rep.params["half_cycles"] == HALF
+    # Team 0 attacks +x, then -x after half time: its goalie (index 0) stands at -50 m, then at +50 m.
+    assert list(team0_attack_sign(np.array([0, HALF - 1, HALF, 2 * HALF]), rep.params)) == [1, 1, -1, -1]
+    assert f["pos"][0, 0, 0] == -5000 and f["pos"][HALF, 0, 0] == 5000
+
+
+def test_save_load_is_exact_and_compact(rep, tmp_path):
+    path = rep.save(tmp_path / "g.replay.npz")
+    back = Replay.load(path)
+    assert back.frames.dtype == _core.FRAME_DTYPE
+    for name in ("cycle", "play_mode", "mode_team", "score", "ball", "pos", "body", "neck", "stamina", "flags"):
+        assert np.array_equal(back.frames[name], rep.frames[name]), name
+    assert back.meta == rep.meta and back.meta["notes"] == {"run": 0, "phase": "training", "game": 7}
+    assert path.stat().st_size < rep.frames.nbytes / 3          # 240 bytes a frame in the core
+
+
+def test_load_refuses_what_is_not_a_replay(tmp_path):
+    with pytest.raises(ReplayError, match="no such replay file"):
+        Replay.load(tmp_path / "missing.npz")
+    (tmp_path / "text.npz").write_text("hello")
+    with pytest.raises(ReplayError, match="not a replay file"):
+        Replay.load(tmp_path / "text.npz")
+    np.savez(tmp_path / "other.npz", x=np.zeros(3))
+    with pytest.raises(ReplayError, match="no header"):
+        Replay.load(tmp_path / "other.npz")
+
+
+def test_rcg_parses_back_in_rcssservers_frame(rep, tmp_path):
+    path = write_rcg(rep, tmp_path / "g.rcg")
+    lines = path.read_text().splitlines()
+    assert lines[0] == "ULG5" and lines[1].startswith("(server_param ") and lines[3].startswith("(player_type ")
+    log = read_rcg(path)
+    f = rep.frames
+    assert log.version == 5 and np.array_equal(log.times, f["cycle"])
+    assert log.server_param["goal_width"] == pytest.approx(rep.params["goal_width"], abs=1e-3)
+    assert log.server_param["half_time"] == pytest.approx(HALF * 0.1)          # seconds, as rcssserver says
+    pos = f["pos"].astype(float) / 100
+    ball = f["ball"].astype(float) / 100
+    # First half: y down and angles clockwise; second half turned by 180 degrees too (team 0 stays left).
+    assert np.allclose(log.players[:HALF, :, 0], pos[:HALF, :, 0]) and np.allclose(log.players[:HALF, :, 1],
+                                                                                   -pos[:HALF, :, 1])
+    assert np.allclose(log.players[HALF:, :, 0], -pos[HALF:, :, 0]) and np.allclose(log.players[HALF:, :, 1],
+                                                                                    pos[HALF:, :, 1])
+    assert np.allclose(log.ball[:HALF], ball[:HALF] * [1, -1]) and np.allclose(log.ball[HALF:], ball[HALF:] * [-1, 1])
+    assert log.players[0, 0, 0] == -50 and log.players[HALF, 0, 0] == -50     # team 0's goalie: always left
+    body = f["body"].astype(float)
+    assert np.allclose(np.cos(np.radians(log.body[:HALF])), np.cos(np.radians(-body[:HALF])), atol=1e-6)
+    assert np.allclose(np.sin(np.radians(log.body[HALF:])), np.sin(np.radians(-(body[HALF:] + 180))), atol=1e-6)
+    assert np.array_equal(log.stamina, f["stamina"])
+    assert list(log.state[0]) == [0x3] + [0x1] * 10 + [0x3] + [0x1] * 10      # goalies 0x2, everyone standing
+    modes = dict(log.playmodes)
+    assert modes[0] == "kick_off_l" and modes[HALF] == "kick_off_r" and log.playmodes[-1] == (2 * HALF, "time_over")
+    assert all(m in ("play_on", "time_over", "before_kick_off") or m[-2:] in ("_l", "_r") for _, m in log.playmodes)
+    assert log.teams[0] == (0, "Randoms", "Switchers", 0, 0)
+    assert log.teams[-1][3:] == rep.final_score
+
+
+def test_rcg_reader_reports_the_broken_line(rep, tmp_path):
+    path = write_rcg(rep, tmp_path / "g.rcg")
+    lines = path.read_text().splitlines()
+    show = next(i for i, line in enumerate(lines) if line.startswith("(show"))
+    lines[show] = lines[show].rsplit(" ((r 11)", 1)[0] + ")"        # one player short
+    bad = tmp_path / "bad.rcg"
+    bad.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ReplayError, match=rf"bad.rcg:{show + 1}: a show line needs the ball and 22 players"):
+        read_rcg(bad)
+    (tmp_path / "v3.rcg").write_bytes(b"ULG3\x00")
+    with pytest.raises(ReplayError, match="not an rcg text log"):
+        read_rcg(tmp_path / "v3.rcg")
+
+
+def test_gif_has_the_frames_asked_for(rep, tmp_path):
+    path = write_gif(rep, tmp_path / "g.gif", start=100, end=160, every=5, fps=5, width_px=360)
+    with Image.open(path) as im:
+        assert im.format == "GIF" and im.n_frames == 12 and im.width == 360
+        assert im.info["duration"] == 200 and im.info["loop"] == 0
+    with pytest.raises(ValueError, match="no frames in cycles"):
+        write_gif(rep, tmp_path / "none.gif", start=5000)
+
+
+def _near(rgb: np.ndarray, color: str, tol: int) -> np.ndarray:
+    target = np.array([int(color[k:k + 2], 16) for k in (1, 3, 5)])
+    return (np.abs(rgb.astype(int) - target) <= tol).all(axis=-1)
+
+
+def _chromium() -> str | None:
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        if shutil.which(name):
+            return shutil.which(name)
+    return None
+
+
+def test_html_is_one_self_contained_file(rep, tmp_path):
+    text = write_html(rep, tmp_path / "g.html").read_text()
+    assert "<canvas" in text and "Randoms" in text and "Switchers" in text
+    for ref in ("http://", "https://", "src=", "<link", "@import"):
+        assert ref not in text, ref
+
+
+@pytest.mark.skipif(_chromium() is None, reason="chromium is not installed (tools/bootstrap.sh test installs it)")
+def test_html_replay_in_headless_chromium_shows_pitch_and_players(rep, tmp_path):
+    page = write_html(rep, tmp_path / "g.html")
+    shot = tmp_path / "shot.png"
+    cmd = [_chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+           "--hide-scrollbars", "--no-first-run", f"--user-data-dir={tmp_path / 'profile'}",
+           "--window-size=1000,700", "--virtual-time-budget=2000", f"--screenshot={shot}",
+           page.as_uri() + "#frame=150&pause"]
+    subprocess.run(cmd, check=True, capture_output=True, timeout=120)
+    rgb = np.asarray(Image.open(shot).convert("RGB"))
+    assert rgb.shape == (700, 1000, 3)
+    grass = _near(rgb, PITCH_COLORS[0], 10) | _near(rgb, PITCH_COLORS[1], 10)
+    assert grass.mean() > 0.5                                       # the pitch fills most of the window
+    rows, cols = np.nonzero(grass)
+    pitch = rgb[rows.min():rows.max() + 1, cols.min():cols.max() + 1]
+    assert pitch.shape[1] > 800                                     # the canvas was laid out to the window
+    home, away = (_near(pitch, c, 40).sum() for c in DEFAULT_COLORS)
+    # Eleven discs of each colour on the canvas (r = 1 m at ~7.6 px/m: ~150 px each, less outline and number).
+    assert home > 11 * 60 and away > 11 * 60, (home, away)
+    white = _near(pitch, "#f4f4f4", 12).sum()
+    assert white > 2000                                             # the lines
+
+
+def _tool(*args, cwd):
+    return subprocess.run([sys.executable, str(ROOT / "tools" / "replay.py"), *map(str, args)], cwd=cwd,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_replay_tool_end_to_end(tmp_path):
+    assert _tool("--help", cwd=tmp_path).returncode == 0
+    r = _tool("record", "--home", "forward", "--away", "random", "--seed", "2", "--param", "half_cycles=100",
+              "-o", "g.replay.npz", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("g.replay.npz: forward ") and "200 cycles" in r.stdout
+    for cmd, out in (("html", "g.html"), ("rcg", "g.rcg"), ("gif", "g.gif")):
+        r = _tool(cmd, "g.replay.npz", *(["--every", "20"] if cmd == "gif" else []), cwd=tmp_path)
+        assert r.returncode == 0 and r.stdout.strip() == out, r.stderr
+    assert len(read_rcg(tmp_path / "g.rcg").times) == 201
+    r = _tool("info", "missing.replay.npz", cwd=tmp_path)
+    assert r.returncode == 2 and "missing.replay.npz: no such replay file" in r.stderr

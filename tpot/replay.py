@@ -1,0 +1,427 @@
+"""Match replays: a recording of the core kept compactly on disk, and the RoboCup ``.rcg`` log format.
+
+    >>> from tpot.match import Match
+    >>> from tpot.replay import Replay, write_rcg, read_rcg
+    >>> m = Match("random", "switching", seed=1, record=True)
+    >>> m.play()
+    >>> rep = Replay.from_match(m, seed=1)  # frames + what a viewer needs (team names, pitch, timing)
+    >>> rep.save("game.replay.npz")         # about 50 bytes per cycle
+    >>> rep = Replay.load("game.replay.npz")
+    >>> write_rcg(rep, "game.rcg")          # rcssmonitor / soccerwindow2 play it
+    >>> log = read_rcg("game.rcg")          # and it parses back (log.ball, log.players, log.playmodes, ...)
+
+A replay is the core's ``tp_frame`` per cycle (``_core.FRAME_DTYPE``: cycle, play mode and its team,
+score, ball and 22 player positions in cm, body and neck in degrees, stamina) in the **field frame**
+(metres ×100, x along the length, y to the left of team 0's first attack, angles counter-clockwise),
+plus a JSON header (:data:`REPLAY_FORMAT`): team names, the match's parameters, seed, preset and any
+caller's notes (a league's run, phase and game).
+
+On disk (``.npz``, numpy's zip of arrays, deflated) each field is a column, each series in it (a
+player's x, say) stored as its first value followed by cycle-to-cycle differences (wrapping integer
+arithmetic, so the round trip is exact). Positions move a few centimetres per cycle, so the
+differences are small: a 6000-cycle game takes about 50 bytes per cycle, a fifth of ``tp_frame``.
+
+The ``.rcg`` writer emits the text log of rcssserver's monitor protocol 5 (``ULG5``): ``server_param``,
+``player_param`` and ``player_type`` headers, ``(team ...)`` and ``(playmode ...)`` lines when they
+change and one ``(show ...)`` line per cycle. Two conversions make a monitor draw what happened:
+
+- rcssserver's global frame has y pointing *down* the screen and angles clockwise, so y and all
+  angles change sign;
+- rcssserver teams never change ends, so in a half where team 0 attacks -x the whole picture is
+  turned by 180 degrees: team 0 is always ``l`` on the left, team 1 always ``r``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import _core
+from .match import make_params
+
+__all__ = ["Replay", "ReplayError", "RcgLog", "write_rcg", "read_rcg", "REPLAY_FORMAT", "RCG_PLAYMODES",
+           "team0_attack_sign"]
+
+REPLAY_FORMAT = "tpot-replay"
+REPLAY_VERSION = 1
+# Fields of tp_frame stored as columns (``reserved`` is not).
+_COLUMNS = ("cycle", "play_mode", "mode_team", "score", "ball", "pos", "body", "neck", "stamina", "flags")
+
+
+class ReplayError(Exception):
+    """A replay or .rcg file that is missing, not a replay, or damaged."""
+
+
+def _params_dict(params) -> dict:
+    return {p.name: (int(getattr(params, p.name)) if p.type == "i" else round(float(getattr(params, p.name)), 6))
+            for p in _core.PARAMS}
+
+
+def _team_label(team) -> str:
+    return getattr(team, "name", "") or getattr(team, "kind", "") or "team"
+
+
+@dataclass
+class Replay:
+    """One recorded match: ``frames`` (structured, ``_core.FRAME_DTYPE``, one per cycle) and ``meta``.
+
+    meta keys: ``teams`` (home, away names), ``params`` (every core parameter, by name, in its unit),
+    ``preset``, ``seed``, ``goalies`` (formation index of each team's goalie), ``notes`` (free JSON).
+    """
+
+    frames: np.ndarray
+    meta: dict = field(default_factory=dict)
+
+    # ---- making one ----
+    @classmethod
+    def from_match(cls, match, *, seed: int | None = None, names: tuple[str, str] | None = None,
+                   notes: dict | None = None) -> "Replay":
+        """The recording of a :class:`tpot.match.Match` made with ``record=True`` (``seed``: the one it was
+        made with, kept in the header)."""
+        frames = match.recording()
+        if len(frames) == 0:
+            raise ReplayError("the match recorded no frames: create it with Match(..., record=True)")
+        home, away = match.teams
+        return cls.from_frames(frames, params=match.params, preset=match.preset, seed=seed,
+                               names=names or (_team_label(home), _team_label(away)),
+                               goalies=(int(home.goalie), int(away.goalie)), notes=notes)
+
+    @classmethod
+    def from_frames(cls, frames: np.ndarray, *, params=None, preset: str = "rcss-1998",
+                    overrides: dict | None = None, seed: int | None = None, names: tuple[str, str] = ("home", "away"),
+                    goalies: tuple[int, int] = (0, 0), notes: dict | None = None) -> "Replay":
+        """A replay of frames (e.g. ``tpot.game.play_game(..., record=True).recording``). ``params``: the
+        match's ``_core.Params``; else the preset's with ``overrides`` (what play_game was given)."""
+        if params is None:
+            params = make_params(preset, overrides)
+        frames = np.ascontiguousarray(frames, _core.FRAME_DTYPE)
+        meta = {"format": REPLAY_FORMAT, "version": REPLAY_VERSION, "teams": [str(names[0]), str(names[1])],
+                "preset": preset, "seed": None if seed is None else int(seed),
+                "goalies": [int(goalies[0]), int(goalies[1])], "params": _params_dict(params),
+                "notes": dict(notes or {})}
+        return cls(frames, meta)
+
+    # ---- facts a viewer needs ----
+    @property
+    def teams(self) -> tuple[str, str]:
+        return tuple(self.meta["teams"])
+
+    @property
+    def params(self) -> dict:
+        return self.meta["params"]
+
+    @property
+    def final_score(self) -> tuple[int, int]:
+        s = self.frames[-1]["score"]
+        return int(s[0]), int(s[1])
+
+    def attack_sign(self) -> np.ndarray:
+        """Per frame, +1 where team 0 attacks +x, -1 where it attacks -x."""
+        return team0_attack_sign(self.frames["cycle"], self.params)
+
+    # ---- on disk ----
+    def save(self, path: str | os.PathLike) -> Path:
+        """Writes ``path`` (.npz, compressed columns of differences; see the module's doc)."""
+        path = Path(path)
+        cols = {}
+        for name in _COLUMNS:
+            a = np.ascontiguousarray(self.frames[name])
+            d = a.copy()
+            if len(a) > 1:
+                d[1:] = a[1:] - a[:-1]          # wraps in the column's integer type: exact round trip
+            cols[name] = np.ascontiguousarray(np.moveaxis(d, 0, -1))   # each series contiguous in time
+        header = np.frombuffer(json.dumps(self.meta, separators=(",", ":")).encode(), np.uint8)
+        with open(path, "wb") as f:
+            np.savez_compressed(f, meta=header, **cols)
+        return path
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> "Replay":
+        """Reads a file written by :meth:`save` (ReplayError if it is not one)."""
+        path = Path(path)
+        if not path.is_file():
+            raise ReplayError(f"{path}: no such replay file")
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                arrays = {k: z[k] for k in z.files}
+        except (OSError, ValueError, zipfile.BadZipFile) as e:
+            raise ReplayError(f"{path}: not a replay file ({e})") from None
+        try:
+            meta = json.loads(arrays.pop("meta").tobytes().decode())
+        except (KeyError, ValueError):
+            raise ReplayError(f"{path}: not a replay file (no header)") from None
+        if meta.get("format") != REPLAY_FORMAT:
+            raise ReplayError(f"{path}: not a {REPLAY_FORMAT} file")
+        if meta.get("version") != REPLAY_VERSION:
+            raise ReplayError(f"{path}: replay version {meta.get('version')!r}; this reader knows {REPLAY_VERSION}")
+        missing = [c for c in _COLUMNS if c not in arrays]
+        if missing:
+            raise ReplayError(f"{path}: damaged replay, missing {', '.join(missing)}")
+        n = arrays["cycle"].shape[-1]
+        frames = np.zeros(n, _core.FRAME_DTYPE)
+        for name in _COLUMNS:
+            d = arrays[name]
+            want = frames[name].shape[1:] + (n,)
+            if d.shape != want or d.dtype != frames[name].dtype:
+                raise ReplayError(f"{path}: damaged replay, column {name} is {d.dtype}{list(d.shape)}, "
+                                  f"expected {frames[name].dtype}{list(want)}")
+            frames[name] = np.moveaxis(np.cumsum(d, axis=-1, dtype=d.dtype), -1, 0)
+        return cls(frames, meta)
+
+
+def team0_attack_sign(cycles: np.ndarray, params: dict) -> np.ndarray:
+    """+1 where team 0 attacks +x at these cycles, -1 where it attacks -x (ends change at each half
+    time when ``side_change``; a half's first frame is its kick-off, at cycle = half x half_cycles)."""
+    cycles = np.asarray(cycles)
+    if not params.get("side_change", 1):
+        return np.ones(cycles.shape, np.int8)
+    half = np.minimum(cycles // max(int(params["half_cycles"]), 1), max(int(params["halves"]), 1) - 1)
+    return np.where(half % 2 == 0, 1, -1).astype(np.int8)
+
+
+# ---- the RoboCup text log (rcg, monitor protocol 5) -------------------------------------------------
+
+RCG_PLAYMODES = {  # (our mode, its team) -> rcssserver's play mode name; team -1: no side
+    "before_kick_off": "before_kick_off", "play_on": "play_on", "time_over": "time_over",
+    "kick_off": "kick_off_{s}", "kick_in": "kick_in_{s}", "corner_kick": "corner_kick_{s}",
+    "goal_kick": "goal_kick_{s}", "free_kick": "free_kick_{s}", "goal": "goal_{s}",
+}
+_STAND, _GOALIE, _KICK = 0x1, 0x2, 0x4   # rcssserver's player state bits
+
+
+def _rcg_name(name: str) -> str:
+    """A team name as rcg allows it (no blanks or brackets)."""
+    s = re.sub(r"[^A-Za-z0-9_.+-]", "_", name)[:31]
+    return s or "null"
+
+
+def _rcg_mode(mode: int, team: int) -> str:
+    name = _core.MODE_NAMES[mode] if 0 <= mode < len(_core.MODE_NAMES) else "play_on"
+    pattern = RCG_PLAYMODES[name]
+    if "{s}" not in pattern:
+        return pattern
+    if team not in (0, 1):
+        return pattern.replace("_{s}", "")
+    return pattern.format(s="lr"[team])
+
+
+def _fmt(v: float) -> str:
+    return f"{v:.4g}" if abs(v) < 1e4 else f"{v:.1f}"
+
+
+def _angle(deg: np.ndarray) -> np.ndarray:
+    """Degrees into (-180, 180]."""
+    a = np.mod(deg + 180.0, 360.0) - 180.0
+    return np.where(a == -180.0, 180.0, a)
+
+
+def rcg_frames(rep: Replay) -> dict:
+    """The replay in rcssserver's frame: x, y (y down), body and neck (clockwise), team 0 always left.
+    Returns arrays ball [n, 2], pos [n, 22, 2] in metres, body, neck [n, 22] in degrees."""
+    f = rep.frames
+    s = rep.attack_sign().astype(np.float64)
+    ball = f["ball"].astype(np.float64) / 100.0
+    pos = f["pos"].astype(np.float64) / 100.0
+    ball = np.stack([s * ball[:, 0], -s * ball[:, 1]], axis=1) + 0.0          # + 0.0: no "-0.00"
+    pos = np.stack([s[:, None] * pos[..., 0], -s[:, None] * pos[..., 1]], axis=2) + 0.0
+    turned = np.where(s < 0, 180.0, 0.0)[:, None]
+    body = _angle(-(f["body"].astype(np.float64) + turned))
+    neck = _angle(-f["neck"].astype(np.float64))
+    return {"ball": ball, "pos": pos, "body": body, "neck": neck}
+
+
+def write_rcg(rep: Replay, path: str | os.PathLike) -> Path:
+    """Writes the replay as an rcssserver text game log (ULG5); see the module's doc for the frame."""
+    path = Path(path)
+    p = rep.params
+    conv = rcg_frames(rep)
+    frames = rep.frames
+    names = [_rcg_name(n) for n in rep.teams]
+    goalies = rep.meta.get("goalies", [0, 0])
+    half_time_s = p["half_cycles"] * p["cycle_ms"] / 1000.0
+    server = {"goal_width": p["goal_width"], "ball_size": p["ball_size"], "player_size": p["player_size"],
+              "kickable_margin": p["kickable_margin"], "catchable_area_l": p["catchable_area_l"],
+              "catchable_area_w": p["catchable_area_w"], "ball_decay": p["ball_decay"],
+              "player_decay": p["player_decay"], "stamina_max": p["stamina_max"],
+              "stamina_inc_max": p["stamina_inc_max"], "player_speed_max": p["player_speed_max"],
+              "ball_speed_max": p["ball_speed_max"], "visible_angle": p["visible_angle"],
+              "visible_distance": p["visible_distance"], "half_time": half_time_s,
+              "nr_normal_halfs": p["halves"], "simulator_step": p["cycle_ms"],
+              "offside_active_area_size": 2.5, "use_offside": p["offside"]}
+    player_type = {"id": 0, "player_speed_max": p["player_speed_max"], "stamina_inc_max": p["stamina_inc_max"],
+                   "player_decay": p["player_decay"], "inertia_moment": p["inertia_moment"],
+                   "dash_power_rate": p["dash_power_rate"], "player_size": p["player_size"],
+                   "kickable_margin": p["kickable_margin"], "kick_rand": p["kick_rand"], "extra_stamina": 0,
+                   "effort_max": p["effort_max"], "effort_min": p["effort_min"]}
+
+    def plist(tag: str, d: dict) -> str:
+        return f"({tag} " + "".join(f"({k} {_fmt(float(v)) if isinstance(v, float) else v})"
+                                    for k, v in d.items()) + ")"
+
+    lines = ["ULG5", plist("server_param", server), plist("player_param", {"player_types": 1, "subs_max": 0,
+                                                                          "pt_max": 1}),
+             plist("player_type", player_type)]
+    last_mode, last_team = None, None
+    ball, pos, body, neck = conv["ball"], conv["pos"], conv["body"], conv["neck"]
+    stamina = frames["stamina"]
+    for i in range(len(frames)):
+        fr = frames[i]
+        t = int(fr["cycle"])
+        team = (names[0], names[1], int(fr["score"][0]), int(fr["score"][1]))
+        if team != last_team:
+            lines.append(f"(team {t} {team[0]} {team[1]} {team[2]} {team[3]})")
+            last_team = team
+        mode = _rcg_mode(int(fr["play_mode"]), int(fr["mode_team"]))
+        if mode != last_mode:
+            lines.append(f"(playmode {t} {mode})")
+            last_mode = mode
+        parts = [f"(show {t} ((b) {ball[i, 0]:.2f} {ball[i, 1]:.2f} 0 0)"]
+        for k in range(_core.NUM_PLAYERS):
+            side, unum = ("l", k + 1) if k < _core.TEAM_SIZE else ("r", k - _core.TEAM_SIZE + 1)
+            state = _STAND | (_GOALIE if unum - 1 == goalies[0 if side == "l" else 1] else 0)
+            parts.append(f" (({side} {unum}) 0 {state:#x} {pos[i, k, 0]:.2f} {pos[i, k, 1]:.2f} 0 0 "
+                         f"{body[i, k]:.1f} {neck[i, k]:.1f} (v h 90) (s {int(stamina[i, k])} 1 1 -1) "
+                         f"(c 0 0 0 0 0 0 0 0 0 0 0))")
+        parts.append(")")
+        lines.append("".join(parts))
+    path.write_text("\n".join(lines) + "\n", encoding="ascii")
+    return path
+
+
+@dataclass
+class RcgLog:
+    """An rcg text log read back: per show line, ``times`` [n], ``ball`` [n, 2] and ``players`` [n, 22, 2]
+    (metres, rcssserver's frame; l players 0..10, r players 11..21), ``body``, ``neck``, ``stamina``
+    [n, 22], ``state`` [n, 22] (rcssserver's bits); ``playmodes`` [(time, name)], ``teams``
+    [(time, name_l, name_r, score_l, score_r)], the ``server_param`` / ``player_param`` / ``player_type``
+    headers as dicts."""
+
+    version: int
+    times: np.ndarray
+    ball: np.ndarray
+    players: np.ndarray
+    body: np.ndarray
+    neck: np.ndarray
+    stamina: np.ndarray
+    state: np.ndarray
+    playmodes: list = field(default_factory=list)
+    teams: list = field(default_factory=list)
+    server_param: dict = field(default_factory=dict)
+    player_param: dict = field(default_factory=dict)
+    player_types: list = field(default_factory=list)
+
+
+_TOKEN = re.compile(r'\(|\)|"(?:[^"\\]|\\.)*"|[^\s()]+')
+
+
+def _sexp(text: str, where: str):
+    """One S-expression as nested lists of strings."""
+    stack: list[list] = [[]]
+    for tok in _TOKEN.findall(text):
+        if tok == "(":
+            stack.append([])
+        elif tok == ")":
+            if len(stack) == 1:
+                raise ReplayError(f"{where}: unbalanced ')'")
+            done = stack.pop()
+            stack[-1].append(done)
+        else:
+            stack[-1].append(tok)
+    if len(stack) != 1 or len(stack[0]) != 1:
+        raise ReplayError(f"{where}: not one complete (...) expression")
+    return stack[0][0]
+
+
+def _number(s: str):
+    try:
+        return int(s, 0) if re.fullmatch(r"[+-]?(0x[0-9a-fA-F]+|\d+)", s) else float(s)
+    except ValueError:
+        return s
+
+
+def _pairs(expr: list) -> dict:
+    return {item[0]: _number(item[1]) if len(item) == 2 else [_number(v) for v in item[1:]]
+            for item in expr[1:] if isinstance(item, list) and item}
+
+
+def read_rcg(path: str | os.PathLike) -> RcgLog:
+    """Parses an rcg text log (ULG4/5/6) strictly: every show line must hold the ball and 22 players
+    in rcssserver's grammar; ReplayError with FILE:LINE otherwise."""
+    path = Path(path)
+    if not path.is_file():
+        raise ReplayError(f"{path}: no such rcg file")
+    lines = path.read_text(encoding="ascii", errors="replace").splitlines()
+    if not lines or not re.fullmatch(r"ULG[456]", lines[0].strip()):
+        raise ReplayError(f"{path}:1: not an rcg text log (the first line must be ULG4, ULG5 or ULG6)")
+    log = RcgLog(int(lines[0].strip()[3:]), *([None] * 7))
+    times, balls, players, bodies, necks, staminas, states = [], [], [], [], [], [], []
+    for no, line in enumerate(lines[1:], 2):
+        if not line.strip():
+            continue
+        where = f"{path}:{no}"
+        e = _sexp(line, where)
+        if not isinstance(e, list) or not e or isinstance(e[0], list):
+            raise ReplayError(f"{where}: expected (tag ...)")
+        tag = e[0]
+        if tag == "show":
+            t, rest = int(e[1]), [x for x in e[2:] if not (isinstance(x, list) and x and x[0] in ("pm", "tm"))]
+            if len(rest) != 1 + _core.NUM_PLAYERS:
+                raise ReplayError(f"{where}: a show line needs the ball and 22 players, got {len(rest)} items")
+            b = rest[0]
+            if b[0] != ["b"] or len(b) != 5:
+                raise ReplayError(f"{where}: bad ball {b!r}")
+            xy = np.full((_core.NUM_PLAYERS, 2), np.nan)
+            bd, nk, st, flags = (np.full(_core.NUM_PLAYERS, np.nan) for _ in range(4))
+            for pl in rest[1:]:
+                side, unum = pl[0][0], int(pl[0][1])
+                if side not in ("l", "r") or not 1 <= unum <= _core.TEAM_SIZE:
+                    raise ReplayError(f"{where}: bad player id {pl[0]!r}")
+                k = unum - 1 + (0 if side == "l" else _core.TEAM_SIZE)
+                nums = [x for x in pl[1:] if not isinstance(x, list)]
+                subs = {x[0]: x[1:] for x in pl[1:] if isinstance(x, list) and x}
+                if len(nums) not in (8, 10) or "v" not in subs or "s" not in subs or "c" not in subs:
+                    raise ReplayError(f"{where}: bad player ({side} {unum}): {pl!r}")
+                flags[k] = int(nums[1], 16)
+                xy[k] = float(nums[2]), float(nums[3])
+                bd[k], nk[k] = float(nums[6]), float(nums[7])
+                st[k] = float(subs["s"][0])
+            if np.isnan(xy).any():
+                raise ReplayError(f"{where}: a player appears twice or not at all")
+            times.append(t)
+            balls.append((float(b[1]), float(b[2])))
+            players.append(xy)
+            bodies.append(bd)
+            necks.append(nk)
+            staminas.append(st)
+            states.append(flags)
+        elif tag == "playmode":
+            log.playmodes.append((int(e[1]), e[2]))
+        elif tag == "team":
+            if len(e) not in (6, 10):
+                raise ReplayError(f"{where}: bad team line")
+            log.teams.append((int(e[1]), e[2], e[3], int(e[4]), int(e[5])))
+        elif tag == "server_param":
+            log.server_param = _pairs(e)
+        elif tag == "player_param":
+            log.player_param = _pairs(e)
+        elif tag == "player_type":
+            log.player_types.append(_pairs(e))
+        elif tag == "msg":
+            continue
+        else:
+            raise ReplayError(f"{where}: unknown line ({tag} ...)")
+    n = len(times)
+    log.times = np.array(times, np.int64)
+    log.ball = np.array(balls, np.float64).reshape(n, 2)
+    log.players = np.array(players, np.float64).reshape(n, _core.NUM_PLAYERS, 2)
+    log.body = np.array(bodies).reshape(n, _core.NUM_PLAYERS)
+    log.neck = np.array(necks).reshape(n, _core.NUM_PLAYERS)
+    log.stamina = np.array(staminas).reshape(n, _core.NUM_PLAYERS)
+    log.state = np.array(states).astype(np.int64).reshape(n, _core.NUM_PLAYERS)
+    return log
