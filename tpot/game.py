@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _core
+from .learner import TPOTLearner
 from .match import Match
 
 
@@ -15,7 +16,8 @@ class GameResult:
     score: tuple[int, int]
     cycles: int
     seed: int
-    stats: list[dict] = field(default_factory=list)   # per side: learner statistics of this game ({} if scripted)
+    stats: list[dict] = field(default_factory=list)   # per side: learner statistics of this game ({} if scripted);
+                                                      # a TPOT-RL side's "q" is its table Q[P][a][e] after it
     recording: np.ndarray | None = None
 
 
@@ -44,6 +46,8 @@ def _stats_delta(before, learner, rewards):
         "reward_sum": float(sum(rewards)),
         "forward_actions": forward,
     }
+    if isinstance(learner, TPOTLearner):    # the table after this game: Q over games (tools/plot_learning.py)
+        out["q"] = np.round(learner.q, 4).tolist()
     return out
 
 
