@@ -71,19 +71,32 @@ void Match::sight(int i) {
     const float dq = P.dir_quantize, inv_dq = dq > 0 ? 1.0f / dq : 0.0f;
     const bool wide_cone = half > 90.0f, all_round = half >= 180.0f;
 
-    // Pass 1, branch-free over all objects: which ones does this sight show? Index 22 is the ball.
+    // Pass 1, branch-free over all objects (the compiler vectorises it): which ones does this sight show?
+    // Index 22 is the ball.
     float rx[TP_NUM_PLAYERS + 1], ry[TP_NUM_PLAYERS + 1], rd2[TP_NUM_PLAYERS + 1];
-    unsigned char visible[TP_NUM_PLAYERS + 1];
+    int32_t visible[TP_NUM_PLAYERS + 1];
     const float fx = fdir.x, fy = fdir.y, sx = self.x, sy = self.y;
-    auto classify = [&](int j, float ox, float oy) {
-        float x = ox - sx, y = oy - sy;
-        float d2 = x * x + y * y, dot = x * fx + y * fy;
-        bool cone = wide_cone ? (dot >= 0.0f) | (dot * dot <= d2 * c2) : (dot > 0.0f) & (dot * dot >= d2 * c2);
-        rx[j] = x; ry[j] = y; rd2[j] = d2;
-        visible[j] = (unsigned char)(all_round | cone | (d2 <= near2));
-    };
-    for (int j = 0; j < TP_NUM_PLAYERS; ++j) classify(j, st.player_pos[j][0], st.player_pos[j][1]);
-    classify(TP_NUM_PLAYERS, st.ball_pos[0], st.ball_pos[1]);
+    const int32_t round_all = all_round ? 1 : 0;
+    for (int j = 0; j < TP_NUM_PLAYERS; ++j) {
+        float x = st.player_pos[j][0] - sx, y = st.player_pos[j][1] - sy;
+        rx[j] = x;
+        ry[j] = y;
+        rd2[j] = x * x + y * y;
+    }
+    rx[TP_NUM_PLAYERS] = st.ball_pos[0] - sx;
+    ry[TP_NUM_PLAYERS] = st.ball_pos[1] - sy;
+    rd2[TP_NUM_PLAYERS] = rx[TP_NUM_PLAYERS] * rx[TP_NUM_PLAYERS] + ry[TP_NUM_PLAYERS] * ry[TP_NUM_PLAYERS];
+    if (wide_cone) {
+        for (int j = 0; j <= TP_NUM_PLAYERS; ++j) {
+            float dot = rx[j] * fx + ry[j] * fy, d2 = rd2[j];
+            visible[j] = round_all | int32_t(dot >= 0.0f) | int32_t(dot * dot <= d2 * c2) | int32_t(d2 <= near2);
+        }
+    } else {
+        for (int j = 0; j <= TP_NUM_PLAYERS; ++j) {
+            float dot = rx[j] * fx + ry[j] * fy, d2 = rd2[j];
+            visible[j] = (int32_t(dot > 0.0f) & int32_t(dot * dot >= d2 * c2)) | int32_t(d2 <= near2);
+        }
+    }
     visible[i] = 0;
     // The server's view of an object at rel from the player: quantised distance and direction.
     auto observe = [&](int j, float &d) {
