@@ -127,7 +127,8 @@ class Replay:
 
     # ---- on disk ----
     def save(self, path: str | os.PathLike) -> Path:
-        """Writes ``path`` (.npz, compressed columns of differences; see the module's doc)."""
+        """Writes ``path`` (.npz, compressed columns of differences; see the module's doc), whole or not at
+        all (a temporary file renamed)."""
         path = Path(path)
         cols = {}
         for name in _COLUMNS:
@@ -137,8 +138,14 @@ class Replay:
                 d[1:] = a[1:] - a[:-1]          # wraps in the column's integer type: exact round trip
             cols[name] = np.ascontiguousarray(np.moveaxis(d, 0, -1))   # each series contiguous in time
         header = np.frombuffer(json.dumps(self.meta, separators=(",", ":")).encode(), np.uint8)
-        with open(path, "wb") as f:
-            np.savez_compressed(f, meta=header, **cols)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        try:
+            with open(tmp, "wb") as f:
+                np.savez_compressed(f, meta=header, **cols)
+            os.replace(tmp, path)
+        except BaseException:
+            tmp.unlink(missing_ok=True)
+            raise
         return path
 
     @classmethod
