@@ -4,7 +4,7 @@
 // All of it is computed from the kicker's own world model, in its team frame.
 #include <algorithm>
 
-#include "match.hpp"
+#include "features.hpp"
 
 namespace tp {
 
@@ -39,110 +39,221 @@ float Match::heur_index(int i, Vec2 from, Vec2 to) const {
     return index;
 }
 
-// The pass attributes (TP_NUM_PASS_ATTRS = 200) of a kick from the kicker's ball toward target T:
-//   [0, 16)    the kick: kicker x, y; target x, y; length; direction; |angle to the body|; target to
-//              the opponent goal, to our goal; kicker to the opponent goal; ball confidence; stamina
-//              fraction; opponents known; teammates known; target to the touch line; to the end line
-//   [16, 104)  the 11 opponents, nearest the kicker first, 8 each (below)
-//   [104, 184) the 10 teammates, nearest the kicker first, 8 each
-//   [184, 200) counts and extremes: opponents / teammates inside cones of 10, 20, 30 deg around the
-//              line (within its length + 5 m); opponents / teammates within 5 and 10 m of the target;
-//              the nearest opponent to the line segment; the best opponent and teammate interception
-//              margins; the nearest opponent and teammate to the target; the nearest opponent to the kicker
-// A player's 8: distance to the kicker; |angle| off the line at the kicker (deg); distance to the target;
-// |angle| off the line at the target (deg); distance to the segment; position along the line (m);
-// interception margin = its time to the line - the ball's time to the same point (cycles; negative: it
-// gets there first); confidence. Unknown players get the sentinels 150, 180, 150, 180, 150, -100, 100, 0.
+KickPlan plan_kick(const Match &m, int i, Vec2 T) {
+    const int t = team_of(i);
+    const WorldModel &w = m.brain[i].wm;
+    const Vec2 B = m.to_team(t, w.ball.pos);
+    KickPlan k;
+    if (T.x >= m.half_len - 0.01f && std::fabs(T.y) < m.P.goal_width / 2) {
+        const int og = m.team[1 - t].goalie_player;
+        float gy = og >= 0 && w.player[og].seen >= 0 ? m.to_team(t, w.player[og].pos).y : -m.to_team(t, w.self_pos).y;
+        k.aim = Vec2(m.half_len, (gy > 0 ? -1.0f : 1.0f) * std::max(0.0f, m.P.goal_width / 2 - 0.7f));
+        k.speed = m.P.power_max * m.P.kick_power_rate;
+        if (m.P.ball_speed_max > 0) k.speed = std::min(k.speed, m.P.ball_speed_max);
+        k.shot = true;
+    } else {
+        k.aim = T;
+        k.speed = m.kick_speed_for(dist(T, B));
+        k.shot = false;
+    }
+    return k;
+}
+
+namespace {
+
+constexpr float kNever = 100.0f;   // cycles: "cannot get there" (beyond the kMaxPredict-cycle horizon)
+
+// The kicked ball's distance along its line after k cycles, k = 0..kMaxPredict (kick in the first cycle).
+struct BallRun {
+    float s[kMaxPredict + 1];
+    int k_end;        // last cycle the ball is still on the pitch (<= kMaxPredict)
+    float t_out;      // cycles until it leaves the pitch, kNever if it stays on within the horizon
+    float t_target;   // cycles until it has travelled the distance to the target, kNever if it stops short
+};
+
+void run_ball(const Match &m, Vec2 B, Vec2 u, float v0, float L, BallRun &r) {
+    const float hl = m.half_len, hw = m.half_wid, d = m.P.ball_decay;
+    float s = 0, v = v0;
+    r.k_end = kMaxPredict;
+    r.t_out = kNever;
+    r.t_target = kNever;
+    for (int k = 0; k <= kMaxPredict; ++k) {
+        r.s[k] = s;
+        if (r.t_target == kNever && s >= L) r.t_target = float(k);
+        Vec2 p = B + u * s;
+        if (k > 0 && (std::fabs(p.x) > hl || std::fabs(p.y) > hw)) {
+            r.k_end = k - 1;
+            r.t_out = float(k);
+            for (int j = k + 1; j <= kMaxPredict; ++j) r.s[j] = s;
+            break;
+        }
+        s += v;
+        v *= d;
+    }
+}
+
+// The first cycle at which a fresh player at along-line position a and offset h from the line (from the
+// ball) can be within `radius` of the running ball, kNever if not while it is on the pitch. reach[k] is
+// the distance a player covers in k cycles (one lost to turning), the same table the brains use.
+float intercept_cycle(const Match &m, const BallRun &r, float a, float h, float radius) {
+    const float *reach = m.reach;
+    // reach[] grows, and the offset h alone needs reach[k] + radius >= h: start from that k.
+    int lo = 0, hi = r.k_end + 1;
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (reach[mid] + radius >= h) hi = mid; else lo = mid + 1;
+    }
+    const float h2 = h * h;
+    for (int k = lo; k <= r.k_end; ++k) {
+        float ds = r.s[k] - a, lim = reach[k] + radius;
+        if (ds * ds + h2 <= lim * lim) return float(k);
+    }
+    return kNever;
+}
+
+}  // namespace
+
+// The pass attributes (TP_NUM_PASS_ATTRS = 200) of a kick from the kicker's ball B toward target T, all
+// from the kicker's world model in its team frame (x toward the opponent goal). The kick is what
+// plan_kick says the kick skill will do (for a shot: the aim point at the far post, full power).
+//   [0, 16)    the kick: kicker x, y (m); target x, y (m); length |T - B| (m); direction (deg); |angle of the
+//              kick off the kicker's body| (deg); target to the opponent goal, to our goal (m); kicker to the
+//              opponent goal (m); ball confidence [0, 1]; stamina fraction [0, 1]; opponents known;
+//              teammates known; target to the nearest touch line, to the nearest end line (m)
+//   [16, 104)  the 11 opponents, 8 each (below), the one who can get to the ball first first
+//   [104, 184) the 10 teammates, 8 each, in the same order
+//   [184, 200) counts and summaries:
+//              184-186 opponents inside cones of 10, 20, 30 deg around the kick line at B (up to L + 5 m);
+//              187 teammates inside the 20 deg cone; 188, 189 opponents within 5, 10 m of T; 190, 191
+//              teammates within 5, 10 m of T; 192 the nearest opponent to the kick segment (m); 193 the
+//              kick speed (m/cycle); 194 kicks the skill needs (one more when the ball must first go round
+//              the kicker's body); 195 cycles for the ball to travel |T - B| (100 if it stops short); 196
+//              cycles until the ball leaves the pitch (100 if it stays on for 80 cycles); 197 the race
+//              margin, first opponent's interception cycle - min(first teammate's, 195) (cycles; > 0 favours
+//              success); 198 opponents who can get to the ball before it has travelled |T - B|; 199
+//              teammates who can get to it before the first opponent
+// A player's 8: distance to B (m); |angle| off the kick line at B (deg); distance to T (m); |angle| off the
+// line at T (deg); distance to the kick segment (m); position along the line from B (m, < 0 behind);
+// interception cycle: the first cycle at which it could be within kickable area of the running ball, if
+// it ran at once at full speed (the brains' own reach table; 100: not while the ball is on the pitch);
+// confidence of the estimate. Unknown players (confidence below kMinConf) get 150, 180, 150, 180, 150,
+// -100, 100, 0. Ties of the interception cycle go to the nearer player.
 void Match::pass_attributes(int i, Vec2 T, float *out) const {
     const int t = team_of(i);
     const WorldModel &w = brain[i].wm;
     const Vec2 S = to_team(t, w.self_pos), B = to_team(t, w.ball.pos);
+    const KickPlan kick = plan_kick(*this, i, T);
     const Vec2 goal_o(half_len, 0), goal_l(-half_len, 0);
-    Vec2 d = T - B;
-    float L = d.len();
-    Vec2 u = L > 1e-3f ? d * (1.0f / L) : Vec2(1, 0);
-    float body_team = w.self_body + (st.attack_sign[t] > 0 ? 0.0f : 180.0f);
-    const float v0 = kick_speed_for(L);
-    const float decay = P.ball_decay;
-    const float top_speed = std::max(0.1f, reach[kMaxPredict] - reach[kMaxPredict - 1]);
+    const Vec2 d = T - B;
+    const float L = d.len();
+    const float dir = L > 1e-3f ? angle_deg(d) : 0.0f;
+    const Vec2 u = L > 1e-3f ? d * (1.0f / L) : Vec2(1, 0);
+    const Vec2 da = kick.aim - B;
+    const float La = da.len();
+    const Vec2 ua = La > 1e-3f ? da * (1.0f / La) : u;   // the ball's actual line (differs for a shot)
+    const float body_team = w.self_body + (st.attack_sign[t] > 0 ? 0.0f : 180.0f);
 
-    auto ball_time = [&](float s) {  // cycles for the kicked ball to travel s metres
-        if (s <= 0) return 0.0f;
-        if (decay >= 1.0f) return s / std::max(1e-3f, v0);
-        float x = 1.0f - s * (1.0f - decay) / std::max(1e-3f, v0);
-        if (x <= 1e-4f) return 200.0f;
-        return std::min(200.0f, std::log(x) / std::log(decay));
-    };
+    BallRun run;
+    run_ball(*this, B, ua, kick.speed, La, run);
 
-    struct Other { float key; Vec2 p; float c; };
-    Other opps[TP_NUM_PLAYERS], mates[TP_NUM_PLAYERS];
+    // Everyone the kicker knows about, with the geometry of the kick line.
+    struct Other { float icpt, dk, ang_k, dt, ang_t, seg, s, off, c; };
+    Other opps[TP_TEAM_SIZE], mates[TP_TEAM_SIZE];
     int no = 0, nm = 0;
     for (int k = 0; k < TP_NUM_PLAYERS; ++k) {
         if (k == i) continue;
         const Estimate &e = w.player[k];
         float c = conf(e.seen);
         if (c < kMinConf) continue;
-        Vec2 p = to_team(t, e.pos);
-        Other oth{dist2(p, S), p, c};
-        if (team_of(k) == t) mates[nm++] = oth; else opps[no++] = oth;
+        const Vec2 p = to_team(t, e.pos), r = p - B, rt = p - T;
+        Other o;
+        o.dk = r.len();
+        o.s = r.dot(u);
+        o.off = std::fabs(r.cross(u));
+        o.dt = rt.len();
+        o.ang_k = o.dk > 1e-3f ? std::fabs(norm_deg(angle_deg(r) - dir)) : 0.0f;
+        o.ang_t = o.dt > 1e-3f ? std::fabs(norm_deg(angle_deg(rt) - dir - 180.0f)) : 0.0f;
+        o.seg = o.s < 0 ? o.dk : (o.s > L ? o.dt : o.off);
+        o.icpt = intercept_cycle(*this, run, r.dot(ua), std::fabs(r.cross(ua)), kickable_area);
+        o.c = c;
+        if (team_of(k) == t) mates[nm++] = o; else opps[no++] = o;
     }
-    auto by_key = [](const Other &a, const Other &b) { return a.key < b.key; };
-    std::sort(opps, opps + no, by_key);
-    std::sort(mates, mates + nm, by_key);
+    // Insertion sort (at most 11 entries), the one who gets to the ball first first.
+    auto sort_by_interception = [](Other *o, int n) {
+        for (int a = 1; a < n; ++a) {
+            Other x = o[a];
+            int b = a;
+            for (; b > 0 && (x.icpt < o[b - 1].icpt || (x.icpt == o[b - 1].icpt && x.dk < o[b - 1].dk)); --b) o[b] = o[b - 1];
+            o[b] = x;
+        }
+    };
+    sort_by_interception(opps, no);
+    sort_by_interception(mates, nm);
 
     float *g = out;
     g[0] = S.x; g[1] = S.y; g[2] = T.x; g[3] = T.y; g[4] = L;
-    g[5] = angle_deg(u);
-    g[6] = std::fabs(norm_deg(angle_deg(u) - body_team));
+    g[5] = dir;
+    g[6] = std::fabs(norm_deg(dir - body_team));
     g[7] = dist(T, goal_o); g[8] = dist(T, goal_l); g[9] = dist(S, goal_o);
     g[10] = conf(w.ball.seen);
     g[11] = st.player_stamina[i] / P.stamina_max;
     g[12] = float(no); g[13] = float(nm);
     g[14] = half_wid - std::fabs(T.y); g[15] = half_len - std::fabs(T.x);
 
-    float cone[2][3] = {{0, 0, 0}, {0, 0, 0}}, near_t[2][2] = {{0, 0}, {0, 0}};
-    float min_seg_opp = 150.0f, best_margin[2] = {100.0f, 100.0f}, nearest_t[2] = {150.0f, 150.0f};
-    float nearest_kicker_opp = 150.0f;
     const float tan_cone[3] = {std::tan(10 * kDeg), std::tan(20 * kDeg), std::tan(30 * kDeg)};
-
+    float cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}}, min_seg_opp = 150.0f;
     auto block = [&](float *b, const Other *o, int side) {
         if (!o) {
-            const float sentinel[8] = {150, 180, 150, 180, 150, -100, 100, 0};
+            const float sentinel[8] = {150, 180, 150, 180, 150, -100, kNever, 0};
             std::memcpy(b, sentinel, sizeof sentinel);
             return;
         }
-        Vec2 r = o->p - B;
-        float dk = r.len(), s = r.dot(u), off = std::fabs(r.cross(u));
-        Vec2 rt = o->p - T;
-        float dt = rt.len();
-        float ang_k = dk > 1e-3f ? std::fabs(norm_deg(angle_deg(r) - angle_deg(u))) : 0.0f;
-        float ang_t = dt > 1e-3f ? std::fabs(norm_deg(angle_deg(rt) - angle_deg(-u))) : 0.0f;
-        float seg = s < 0 ? dk : (s > L ? dt : off);
-        float proj = clampf(s, 0.0f, L);
-        float margin = std::max(0.0f, off - kickable_area) / top_speed - ball_time(proj);
-        b[0] = dk; b[1] = ang_k; b[2] = dt; b[3] = ang_t; b[4] = seg; b[5] = s; b[6] = margin; b[7] = o->c;
-        if (s > 0 && s < L + 5.0f)
+        b[0] = o->dk; b[1] = o->ang_k; b[2] = o->dt; b[3] = o->ang_t; b[4] = o->seg; b[5] = o->s;
+        b[6] = o->icpt; b[7] = o->c;
+        const bool ahead = o->s > 0 && o->s < L + 5.0f;
+        if (side == 0) {
             for (int c = 0; c < 3; ++c)
-                if (off <= s * tan_cone[c]) cone[side][c] += 1;
-        if (dt <= 5.0f) near_t[side][0] += 1;
-        if (dt <= 10.0f) near_t[side][1] += 1;
-        if (side == 0) { min_seg_opp = std::min(min_seg_opp, seg); nearest_kicker_opp = std::min(nearest_kicker_opp, dk); }
-        if (s >= 0 && s <= L) best_margin[side] = std::min(best_margin[side], margin);
-        nearest_t[side] = std::min(nearest_t[side], dt);
+                if (ahead && o->off <= o->s * tan_cone[c]) cone_opp[c] += 1;
+            min_seg_opp = std::min(min_seg_opp, o->seg);
+        } else if (ahead && o->off <= o->s * tan_cone[1]) {
+            cone_mate += 1;
+        }
+        if (o->dt <= 5.0f) near_t[side][0] += 1;
+        if (o->dt <= 10.0f) near_t[side][1] += 1;
     };
     for (int k = 0; k < TP_TEAM_SIZE; ++k) block(out + 16 + 8 * k, k < no ? &opps[k] : nullptr, 0);
     for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) block(out + 104 + 8 * k, k < nm ? &mates[k] : nullptr, 1);
+
+    // The kick skill's cost: the power factor of the ball's place relative to the body (the server's kick
+    // model), and one extra kick when the line from the ball runs through the kicker.
+    const Vec2 rel = B - S, sb = S - B;
+    const float rd = rel.len();
+    const float gap = std::max(0.0f, rd - P.player_size - P.ball_size);
+    const float dir_diff = rd > 0 ? std::fabs(norm_deg(angle_deg(rel) - body_team)) : 0.0f;
+    const float factor = std::max(0.0f, 1.0f - 0.25f * dir_diff / 180.0f - 0.25f * gap / P.kickable_margin);
+    const float eff = P.power_max * P.kick_power_rate * factor;
+    const float along = sb.dot(ua), body_r = P.player_size + P.ball_size + 0.05f;
+    const bool through_body = along > 0 && (sb - ua * along).len2() < body_r * body_r;
+    const float kicks = (eff > 1e-6f ? std::ceil(kick.speed / eff - 1e-4f) : 10.0f) + (through_body ? 1.0f : 0.0f);
+
+    const float t_opp = no > 0 ? opps[0].icpt : kNever, t_mate = nm > 0 ? mates[0].icpt : kNever;
+    float opp_before_target = 0, mates_before_opp = 0;
+    for (int k = 0; k < no; ++k) opp_before_target += opps[k].icpt < run.t_target ? 1.0f : 0.0f;
+    for (int k = 0; k < nm; ++k) mates_before_opp += mates[k].icpt < t_opp ? 1.0f : 0.0f;
+
     float *c = out + 184;
-    for (int s = 0; s < 2; ++s)
-        for (int k = 0; k < 3; ++k) *c++ = cone[s][k];
-    for (int s = 0; s < 2; ++s)
-        for (int k = 0; k < 2; ++k) *c++ = near_t[s][k];
+    *c++ = cone_opp[0]; *c++ = cone_opp[1]; *c++ = cone_opp[2];
+    *c++ = cone_mate;
+    *c++ = near_t[0][0]; *c++ = near_t[0][1];
+    *c++ = near_t[1][0]; *c++ = near_t[1][1];
     *c++ = min_seg_opp;
-    *c++ = best_margin[0];
-    *c++ = best_margin[1];
-    *c++ = nearest_t[0];
-    *c++ = nearest_t[1];
-    *c++ = nearest_kicker_opp;
+    *c++ = kick.speed;
+    *c++ = kicks;
+    *c++ = run.t_target;
+    *c++ = run.t_out;
+    *c++ = t_opp - std::min(t_mate, run.t_target);
+    *c++ = opp_before_target;
+    *c++ = mates_before_opp;
 }
 
 float Match::pass_model_eval(int t, const float *attrs) const {
