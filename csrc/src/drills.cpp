@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <memory>
 
-#include "match.hpp"
+#include "features.hpp"
 
 namespace tp {
 
@@ -29,7 +29,7 @@ void drill_def_default(tp_drill_def &d, int preset) {
     d.n_targets = t.n_targets;
     std::memcpy(d.targets, t.targets, sizeof t.targets);
     d.target_mode = 0;
-    d.warmup_cycles = 6;
+    d.warmup_cycles = 10;
     d.reach_radius_x100 = 300;
 }
 
@@ -102,29 +102,69 @@ static int run_drill(const tp_drill_def &d, int64_t index, float *attrs, float *
     if (!m->init(md, err, sizeof err)) return -1;
     m->trainer_mode(TP_MODE_PLAY_ON, -1);
 
+    // The layout: the passer with the ball at its feet, the others around it (not on the ball, not on top
+    // of one another), facing the ball give or take 90 degrees as players who follow the play do.
     const int passer = passer_f;
-    Vec2 ps(r.uniform(d.region_min[0], d.region_max[0]), r.uniform(d.region_min[1], d.region_max[1]));
-    float pbody = r.uniform(-180, 180);
+    const Vec2 ps(r.uniform(d.region_min[0], d.region_max[0]), r.uniform(d.region_min[1], d.region_max[1]));
+    const float pbody = r.uniform(-180, 180);
     m->trainer_player(passer, ps.x, ps.y, 0, 0, pbody);
-    auto around = [&]() {
-        float rad = d.radius * std::sqrt(r.uniform()), ang = r.uniform(-180, 180);
-        Vec2 p = ps + polar(std::max(rad, 2.0f), ang);
-        return Vec2(clampf(p.x, -hl + 1, hl - 1), clampf(p.y, -hw + 1, hw - 1));
-    };
+    const Vec2 bp = ps + polar(m->P.player_size + m->P.ball_size + 0.4f * m->P.kickable_margin,
+                               pbody + r.uniform(-60, 60));
+    m->trainer_ball(bp.x, bp.y, 0, 0);
+    Vec2 placed[TP_NUM_PLAYERS];
+    int n_placed = 0;
+    placed[n_placed++] = ps;
+    const float clear_ball = m->P.player_size + m->P.ball_size + 0.5f, clear_player = 2.0f * m->P.player_size + 0.2f;
     for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
         if (i == passer || !m->st.player_active[i]) continue;
-        Vec2 p = around();
-        if (i == m->team[1].goalie_player) p = Vec2(hl - 1.5f, clampf(ps.y * 0.1f, -3, 3));
-        m->trainer_player(i, p.x, p.y, 0, 0, r.uniform(-180, 180));
+        Vec2 p;
+        if (i == m->team[1].goalie_player) {
+            p = Vec2(hl - 1.5f, clampf(ps.y * 0.1f, -3, 3));
+        } else {
+            for (int attempt = 0; attempt < 8; ++attempt) {  // the last draw stands if all are crowded
+                float rad = std::max(2.0f, d.radius * std::sqrt(r.uniform())), ang = r.uniform(-180, 180);
+                p = ps + polar(rad, ang);
+                p = Vec2(clampf(p.x, -hl + 1, hl - 1), clampf(p.y, -hw + 1, hw - 1));
+                bool ok = dist(p, bp) >= clear_ball;
+                for (int k = 0; k < n_placed && ok; ++k) ok = dist(p, placed[k]) >= clear_player;
+                if (ok) break;
+            }
+        }
+        placed[n_placed++] = p;
+        m->trainer_player(i, p.x, p.y, 0, 0, norm_deg(angle_deg(bp - p) + r.uniform(-90, 90)));
     }
-    Vec2 bp = ps + polar(m->P.player_size + m->P.ball_size + 0.4f * m->P.kickable_margin, pbody + r.uniform(-60, 60));
-    m->trainer_ball(bp.x, bp.y, 0, 0);
-
-    // Warm-up: everyone holds still and looks; the passer sweeps its neck across its view.
+    // Memories start blank (the match's first look was at the kick-off positions): what anyone knows
+    // comes from the warm-up's sights.
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+        WorldModel &w = m->brain[i].wm;
+        w.ball = Estimate();
+        for (Estimate &e : w.player) e = Estimate();
+        w.sights = 0;
+    }
+    // Warm-up: everyone holds still and looks. The passer looks around, one direction per sight: left,
+    // ahead and right with its neck, then behind (a half turn of the body), then turns back to face the
+    // ball as before and keeps sweeping its neck; the last cycle turns back if it is not facing forward
+    // yet. The others turn their necks toward the ball, as players who have been following it would.
+    const int first_sight = m->brain[passer].wm.sights;
+    bool turned = false;
     for (int c = 0; c < d.warmup_cycles; ++c) {
         std::memset(m->cmd, 0, sizeof m->cmd);
-        float want = float(c % 3 - 1) * m->P.neck_max;
-        m->cmd[passer].neck = clampf(want - m->st.player_neck[passer], m->P.neck_moment_min, m->P.neck_moment_max);
+        for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+            if (!m->st.player_active[i] || i == passer) continue;
+            float want = clampf(norm_deg(angle_deg(bp - m->ppos(i)) - m->st.player_body[i]), m->P.neck_min, m->P.neck_max);
+            m->cmd[i].neck = clampf(want - m->st.player_neck[i], m->P.neck_moment_min, m->P.neck_moment_max);
+        }
+        const int seen = m->brain[passer].wm.sights - first_sight;
+        const bool last = c == d.warmup_cycles - 1;
+        float neck = float(seen % 3 - 1) * m->P.neck_max;
+        tp_command &pc = m->cmd[passer];
+        if ((seen == 3 && !turned && !last) || (turned && (seen >= 4 || last))) {
+            pc.kind = TP_CMD_TURN;   // at rest a turn is exact: moment = angle
+            pc.a = turned ? -180.0f : 180.0f;
+            turned = !turned;
+            neck = 0;
+        }
+        pc.neck = clampf(neck - m->st.player_neck[passer], m->P.neck_moment_min, m->P.neck_moment_max);
         m->cycle();
     }
     // The target: a kick target, or (target_mode 1, half the time) a teammate.
@@ -140,10 +180,9 @@ static int run_drill(const tp_drill_def &d, int64_t index, float *attrs, float *
     const Vec2 ball_wm = m->brain[passer].wm.ball.pos;
     m->pass_attributes(passer, target, attrs);
     if (heur) *heur = m->heur_index(passer, ball_wm, target);
-    const bool at_goal = target.x >= hl - 0.01f && std::fabs(target.y) < m->P.goal_width / 2;
-    float speed = at_goal ? m->P.power_max * m->P.kick_power_rate : m->kick_speed_for(dist(target, ball_wm));
-    if (m->P.ball_speed_max > 0) speed = std::min(speed, m->P.ball_speed_max);
-    m->start_kick(passer, target, speed);
+    // The kick, as a game's kick toward this target (a shot when it is the opponent goal).
+    const KickPlan kick = plan_kick(*m, passer, target);
+    m->start_kick(passer, kick.aim, kick.speed);
     m->team[0].last_kicker = passer;
     m->team[0].last_kick_cycle = m->st.cycle;
 
@@ -153,10 +192,10 @@ static int run_drill(const tp_drill_def &d, int64_t index, float *attrs, float *
     for (c = 1; c <= d.params.drill_max_cycles; ++c) {
         m->think();
         m->cycle();
-        if (m->st.play_mode == TP_MODE_GOAL) { label = m->st.mode_team == 0 && at_goal ? 1 : 0; break; }
+        if (m->st.play_mode == TP_MODE_GOAL) { label = m->st.mode_team == 0 && kick.shot ? 1 : 0; break; }
         if (m->st.play_mode != TP_MODE_PLAY_ON) { label = 0; break; }  // out of bounds or a catch
         Vec2 b = m->bpos();
-        if (!at_goal && dist2(b, target) <= reach2) { label = 1; break; }
+        if (!kick.shot && dist2(b, target) <= reach2) { label = 1; break; }
         // Who gets the ball first (the passer itself does not count).
         float best = 1e18f;
         int who = -1;
