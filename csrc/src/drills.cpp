@@ -1,12 +1,15 @@
 // drills.cpp -- passing drills: the training data of the pass model (the layer below TPOT-RL).
 //
 // A drill: the passer (team 0) stands with the ball at its feet somewhere in the region; teammates and
-// opponents are placed uniformly within `radius` of it; everyone holds still for warmup_cycles while
-// perceiving (the passer sweeps its neck), so that the passer's world model is partial and noisy as in
-// a game. Then the passer kicks toward the drill's target with the game's kick skill, and every player
-// plays on with the game's skills. Success: a teammate gets the ball first, or the ball comes within
-// reach_radius of the target (a goal, when the target is the opponent goal). Failure: an opponent gets it
-// first, the ball goes out, or nothing decides within drill_max_cycles.
+// opponents are placed uniformly within `radius` of it (none on the ball or on another player), facing
+// the ball give or take 90 degrees. Memories start blank. Everyone holds still for warmup_cycles while
+// perceiving: the passer looks around (left, ahead, right, behind), the others follow the ball with their
+// necks, so that the passer's world model is partial and noisy as in a game. Then the passer kicks toward
+// the drill's target as in a game (plan_kick: a pass that arrives with pass_end_speed, or a shot at the
+// far post), and every player plays on with the game's skills. Success: a teammate gets the ball first
+// (within its kickable area), or the ball comes within reach_radius of the target (a goal, when the
+// target is the opponent goal). Failure: an opponent gets it first, it comes back to the passer, it goes
+// out (or the goalie catches it), or nothing decides within drill_max_cycles.
 #include <algorithm>
 #include <memory>
 
@@ -95,11 +98,18 @@ static int run_drill(const tp_drill_def &d, int64_t index, float *attrs, float *
     md.team[0].goalie = -1;
     md.team[0].active = mask0;
     md.team[1].goalie = 0;  // an opponent goalie takes part when position 0 was drawn
-    md.team[1].active = mask1;
+    // A team def's active mask 0 means "all 11": a drill without opponents builds one and removes it.
+    md.team[1].active = mask1 != 0 ? mask1 : 1 << 1;
     md.seed = r.next();
     auto m = std::make_unique<Match>();
     char err[TP_ERROR_LEN];
     if (!m->init(md, err, sizeof err)) return -1;
+    if (mask1 == 0) {  // as Match::build_world removes a player: disabled, far outside the pitch
+        const int j = TP_TEAM_SIZE + 1;
+        m->st.player_active[j] = 0;
+        m->body_player[j]->SetEnabled(false);
+        m->place_player(j, Vec2(0, m->half_wid + m->P.pitch_margin + 10.0f + float(j)), 0);
+    }
     m->trainer_mode(TP_MODE_PLAY_ON, -1);
 
     // The layout: the passer with the ball at its feet, the others around it (not on the ball, not on top
@@ -189,6 +199,7 @@ static int run_drill(const tp_drill_def &d, int64_t index, float *attrs, float *
     const float reach2 = (d.reach_radius_x100 / 100.0f) * (d.reach_radius_x100 / 100.0f);
     const float ka2 = m->kickable_area * m->kickable_area;
     int label = TP_DRILL_FAILURE, c = 0;
+    bool left_passer = false;   // the ball has been out of the passer's kickable area since the kick
     for (c = 1; c <= d.params.drill_max_cycles; ++c) {
         m->think();
         m->cycle();
@@ -196,15 +207,18 @@ static int run_drill(const tp_drill_def &d, int64_t index, float *attrs, float *
         if (m->st.play_mode != TP_MODE_PLAY_ON) { label = 0; break; }  // out of bounds or a catch
         Vec2 b = m->bpos();
         if (!kick.shot && dist2(b, target) <= reach2) { label = 1; break; }
-        // Who gets the ball first (the passer itself does not count).
+        // Who gets the ball first: a teammate (success), an opponent, or the passer once the ball has left it
+        // (the pass came back: nobody took it, it did not reach the target).
+        const bool passer_has = dist2(m->ppos(passer), b) <= ka2;
+        if (!passer_has) left_passer = true;
         float best = 1e18f;
         int who = -1;
         for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
-            if (i == passer || !m->st.player_active[i]) continue;
+            if ((i == passer && !left_passer) || !m->st.player_active[i]) continue;
             float d2 = dist2(m->ppos(i), b);
             if (d2 <= ka2 && d2 < best) { best = d2; who = i; }
         }
-        if (who >= 0) { label = team_of(who) == 0 ? 1 : 0; break; }
+        if (who >= 0) { label = who != passer && team_of(who) == 0 ? 1 : 0; break; }
     }
     if (cycles_out) *cycles_out = std::min(c, int(d.params.drill_max_cycles));
     return label;
