@@ -65,31 +65,40 @@ constexpr float kNever = 100.0f;   // cycles: "cannot get there" (beyond the kMa
 
 // The kicked ball's distance along its line after k cycles, k = 0..kMaxPredict (kick in the first cycle).
 struct BallRun {
-    float s[kMaxPredict + 1];
+    float s[kMaxPredict + 1];   // m, valid for k = 0..k_end
+    float lead[kMaxPredict + 1];    // max over j >= k of reach[j] - s[j]: how far behind B a player may start
     int k_end;        // last cycle the ball is still on the pitch (<= kMaxPredict)
     float t_out;      // cycles until it leaves the pitch, kNever if it stays on within the horizon
     float t_target;   // cycles until it has travelled the distance to the target, kNever if it stops short
 };
 
 void run_ball(const Match &m, Vec2 B, Vec2 u, float v0, float L, BallRun &r) {
+    // Where the line leaves the pitch, as a distance along it from B.
     const float hl = m.half_len, hw = m.half_wid, d = m.P.ball_decay;
+    float s_out = 1e30f;
+    if (u.x > 1e-6f) s_out = std::min(s_out, (hl - B.x) / u.x);
+    if (u.x < -1e-6f) s_out = std::min(s_out, (-hl - B.x) / u.x);
+    if (u.y > 1e-6f) s_out = std::min(s_out, (hw - B.y) / u.y);
+    if (u.y < -1e-6f) s_out = std::min(s_out, (-hw - B.y) / u.y);
+    s_out = std::max(0.0f, s_out);
     float s = 0, v = v0;
     r.k_end = kMaxPredict;
     r.t_out = kNever;
     r.t_target = kNever;
     for (int k = 0; k <= kMaxPredict; ++k) {
         r.s[k] = s;
+        // A target on a line is reached in the cycle the ball crosses it.
         if (r.t_target == kNever && s >= L) r.t_target = float(k);
-        Vec2 p = B + u * s;
-        if (k > 0 && (std::fabs(p.x) > hl || std::fabs(p.y) > hw)) {
+        if (k > 0 && s > s_out) {
             r.k_end = k - 1;
             r.t_out = float(k);
-            for (int j = k + 1; j <= kMaxPredict; ++j) r.s[j] = s;
             break;
         }
         s += v;
         v *= d;
     }
+    float lead = -1e30f;
+    for (int k = r.k_end; k >= 0; --k) r.lead[k] = lead = std::max(lead, m.reach[k] - r.s[k]);
 }
 
 // The first cycle at which a fresh player at along-line position a and offset h from the line (from the
@@ -97,14 +106,18 @@ void run_ball(const Match &m, Vec2 B, Vec2 u, float v0, float L, BallRun &r) {
 // the distance a player covers in k cycles (one lost to turning), the same table the brains use.
 float intercept_cycle(const Match &m, const BallRun &r, float a, float h, float radius) {
     const float *reach = m.reach;
-    // reach[] grows, and the offset h alone needs reach[k] + radius >= h: start from that k.
+    // Two bounds on k cut the search short. Both reach[k] and s[k] + reach[k] grow with k, and a player
+    // needs reach[k] + radius >= h (its offset) and s[k] + reach[k] + radius >= a (to meet a ball that has
+    // not passed it yet): the first k that meets both is where the search starts.
     int lo = 0, hi = r.k_end + 1;
     while (lo < hi) {
         int mid = (lo + hi) / 2;
-        if (reach[mid] + radius >= h) hi = mid; else lo = mid + 1;
+        if (reach[mid] + radius >= h && r.s[mid] + reach[mid] + radius >= a) hi = mid; else lo = mid + 1;
     }
-    const float h2 = h * h;
-    for (int k = lo; k <= r.k_end; ++k) {
+    // And a player behind the ball needs reach[k] - s[k] >= -a - radius at some k to come: lead[] says
+    // whether any later cycle still allows that.
+    const float behind = -a - radius, h2 = h * h;
+    for (int k = lo; k <= r.k_end && r.lead[k] >= behind; ++k) {
         float ds = r.s[k] - a, lim = reach[k] + radius;
         if (ds * ds + h2 <= lim * lim) return float(k);
     }
@@ -165,16 +178,18 @@ void Match::pass_attributes(int i, Vec2 T, float *out) const {
         const Estimate &e = w.player[k];
         float c = conf(e.seen);
         if (c < kMinConf) continue;
-        const Vec2 p = to_team(t, e.pos), r = p - B, rt = p - T;
+        const Vec2 p = to_team(t, e.pos), r = p - B;
         Other o;
-        o.dk = r.len();
         o.s = r.dot(u);
         o.off = std::fabs(r.cross(u));
-        o.dt = rt.len();
-        o.ang_k = o.dk > 1e-3f ? std::fabs(norm_deg(angle_deg(r) - dir)) : 0.0f;
-        o.ang_t = o.dt > 1e-3f ? std::fabs(norm_deg(angle_deg(rt) - dir - 180.0f)) : 0.0f;
+        o.dk = r.len();
+        const float to_t = L - o.s;   // along the line, from the player's foot point on it to T
+        o.dt = std::sqrt(o.off * o.off + to_t * to_t);
+        o.ang_k = fast_atan2_deg(o.off, o.s);   // [0, 180]: the angle at B between the line and the player
+        o.ang_t = fast_atan2_deg(o.off, to_t);  // the same at T, from the line's back toward B
         o.seg = o.s < 0 ? o.dk : (o.s > L ? o.dt : o.off);
-        o.icpt = intercept_cycle(*this, run, r.dot(ua), std::fabs(r.cross(ua)), kickable_area);
+        o.icpt = kick.shot ? intercept_cycle(*this, run, r.dot(ua), std::fabs(r.cross(ua)), kickable_area)
+                           : intercept_cycle(*this, run, o.s, o.off, kickable_area);
         o.c = c;
         if (team_of(k) == t) mates[nm++] = o; else opps[no++] = o;
     }
