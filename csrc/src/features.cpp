@@ -215,7 +215,7 @@ void Match::pass_attributes(int i, Vec2 T, float *out) const {
     g[12] = float(no); g[13] = float(nm);
     g[14] = half_wid - std::fabs(T.y); g[15] = half_len - std::fabs(T.x);
 
-    const float tan_cone[3] = {std::tan(10 * kDeg), std::tan(20 * kDeg), std::tan(30 * kDeg)};
+    const float tan_cone[3] = {0.17632698f, 0.36397022f, 0.57735026f};   // tan 10, 20, 30 deg
     float cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}}, min_seg_opp = 150.0f;
     auto block = [&](float *b, const Other *o, int side) {
         if (!o) {
