@@ -1,0 +1,289 @@
+"""The learned pass-evaluation feature (e = dt): drills, attributes, the tree's file and its evaluation in
+the core, the training command."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tpot import _core, passdt, passmodel
+from tpot.match import Match, Team
+from tpot.teams import TPOTSpec
+
+ROOT = Path(__file__).resolve().parents[1]
+BLOCK = 8                       # numbers per player in the attributes
+OPP0, MATE0, SUMMARY = 16, 104, 184
+NAME = {n: k for k, n in enumerate(passmodel.ATTRIBUTE_NAMES)}
+
+
+@pytest.fixture(scope="module")
+def small_model(tmp_path_factory):
+    """A model trained by the command on a tiny budget, with its drills and report."""
+    out = tmp_path_factory.mktemp("model") / "m.json"
+    rc = passdt.main(["--drills", "1500", "--seed", "7", "--workers", "2", "--chunk", "200", "--out", str(out),
+                      "--no-progress"])
+    assert rc == 0
+    return out
+
+
+# ---- drills ---------------------------------------------------------------------------------------
+
+def test_drills_do_not_depend_on_chunking_or_processes():
+    cfg = passdt.DrillConfig(seed=11)
+    one = passdt.run_drills(cfg, 48, workers=1, chunk=48)
+    many = passdt.run_drills(cfg, 48, workers=2, chunk=5)
+    part = passdt.run_drills(cfg, 20, first=28, workers=1, chunk=7)
+    for field in ("attrs", "labels", "heur", "cycles"):
+        assert np.array_equal(getattr(one, field), getattr(many, field))
+        assert np.array_equal(getattr(one, field)[28:], getattr(part, field))
+    other = passdt.run_drills(passdt.DrillConfig(seed=12), 48)
+    assert not np.array_equal(one.attrs, other.attrs)
+
+
+def test_an_unobstructed_short_pass_to_a_teammate_succeeds():
+    # One teammate within 8 m, no opponents; half the drills pass to the teammate itself.
+    cfg = passdt.DrillConfig(seed=3, n_mates=(1, 1), n_opps=(0, 0), radius_m=8.0, target_mode="mixed")
+    d = passdt.run_drills(cfg, 300)
+    targets = np.array([list(t) for t in cfg.drill_def().targets][:8], np.float32)
+    to_mate = ~np.any(np.all(d.attrs[:, None, 2:4] == targets[None], axis=2), axis=1)
+    assert 120 < to_mate.sum() < 180
+    assert d.labels[to_mate].mean() >= 0.98
+    assert np.all(d.attrs[:, NAME["opps_known"]] == 0)
+    # No opponent known: every opponent block holds the sentinels.
+    sentinel = [150, 180, 150, 180, 150, -100, 100, 0]
+    assert np.all(d.attrs[:, OPP0:MATE0].reshape(-1, 11, BLOCK) == np.array(sentinel, np.float32))
+
+
+def test_a_pass_into_a_wall_of_opponents_fails():
+    cfg = passdt.DrillConfig(seed=4, n_mates=(0, 0), n_opps=(11, 11), radius_m=4.0)
+    d = passdt.run_drills(cfg, 200)
+    assert d.labels.sum() == 0
+    assert np.median(d.cycles) <= 2
+    assert d.attrs[:, NAME["opps_known"]].mean() > 8
+
+
+def test_labels_agree_with_heur_and_the_race_for_the_ball():
+    d = passdt.run_drills(passdt.DrillConfig(seed=5), 1500, workers=2, chunk=250)
+    assert 0.3 < d.labels.mean() < 0.7
+    clear = d.heur >= 0.5
+    assert d.labels[clear].mean() > d.labels[~clear].mean() + 0.15
+    # A positive race margin (the first opponent comes later than a teammate or the target) mostly succeeds.
+    margin = d.attrs[:, NAME["race_margin"]]
+    assert d.labels[margin > 10].mean() > 0.8
+    assert d.labels[margin < -3].mean() < 0.15
+    assert np.all(np.isfinite(d.attrs))
+    assert np.all((d.cycles >= 1) & (d.cycles <= _core.new_drill_def().params.drill_max_cycles))
+
+
+def test_a_bad_drill_def_is_refused_with_the_cores_message():
+    with pytest.raises(_core.CoreError, match=r"opponents 3..12 must lie within 0..11 with min <= max"):
+        passdt.run_drills(passdt.DrillConfig(n_opps=(3, 12)), 4)
+    with pytest.raises(ValueError, match="unknown target mode 'teammates'"):
+        passdt.DrillConfig(target_mode="teammates").drill_def()
+
+
+def test_attribute_names_follow_the_cores_layout():
+    names = passmodel.ATTRIBUTE_NAMES
+    assert len(names) == len(set(names)) == _core.NUM_PASS_ATTRS
+    assert names[OPP0] == "opp1_dist_ball" and names[MATE0 - 1] == "opp11_conf"
+    assert names[MATE0] == "mate1_dist_ball" and names[SUMMARY - 1] == "mate10_conf"
+    assert names[SUMMARY] == "opps_cone10" and names[-1] == "mates_before_first_opp"
+
+
+def test_attributes_at_a_decision_describe_the_kick():
+    m = Match(Team("external"), Team("random"), seed=2)
+    info = m.run()
+    assert info.reason == "decision"
+    d = info.decisions[0]
+    a = m.pass_attributes(0)
+    assert a.shape == (8, 200)
+    targets = np.array(d["target_pos"][:8])
+    assert np.array_equal(a[:, 2:4], targets)
+    ball = np.array(d["ball_pos"])
+    assert a[:, NAME["kick_length"]] == pytest.approx(np.hypot(*(targets - ball).T), abs=1e-4)
+    # Blocks are ordered by interception cycle.
+    icpt = a[:, OPP0 + 6:MATE0:BLOCK]
+    assert np.all(np.diff(icpt, axis=1) >= 0)
+    assert np.all(a[:, NAME["race_margin"]] == icpt[:, 0] - np.minimum(a[:, MATE0 + 6],
+                                                                       a[:, NAME["ball_cycles_to_target"]]))
+
+
+# ---- the model file -------------------------------------------------------------------------------
+
+def test_float32_thresholds_keep_the_meaning_of_the_test():
+    rng = np.random.default_rng(0)
+    x = rng.normal(0, 10, 2000).astype(np.float32)
+    nxt = np.nextafter(x, np.float32(np.inf))
+    mid = x.astype(np.float64) / 2 + nxt.astype(np.float64) / 2   # sklearn's thresholds: midpoints
+    for t64 in (mid, rng.normal(0, 10, 2000), x.astype(np.float64)):
+        t32 = passmodel.threshold_to_float32(t64)
+        assert t32.dtype == np.float32
+        for probe in (x, nxt, np.nextafter(x, np.float32(-np.inf))):
+            assert np.array_equal(probe <= t32, probe.astype(np.float64) <= t64)
+    # Plain rounding to nearest would get half of the midpoints wrong.
+    assert np.any((nxt <= mid.astype(np.float32)) != (nxt.astype(np.float64) <= mid))
+
+
+def test_the_model_round_trips(small_model, tmp_path):
+    doc = json.loads(small_model.read_text())
+    assert doc["format"] == "tpot-rl-pass-model" and doc["version"] == 1 and doc["n_attributes"] == 200
+    assert doc["attributes"] == list(passmodel.ATTRIBUTE_NAMES)
+    assert doc["training"]["seed"] == 7 and doc["training"]["drills"] == 1500
+    nodes = passmodel.load_nodes(small_model)
+    assert nodes.dtype == _core.PASS_NODE_DTYPE and len(nodes) == len(doc["nodes"]["feature"]) >= 3
+    again = tmp_path / "again.json"
+    passmodel.save_model(again, nodes, doc["training"])
+    assert again.read_text() == small_model.read_text()
+    assert np.array_equal(passmodel.load_nodes(again), nodes)
+
+
+def test_the_command_writes_its_report_and_reproduces_from_its_seed(small_model, tmp_path, capsys):
+    report = json.loads(small_model.with_suffix(".report.json").read_text())
+    acc = report["test_accuracy"]
+    assert report["test_drills"] == 300 and report["train_drills"] == 1200
+    assert acc["dt"] > acc["majority"] + 0.1 and acc["dt"] > acc["heur"] + 0.05
+    conf = np.array(report["confusion"]["dt"])
+    assert conf.sum() == 300 and (conf[0, 0] + conf[1, 1]) / 300 == pytest.approx(acc["dt"], abs=1e-4)
+    # Another run, another worker count and chunking: the same file, byte for byte.
+    out = tmp_path / "m2.json"
+    assert passdt.main(["--drills", "1500", "--seed", "7", "--workers", "1", "--chunk", "1500", "--out", str(out),
+                        "--no-progress"]) == 0
+    assert out.read_bytes() == small_model.read_bytes()
+    printed = capsys.readouterr().out
+    assert "held-out accuracy: dt" in printed and "confusion" in printed
+    assert passdt.main(["--drills", "1500", "--seed", "7", "--check", str(small_model), "--no-progress"]) == 0
+    assert f"reproduces {small_model} exactly" in capsys.readouterr().out
+    assert passdt.main(["--drills", "1500", "--seed", "8", "--check", str(small_model), "--no-progress"]) == 1
+
+
+def test_core_evaluation_equals_sklearn(small_model):
+    # The same tree, fitted through scikit-learn's public API with the chosen pruning strength.
+    from sklearn.tree import DecisionTreeClassifier
+    report = json.loads(small_model.with_suffix(".report.json").read_text())
+    drills = passdt.run_drills(passdt.DrillConfig(seed=passdt.split_seed(7)[0]), 1500)
+    n_train = report["train_drills"]
+    clf = DecisionTreeClassifier(**report["tree_params"]).fit(drills.attrs[:n_train], drills.labels[:n_train])
+    nodes = passmodel.load_nodes(small_model)
+    assert np.array_equal(passmodel.nodes_from_sklearn(clf), nodes)
+    # Held-out drills: the Python evaluator (the core's float32 arithmetic) against predict_proba.
+    held_out = drills.attrs[n_train:]
+    sk = clf.predict_proba(held_out)[:, list(clf.classes_).index(1)].astype(np.float32)
+    assert np.array_equal(passmodel.evaluate(nodes, held_out), sk)
+    # Game decisions: the core's own dt_success against predict_proba on the core's attributes.
+    m = Match(Team("external"), Team("switching"), seed=4)
+    m.set_pass_model(0, nodes)
+    rng = np.random.default_rng(0)
+    checked = 0
+    while checked < 40:
+        info = m.run()
+        assert info.reason == "decision"
+        for k, d in enumerate(info.decisions):
+            attrs = m.pass_attributes(k)
+            sk = clf.predict_proba(attrs)[:, list(clf.classes_).index(1)].astype(np.float32)
+            assert np.array_equal(d["dt_success"][:8], sk)
+            checked += 1
+        m.decide(rng.integers(0, 8, info.n_decisions).tolist())
+
+
+def test_sklearn_conversion_handles_one_class_and_checks_labels():
+    from sklearn.tree import DecisionTreeClassifier
+    x = np.zeros((4, 200), np.float32)
+    nodes = passmodel.nodes_from_sklearn(DecisionTreeClassifier().fit(x, [1, 1, 1, 1]))
+    assert len(nodes) == 1 and nodes[0]["p_success"] == 1.0 and nodes[0]["left"] == -1
+    with pytest.raises(ValueError, match=r"the tree's classes are \[0, 2\]"):
+        passmodel.nodes_from_sklearn(DecisionTreeClassifier().fit(x, [0, 2, 0, 2]))
+
+
+def _model_doc(**changes):
+    doc = {"format": "tpot-rl-pass-model", "version": 1, "n_attributes": 200,
+           "attributes": list(passmodel.ATTRIBUTE_NAMES),
+           "nodes": {"feature": [197, -1, -1], "left": [1, -1, -1], "right": [2, -1, -1],
+                     "threshold": [0.5, 0.0, 0.0], "p_success": [0.0, 0.25, 0.875]}, "training": {}}
+    for key, value in changes.items():
+        if key.startswith("nodes."):
+            doc["nodes"][key[6:]] = value
+        elif value is None:
+            del doc[key]
+        else:
+            doc[key] = value
+    return doc
+
+
+@pytest.mark.parametrize("changes, message", [
+    ({"format": "something-else"}, "not a tpot-rl pass model (format is 'something-else', expected "
+                                   "'tpot-rl-pass-model')"),
+    ({"version": 2}, "pass-model version 2 is not supported (this tpot-rl reads version 1)"),
+    ({"n_attributes": 199}, "the model reads 199 attributes, the core computes 200"),
+    ({"attributes": ["x"] * 200}, "attribute 0 is 'x' but the core's is 'kicker_x': the model was trained on "
+                                  "another attribute layout; retrain it (tpot-train-pass-dt)"),
+    ({"nodes": None}, "'nodes' is missing"),
+    ({"nodes.p_success": [0.0, 0.25]}, "the node arrays differ in length (feature 3, left 3, right 3, "
+                                       "threshold 3, p_success 2)"),
+    ({"nodes.left": [1.5, -1, -1]}, "nodes.left must hold integers"),
+    ({"nodes.feature": [200, -1, -1]}, "node 0: feature 200 outside 0..199"),
+    ({"nodes.left": [0, -1, -1]}, "node 0: children 0, 2 must lie in 1..2"),
+    ({"nodes.right": [2, 5, -1]}, "node 1: a leaf must have left = right = -1 (got -1, 5)"),
+    ({"nodes.p_success": [0.0, 1.5, 0.5]}, "node 1: p_success 1.5 outside [0, 1]"),
+    ({"nodes.feature": [], "nodes.left": [], "nodes.right": [], "nodes.threshold": [], "nodes.p_success": []},
+     "the tree has no nodes"),
+])
+def test_malformed_model_files_are_refused(tmp_path, changes, message):
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(_model_doc(**changes)))
+    with pytest.raises(ValueError) as err:
+        passmodel.load_nodes(path)
+    assert str(err.value) == f"{path}: {message}"
+
+
+def test_files_that_are_not_models(tmp_path):
+    path = tmp_path / "x.json"
+    path.write_text("{not json")
+    with pytest.raises(ValueError, match=r"x.json: not a pass model: invalid JSON \(Expecting property name"):
+        passmodel.load_nodes(path)
+    path.write_text("[1, 2]")
+    with pytest.raises(ValueError, match=r"x.json: not a tpot-rl pass model \(format is 'list'"):
+        passmodel.load_nodes(path)
+    with pytest.raises(FileNotFoundError, match="pass model 'nope.json' not found"):
+        passmodel.load_nodes("nope.json")
+    good = tmp_path / "good.json"
+    good.write_text(json.dumps(_model_doc()))
+    nodes = passmodel.load_nodes(good)
+    x = np.zeros((2, 200), np.float32)
+    x[1, 197] = 1.0
+    assert passmodel.evaluate(nodes, x).tolist() == [0.25, 0.875]
+
+
+# ---- the shipped model ----------------------------------------------------------------------------
+
+def test_the_shipped_model_loads_and_plays():
+    nodes = passmodel.load_nodes("default")
+    doc = passmodel.load_model("default")
+    assert doc["training"]["seed"] == passdt.DEFAULT_SEED and doc["training"]["drills"] == passdt.DEFAULT_DRILLS
+    assert len(nodes) >= 15
+    # A league's e = dt team loads it by itself (TPOTRuntime.begin_game) and the core fills dt_success.
+    spec = TPOTSpec(name="dt", feature="dt")
+    rt = spec.runtime(seed=0)
+    m = Match(rt.team(), Team("random"), seed=1)
+    rt.begin_game(m, 0, 0.0, 1)
+    info = m.run()
+    assert info.reason == "decision"
+    p = info.decisions[0]["dt_success"][:8]
+    assert np.all((p >= 0) & (p <= 1))
+    assert np.array_equal(p, passmodel.evaluate(nodes, m.pass_attributes(0)))
+
+
+def test_the_package_data_is_declared_for_the_wheel():
+    text = (ROOT / "pyproject.toml").read_text()
+    assert 'tpot-train-pass-dt = "tpot.passdt:main"' in text
+    assert (ROOT / "tpot" / "data" / "pass_dt.json").is_file()
+
+
+@pytest.mark.slow
+def test_the_command_reproduces_the_shipped_model():
+    rc = subprocess.run([sys.executable, "-m", "tpot.passdt", "--check", str(ROOT / "tpot" / "data" / "pass_dt.json"),
+                         "--no-progress"], cwd=ROOT, capture_output=True, text=True)
+    assert rc.returncode == 0, rc.stdout + rc.stderr
+    assert "exactly" in rc.stdout
