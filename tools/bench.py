@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import sys
 import time
@@ -128,7 +129,89 @@ def bench_match(repeats: int) -> dict:
     return res
 
 
-BENCHES = {"core": bench_core, "match": bench_match}
+def _decision_points(nodes, seed: int, wanted: int):
+    """Yields (match, k) at real decision points of a game: an external team (with the pass model loaded)
+    that passes to random targets, against the switching team."""
+    m = Match(Team("external"), Team("switching"), seed=seed)
+    m.set_pass_model(0, nodes)
+    rng = np.random.default_rng(seed)
+    seen = 0
+    while seen < wanted:
+        info = m.run_raw()
+        if info.reason == _core.RUN_GAME_OVER:
+            return
+        if info.reason == _core.RUN_DECISION:
+            for k in range(info.n_decisions):
+                yield m, k
+            seen += info.n_decisions
+            m.decide([int(rng.integers(0, 8)) for _ in range(info.n_decisions)])
+
+
+def bench_pass_dt(repeats: int) -> dict:
+    from tpot import passdt, passmodel
+    n = 2000
+    cfg = passdt.DrillConfig(seed=1)
+    d = cfg.drill_def()
+    single = []
+    for r in range(repeats):
+        t0 = time.perf_counter()
+        _core.run_drills(d, r * n, n)
+        single.append(time.perf_counter() - t0)
+    workers = os.cpu_count() or 1
+    t0 = time.perf_counter()
+    passdt.run_drills(cfg, n * workers * 2, workers=workers, chunk=n // 2)
+    parallel_s = time.perf_counter() - t0
+
+    # The core's work per decision for the pass model: the 200 attributes of every kick target
+    # (Match::pass_attributes, the code fill_decision runs) timed through the raw binding call at real
+    # decision points, ctypes overhead included; then the tree's walk, measured in the same way through
+    # the Python evaluator's count of tests per evaluation (the core's walk is a few ns per test).
+    nodes = passmodel.load_nodes("default")
+    buf = np.zeros((_core.MAX_TARGETS, _core.NUM_PASS_ATTRS), np.float32)
+    call = _core.lib.tp_match_pass_attrs
+    per_call, attrs_seen, loops = [], [], 200
+    for m, k in _decision_points(nodes, seed=3, wanted=100 * repeats):
+        ptr, targets = m._handle.ptr, int(m.decisions[k]["n_targets"])
+        t0 = time.perf_counter()
+        for _ in range(loops):
+            call(ptr, k, buf.ctypes.data, buf.size)
+        per_call.append((time.perf_counter() - t0) / loops)
+        attrs_seen.append(buf[:targets].copy())
+        dt = m.decisions[k]["dt_success"][:targets]
+        if not np.array_equal(dt, passmodel.evaluate(nodes, buf[:targets])):
+            raise AssertionError("the core's dt_success differs from the model evaluated on its attributes")
+    attrs = np.concatenate(attrs_seen)
+    t0 = time.perf_counter()
+    for _ in range(loops):
+        _core.lib.tp_abi_version()
+    call_overhead_us = (time.perf_counter() - t0) / loops * 1e6
+    decision_us = statistics.median(per_call) * 1e6
+    tests = passmodel.mean_path_length(nodes, attrs)
+    drills_per_s = n / statistics.median(single)
+    res = {
+        "benchmark": "pass-dt",
+        "repeats": repeats,
+        "drills_per_s": round(drills_per_s, 1),
+        "drills_per_s_parallel": round(n * workers * 2 / parallel_s, 1),
+        "workers": workers,
+        "decision_eval_us": round(decision_us, 2),
+        "decision_eval_p90_us": round(float(np.percentile(per_call, 90)) * 1e6, 2),
+        "decisions_timed": len(per_call),
+        "targets_per_decision": 8,
+        "ctypes_call_us": round(call_overhead_us, 2),
+        "tree_nodes": len(nodes),
+        "tree_tests_per_target": round(tests, 2),
+    }
+    print(f"pass-dt: passing drills in the core, and the pass model's cost per decision (default model, "
+          f"{len(nodes)} nodes)")
+    print(f"  drills      {drills_per_s:8.0f} /s in one process, {res['drills_per_s_parallel']:.0f} /s on {workers}")
+    print(f"  decision    {decision_us:8.2f} us median (p90 {res['decision_eval_p90_us']:.2f}) for the attributes of "
+          f"all 8 targets, over {len(per_call)} decisions; includes a ctypes call (~{call_overhead_us:.2f} us "
+          f"bare); the tree adds {tests:.1f} tests per target (target <= 20 us)")
+    return res
+
+
+BENCHES = {"core": bench_core, "match": bench_match, "pass-dt": bench_pass_dt}
 
 
 def main(argv=None) -> int:
