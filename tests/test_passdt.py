@@ -287,3 +287,12 @@ def test_the_command_reproduces_the_shipped_model():
                          "--no-progress"], cwd=ROOT, capture_output=True, text=True)
     assert rc.returncode == 0, rc.stdout + rc.stderr
     assert "exactly" in rc.stdout
+
+
+def test_the_command_refuses_bad_arguments(tmp_path, capsys):
+    assert passdt.main(["--drills", "100", "--opps", "3", "12", "--out", str(tmp_path / "m.json")]) == 2
+    assert "tpot-train-pass-dt: opponents 3..12 must lie within 0..11 with min <= max" in capsys.readouterr().err
+    assert passdt.main(["--drills", "100", "--check", str(tmp_path / "none.json")]) == 2
+    assert f"tpot-train-pass-dt: pass model '{tmp_path / 'none.json'}' not found" in capsys.readouterr().err
+    assert passdt.main(["--drills", "5"]) == 2
+    assert not (tmp_path / "m.json").exists()

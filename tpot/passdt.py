@@ -364,7 +364,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         drill_def = drill_cfg.drill_def()
         _core.run_drills(drill_def, 0, 0)   # the core checks the def before any process starts
-    except (ValueError, _core.CoreError) as err:
+        ref = load_model(args.check)["nodes"] if args.check else None
+    except (ValueError, FileNotFoundError, _core.CoreError) as err:
         print(f"tpot-train-pass-dt: {err}", file=sys.stderr)
         return 2
 
@@ -390,7 +391,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         "test_accuracy": report["test_accuracy"], "confusion": report["confusion"],
     }
     if args.check:
-        ref = load_model(args.check)["nodes"]
         same = len(ref) == len(result.nodes) and all(np.array_equal(ref[f], result.nodes[f]) for f in ref.dtype.names)
         if same:
             print(f"reproduces {args.check} exactly ({len(ref)} nodes)")
@@ -398,6 +398,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"does NOT reproduce {args.check}: {len(result.nodes)} nodes trained, {len(ref)} in the file")
         return 1
     out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
     save_model(out, result.nodes, training)
     report_path = Path(args.report) if args.report else out.with_suffix(".report.json")
     report_path.write_text(json.dumps(report, indent=1) + "\n", encoding="utf-8")

@@ -372,24 +372,26 @@ TP_API tp_status tp_match_recording(const tp_match *match, int32_t first, tp_fra
 
 /* ------------------------------------------------------------------------------------------------ */
 /* Passing drills (the training data of the pass model): a passer with the ball, teammates and opponents
- * placed at random around it, everyone on the game skills; the passer kicks toward a target and the
- * drill watches who gets the ball. */
+ * placed at random around it, everyone on the game skills; the passer looks around, kicks toward a target
+ * as in a game, and the drill watches who gets the ball (csrc/src/drills.cpp, docs/pass-dt.md). */
 typedef struct tp_drill_def {
     tp_params params;
     uint64_t seed;
-    int32_t n_mates_min, n_mates_max;   /* teammates besides the passer, 0..10 */
-    int32_t n_opps_min, n_opps_max;     /* opponents, 0..11 (one of them may be a goalie) */
+    int32_t n_mates_min, n_mates_max;   /* teammates besides the passer, 0..10 (default 1..5) */
+    int32_t n_opps_min, n_opps_max;     /* opponents, 0..11, one of them may be a goalie (default 1..6) */
     float region_min[2], region_max[2]; /* m, team frame: the passer is placed uniformly in this box */
-    float radius;                       /* m: others are placed within this distance of the passer */
+    float radius;                       /* m: others are placed within this distance of the passer (25) */
     int32_t n_targets;                  /* kick targets to choose from, 1..TP_MAX_TARGETS */
     float targets[TP_MAX_TARGETS][2];   /* m, team frame */
     int32_t target_mode;                /* 0: a random kick target; 1: a random teammate 50%, a kick target 50% */
-    int32_t warmup_cycles;              /* cycles of perception before the kick */
+    int32_t warmup_cycles;              /* cycles of looking before the kick, 0..100 (10: the passer looks
+                                           left, ahead, right and behind; memories start blank) */
     int32_t reach_radius_x100;          /* success when the ball gets this close to a point target, cm */
 } tp_drill_def;
 
 typedef enum tp_drill_label {
-    TP_DRILL_FAILURE = 0, /* an opponent got the ball first, or it went out, or nothing happened */
+    TP_DRILL_FAILURE = 0, /* an opponent got it first, it came back to the passer, it went out (or was
+                             caught), or nothing happened within drill_max_cycles */
     TP_DRILL_SUCCESS = 1  /* a teammate got it first, or it reached the target */
 } tp_drill_label;
 
