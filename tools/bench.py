@@ -164,18 +164,24 @@ def bench_pass_dt(repeats: int) -> dict:
 
     # The core's work per decision for the pass model: the 200 attributes of every kick target
     # (Match::pass_attributes, the code fill_decision runs) timed through the raw binding call at real
-    # decision points, ctypes overhead included; then the tree's walk, measured in the same way through
-    # the Python evaluator's count of tests per evaluation (the core's walk is a few ns per test).
+    # decision points, ctypes overhead included. Per decision: `repeats` timings of `loops` calls; the
+    # fastest is the cost when nothing else wants the CPU (these machines are shared), the mean what it
+    # cost under the load of the moment. The tree's walk comes on top: the Python evaluator counts its
+    # tests per target (the core's walk is a few ns per test).
     nodes = passmodel.load_nodes("default")
     buf = np.zeros((_core.MAX_TARGETS, _core.NUM_PASS_ATTRS), np.float32)
-    call = _core.lib.tp_match_pass_attrs
-    per_call, attrs_seen, loops = [], [], 200
-    for m, k in _decision_points(nodes, seed=3, wanted=100 * repeats):
+    call, addr, cap = _core.lib.tp_match_pass_attrs, buf.ctypes.data, buf.size
+    best, mean, attrs_seen, loops = [], [], [], 40
+    for m, k in _decision_points(nodes, seed=3, wanted=300):
         ptr, targets = m._handle.ptr, int(m.decisions[k]["n_targets"])
-        t0 = time.perf_counter()
-        for _ in range(loops):
-            call(ptr, k, buf.ctypes.data, buf.size)
-        per_call.append((time.perf_counter() - t0) / loops)
+        runs = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            for _ in range(loops):
+                call(ptr, k, addr, cap)
+            runs.append((time.perf_counter() - t0) / loops)
+        best.append(min(runs))
+        mean.append(sum(runs) / len(runs))
         attrs_seen.append(buf[:targets].copy())
         dt = m.decisions[k]["dt_success"][:targets]
         if not np.array_equal(dt, passmodel.evaluate(nodes, buf[:targets])):
@@ -185,7 +191,8 @@ def bench_pass_dt(repeats: int) -> dict:
     for _ in range(loops):
         _core.lib.tp_abi_version()
     call_overhead_us = (time.perf_counter() - t0) / loops * 1e6
-    decision_us = statistics.median(per_call) * 1e6
+    decision_us = statistics.median(best) * 1e6
+    loaded_us = statistics.median(mean) * 1e6
     tests = passmodel.mean_path_length(nodes, attrs)
     drills_per_s = n / statistics.median(single)
     res = {
@@ -195,8 +202,9 @@ def bench_pass_dt(repeats: int) -> dict:
         "drills_per_s_parallel": round(n * workers * 2 / parallel_s, 1),
         "workers": workers,
         "decision_eval_us": round(decision_us, 2),
-        "decision_eval_p90_us": round(float(np.percentile(per_call, 90)) * 1e6, 2),
-        "decisions_timed": len(per_call),
+        "decision_eval_p90_us": round(float(np.percentile(best, 90)) * 1e6, 2),
+        "decision_eval_loaded_us": round(loaded_us, 2),
+        "decisions_timed": len(best),
         "targets_per_decision": 8,
         "ctypes_call_us": round(call_overhead_us, 2),
         "tree_nodes": len(nodes),
@@ -205,9 +213,10 @@ def bench_pass_dt(repeats: int) -> dict:
     print(f"pass-dt: passing drills in the core, and the pass model's cost per decision (default model, "
           f"{len(nodes)} nodes)")
     print(f"  drills      {drills_per_s:8.0f} /s in one process, {res['drills_per_s_parallel']:.0f} /s on {workers}")
-    print(f"  decision    {decision_us:8.2f} us median (p90 {res['decision_eval_p90_us']:.2f}) for the attributes of "
-          f"all 8 targets, over {len(per_call)} decisions; includes a ctypes call (~{call_overhead_us:.2f} us "
-          f"bare); the tree adds {tests:.1f} tests per target (target <= 20 us)")
+    print(f"  decision    {decision_us:8.2f} us median over {len(best)} decisions (p90 {res['decision_eval_p90_us']:.2f}; "
+          f"{loaded_us:.2f} under the load of the moment) for the attributes of all 8 targets, a ctypes call "
+          f"(~{call_overhead_us:.2f} us bare) included; the tree adds {tests:.1f} tests per target "
+          f"(target <= 20 us)")
     return res
 
 
