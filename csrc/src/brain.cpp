@@ -555,9 +555,10 @@ void Match::think_player(int i) {
                 Vec2 q = to_team(t, path[kmax]);
                 if (q.x > -half_len + P.penalty_area_length || std::fabs(q.y) > P.penalty_area_width / 2) continue;
             }
+            // Only a teammate that is there sooner holds this player back: on a tie both go, since two
+            // players on the ball are better than two who each leave it to the other.
             for (int kk = 0; kk < kmax; kk += step)
                 if (reaches(e.pos, kk)) { fastest = false; break; }
-            if (fastest && j < i) fastest = false;  // a tie goes to the lower number
         }
         if (goalie) c = goalie_play(i, fastest);
         else if (fastest) c = go_to(i, path[std::min(k_self, kMaxPredict)], kickable_area * 0.5f, chase_power(*this, i), true);
