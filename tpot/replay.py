@@ -194,12 +194,12 @@ def team0_attack_sign(cycles: np.ndarray, params: dict) -> np.ndarray:
 
 # ---- the RoboCup text log (rcg, monitor protocol 5) -------------------------------------------------
 
-RCG_PLAYMODES = {  # (our mode, its team) -> rcssserver's play mode name; team -1: no side
+RCG_PLAYMODES = {  # our play mode -> rcssserver's name; {s}: the side (l, r) of the mode's team
     "before_kick_off": "before_kick_off", "play_on": "play_on", "time_over": "time_over",
     "kick_off": "kick_off_{s}", "kick_in": "kick_in_{s}", "corner_kick": "corner_kick_{s}",
     "goal_kick": "goal_kick_{s}", "free_kick": "free_kick_{s}", "goal": "goal_{s}",
 }
-_STAND, _GOALIE, _KICK = 0x1, 0x2, 0x4   # rcssserver's player state bits
+_STAND, _GOALIE = 0x1, 0x2   # rcssserver's player state bits
 
 
 def _rcg_name(name: str) -> str:
