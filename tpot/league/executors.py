@@ -1,0 +1,155 @@
+"""Where runs are played: in this process, in worker processes, or on Ray.
+
+Every executor takes the runs' tasks (plain data, :func:`tpot.league.runner.make_task`) and yields the
+messages of :func:`tpot.league.runner.play_run` as they come, run interleaved with run. The results
+cannot depend on the executor: each game is seeded from the league's seed alone, and only the main
+process writes files.
+
+- ``serial``: one run after another, here.
+- ``process``: ``jobs`` worker processes, started fresh (spawn), each loading the core library itself.
+- ``ray``: one Ray task per run (a streaming generator), at most ``jobs`` at a time; on a local Ray
+  started here with ``jobs`` CPUs, on one already initialised in this process, or on a cluster at
+  ``address`` (whose nodes must have tpot-rl installed).
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing as mp
+import os
+import queue as queue_mod
+from typing import Iterator, Sequence
+
+from .runner import play_run
+
+EXECUTORS = ("serial", "process", "ray")
+
+
+class ExecutorError(RuntimeError):
+    """A worker was lost (a crash, a dead Ray node), as opposed to a run that failed with an error."""
+
+
+def execute(tasks: Sequence[dict], executor: str = "serial", jobs: int = 1, address: str | None = None) -> Iterator[dict]:
+    """The messages of all tasks' runs, as they arrive."""
+    if executor == "serial":
+        return _serial(tasks)
+    if executor == "process":
+        return _process(tasks, jobs)
+    if executor == "ray":
+        return _ray(tasks, jobs, address)
+    raise ValueError(f"unknown executor {executor!r}; choose one of {', '.join(EXECUTORS)}")
+
+
+def _serial(tasks) -> Iterator[dict]:
+    for task in tasks:
+        yield from play_run(task)
+
+
+# ---- worker processes ----------------------------------------------------------------------------
+
+def _worker_main(tasks, results, parent_pid: int) -> None:
+    """A worker process: plays the tasks it takes until it takes None, or its parent is gone (killed)."""
+    while True:
+        task = tasks.get()
+        if task is None:
+            return
+        results.put({"type": "start", "run": task["run"]})
+        for msg in play_run(task):
+            results.put(msg)
+            if os.getppid() != parent_pid:
+                return
+        results.put({"type": "done", "run": task["run"]})
+
+
+def _process(tasks, jobs: int) -> Iterator[dict]:
+    if not tasks:
+        return
+    ctx = mp.get_context("spawn")
+    task_q, result_q = ctx.Queue(), ctx.Queue()
+    for t in tasks:
+        task_q.put(t)
+    n = max(1, min(jobs, len(tasks)))
+    for _ in range(n):
+        task_q.put(None)
+    procs = [ctx.Process(target=_worker_main, args=(task_q, result_q, os.getpid()), daemon=True,
+                         name=f"tpot-league-{i}")
+             for i in range(n)]
+    for p in procs:
+        p.start()
+    playing: set[int] = set()         # runs in flight, for the message when a worker dies
+    pending = len(tasks)
+    try:
+        while pending:
+            try:
+                msg = result_q.get(timeout=0.5)
+            except queue_mod.Empty:
+                dead = [p for p in procs if p.exitcode not in (None, 0)]
+                if dead:
+                    runs = ", ".join(f"r{r:03d}" for r in sorted(playing)) or "none"
+                    raise ExecutorError(f"a worker process died (exit code {dead[0].exitcode}) while playing "
+                                        f"runs {runs}") from None
+                continue
+            kind = msg["type"]
+            if kind == "start":
+                playing.add(msg["run"])
+            elif kind == "done":
+                playing.discard(msg["run"])
+                pending -= 1
+            else:
+                yield msg
+    finally:
+        for p in procs:
+            if p.is_alive():
+                p.terminate()
+        for p in procs:
+            p.join(timeout=5)
+        task_q.close()
+        result_q.close()
+
+
+# ---- Ray -----------------------------------------------------------------------------------------
+
+def _ray_play(task: dict):
+    yield from play_run(task)
+
+
+def _ray(tasks, jobs: int, address: str | None) -> Iterator[dict]:
+    if not tasks:
+        return
+    try:
+        import ray
+    except ImportError:
+        raise ExecutorError("the ray executor needs Ray: pip install 'tpot-rl[ray]'") from None
+    started = False
+    if not ray.is_initialized():
+        kwargs = {"address": address} if address else {"num_cpus": max(1, jobs)}
+        ray.init(include_dashboard=False, log_to_driver=False, logging_level=logging.ERROR, **kwargs)
+        started = True
+    remote = ray.remote(num_cpus=1, max_retries=0)(_ray_play)
+    todo = list(tasks)
+    limit = max(1, jobs)
+    gens: dict = {}
+    try:
+        while todo or gens:
+            while todo and len(gens) < limit:
+                task = todo.pop(0)
+                gens[remote.remote(task)] = task["run"]
+            ready, _ = ray.wait(list(gens), num_returns=1, timeout=1.0)
+            for gen in ready:
+                try:
+                    ref = next(gen)
+                except StopIteration:
+                    del gens[gen]
+                    continue
+                try:
+                    yield ray.get(ref)
+                except ray.exceptions.RayError as e:
+                    raise ExecutorError(f"Ray lost run r{gens[gen]:03d}: {' '.join(str(e).split())[:300]}") from None
+    finally:
+        for gen in gens:
+            try:
+                ray.cancel(gen, force=True)
+            except Exception:  # noqa: BLE001 - best effort while stopping
+                pass
+        if started:
+            ray.shutdown()

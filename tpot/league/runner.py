@@ -1,0 +1,149 @@
+"""Playing one run, in whatever process it lands: the worker's side of a league.
+
+A worker receives a *task*: plain data (:func:`make_task`) naming the two teams by their kind's spec
+class and fields, the physics, the phases and the seeds' root; never a live object (ctypes handles do
+not travel, so each worker loads the core library itself when it imports tpot). :func:`play_run` builds
+the two runtimes, then plays the run's training games as one continuous run (learning carries over from
+game to game; the exploration schedule's clock is the game's index), then its evaluation games with
+learning frozen. It yields one message per game: the game's record (a line of results.jsonl) and the
+state of each side's learner, from which the main process writes checkpoints and learned tables.
+
+A task may start from a checkpoint (``start``): the learners' states after some game, restored into
+fresh runtimes; every game is seeded on its own (:mod:`tpot.league.seeds`), so the games after it come
+out exactly as in an uninterrupted run.
+"""
+
+from __future__ import annotations
+
+import importlib
+import traceback
+from dataclasses import fields as dc_fields
+from typing import Iterator
+
+from ..game import play_game
+from ..teams import TEAM_KINDS, ScriptedRuntime, spec_to_dict
+from .config import League
+from .fields import to_plain
+from .schedule import Run
+from .seeds import game_seed, runtime_seed
+
+
+def make_task(league: League, run: Run, start: dict | None = None) -> dict:
+    """The plain-data specification of one run (what a worker receives)."""
+    teams = []
+    for name in (run.home, run.away):
+        entry = league.teams[name]
+        cls, fixed = TEAM_KINDS[entry.kind]
+        teams.append({"name": name, "kind": entry.kind, "spec_class": f"{cls.__module__}:{cls.__qualname__}",
+                      "fixed": dict(fixed), "fields": dict(entry.fields)})
+    return {
+        "league": league.name, "league_seed": league.seed, "run": run.index, "pairing": run.pairing,
+        "repeat": run.repeat, "slug": run.slug, "preset": league.preset, "physics": league.params_overrides(),
+        "teams": teams,
+        "phases": [{"name": p.name, "games": p.games, "learning": p.learning, "clock_offset": p.clock_offset}
+                   for p in league.phases],
+        "start": start,
+    }
+
+
+def build_spec(team: dict):
+    """A team's spec from its plain description: the spec class is imported by the name the registry gave."""
+    module, _, qualname = team["spec_class"].partition(":")
+    cls = importlib.import_module(module)
+    for part in qualname.split("."):
+        cls = getattr(cls, part)
+    names = {f.name for f in dc_fields(cls)}
+    values = {k: v for k, v in {**team["fixed"], **team["fields"]}.items() if k in names}
+    return cls(name=team["name"], **values)
+
+
+# ---- a runtime's state between games -------------------------------------------------------------
+# A TPOT-RL runtime carries its learner (Q, visits, counters) from game to game; everything else is
+# reseeded at each game's start. Another kind may offer state_dict() / load_state_dict(d).
+
+def checkpointable(rt) -> bool:
+    """Whether the runtime's state between games is known (else a resumed run starts over at game 0)."""
+    return (hasattr(rt, "state_dict") and hasattr(rt, "load_state_dict")) or _has_table(rt) or \
+        isinstance(rt, ScriptedRuntime)
+
+
+def _has_table(rt) -> bool:
+    learner = getattr(rt, "learner", None)
+    return learner is not None and hasattr(learner, "to_json") and hasattr(type(learner), "from_json")
+
+
+def runtime_state(rt) -> dict | None:
+    """What a runtime carries to its next game, as JSON-able data (None: nothing)."""
+    if hasattr(rt, "state_dict"):
+        return rt.state_dict()
+    if _has_table(rt):
+        return rt.learner.to_json()
+    return None
+
+
+def restore_state(rt, state: dict | None, seed: int) -> None:
+    if state is None:
+        return
+    if hasattr(rt, "load_state_dict"):
+        rt.load_state_dict(state)
+        return
+    learning = rt.learner.learning
+    rt.learner = type(rt.learner).from_json(state, seed=seed)
+    rt.learner.learning = learning
+
+
+def table_meta(rt) -> dict | None:
+    """The metadata a learned table is saved with (its team spec, so that kind frozen can play it)."""
+    spec = getattr(rt, "spec", None)
+    if spec is None or not _has_table(rt):
+        return None
+    return {"spec": to_plain(spec_to_dict(spec))}
+
+
+# ---- the run -------------------------------------------------------------------------------------
+
+def play_run(task: dict) -> Iterator[dict]:
+    """Plays one run (from its start) and yields a message per game; a failure is yielded as an error
+    message (with the traceback) and ends the run."""
+    try:
+        yield from _play_run(task)
+    except Exception as e:  # noqa: BLE001 - reported to the main process, which stops the league
+        yield {"type": "error", "run": task["run"], "error": f"{type(e).__name__}: {e}",
+               "traceback": traceback.format_exc()}
+
+
+def _play_run(task: dict) -> Iterator[dict]:
+    run, seed = task["run"], task["league_seed"]
+    specs = [build_spec(t) for t in task["teams"]]
+    side_seeds = [runtime_seed(seed, run, side) for side in (0, 1)]
+    runtimes = [spec.runtime(s) for spec, s in zip(specs, side_seeds)]
+    metas = [table_meta(rt) for rt in runtimes]
+    resumable = all(checkpointable(rt) for rt in runtimes)
+    start = task.get("start") or {"phase": 0, "game": 0, "states": [None, None]}
+    for rt, state, s in zip(runtimes, start["states"], side_seeds):
+        restore_state(rt, state, s)
+    home, away = (t["name"] for t in task["teams"])
+    for pi, phase in enumerate(task["phases"]):
+        if pi < start["phase"]:
+            continue
+        for rt in runtimes:
+            if hasattr(rt, "set_learning"):
+                rt.set_learning(phase["learning"])
+        first = start["game"] if pi == start["phase"] else 0
+        n = phase["games"]
+        for g in range(first, n):
+            gseed = game_seed(seed, run, phase["name"], g)
+            res = play_game(runtimes, params=task["physics"], preset=task["preset"], seed=gseed,
+                            game=phase["clock_offset"] + g)
+            record = {
+                "run": run, "pairing": task["pairing"], "repeat": task["repeat"], "phase": phase["name"],
+                "game": g, "home": home, "away": away,
+                "home_goals": int(res.score[0]), "away_goals": int(res.score[1]),
+                "seed": gseed, "cycles": int(res.cycles),
+                "stats": {"home": res.stats[0], "away": res.stats[1]},
+            }
+            last = g == n - 1
+            nxt = (pi + 1, 0) if last else (pi, g + 1)
+            yield {"type": "game", "run": run, "record": record, "phase_end": last,
+                   "next": {"phase": nxt[0], "game": nxt[1]},
+                   "states": [runtime_state(rt) for rt in runtimes], "metas": metas, "checkpointable": resumable}

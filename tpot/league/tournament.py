@@ -1,0 +1,356 @@
+"""Playing a league into a results folder, and finishing one that was stopped.
+
+The main process alone writes the folder; workers only send messages (:mod:`tpot.league.executors`).
+For each game, in this order: its line in ``results.jsonl`` (appended, flushed), the learned tables if it
+ended a phase, then the run's checkpoint (the learners' state after it, written by renaming a temporary
+file). A kill at any point therefore leaves a journal that is at least as far as the checkpoint, and
+``--resume`` restarts each unfinished run from its checkpoint, plays again the games the journal already
+holds (checking that each comes out the same, without writing it twice), and carries on. A half-written
+last line is cut off first, and that game is played again.
+
+Folder layout (docs/league.md):
+
+    results.jsonl          one line per game (tpot.league.results)
+    standings.csv          per phase and team: W-D-L, goals, points, Elo ± 95 % (tpot.league.standings)
+    tables/RUN/TEAM.PHASE.json   each learner's table at the end of each phase (tpot.learner format;
+                                 play one with kind: frozen)
+    league.resolved.yaml   the league with every default filled in (a valid league file)
+    manifest.json          package version, seed, command line, counts, status, sessions
+    checkpoints/RUN.json   resume state (internal)
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import os
+import platform
+import shlex
+import tempfile
+import time
+from collections import defaultdict
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Sequence
+
+import numpy as np
+import yaml
+
+from .. import __version__
+from .config import League
+from .executors import execute
+from .results import (MANIFEST_FILE, RESULTS_FILE, RESULTS_SCHEMA, Journal, ResultsError, drop_partial_line,
+                      read_journal)
+from .runner import make_task
+from .schedule import Run, runs as schedule_runs
+from .standings import format_run_scores, format_standings, phases_played, to_csv
+
+RESOLVED_FILE = "league.resolved.yaml"
+STANDINGS_FILE = "standings.csv"
+TABLES_DIR = "tables"
+CHECKPOINTS_DIR = "checkpoints"
+MANIFEST_FORMAT = "tpot-tournament-results"
+
+
+class LeagueError(Exception):
+    """A bad request (an occupied folder, a resume of something else): one line, nothing written."""
+
+
+class RunFailed(RuntimeError):
+    """A run raised an error, or came out differently on resume; `detail` holds the worker's traceback."""
+
+    def __init__(self, message: str, detail: str = ""):
+        super().__init__(message)
+        self.detail = detail
+
+
+@dataclass
+class Outcome:
+    out: Path
+    records: list            # every game, sorted by (run, phase, game)
+    played: int              # games played in this session
+    total: int               # games in the league
+    elapsed_s: float
+
+
+def _now() -> str:
+    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+_FILE_MODE = 0o666 & ~_umask()
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Writes a file by renaming a temporary one over it: a kill leaves the old file or the new one."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        os.fchmod(fd, _FILE_MODE)      # mkstemp makes 0600; results are for everyone who may read the folder
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def resolved_yaml(league: League) -> str:
+    head = (f"# The league as tpot-tournament {__version__} ran it, every default filled in (from {league.file}).\n"
+            f"# It is a league file itself: tpot-tournament {RESOLVED_FILE} plays the same games.\n")
+    return head + yaml.safe_dump(league.resolved(), sort_keys=False, default_flow_style=None, width=110)
+
+
+def default_out(league: League) -> Path:
+    return Path("out") / league.name
+
+
+def plan(league: League) -> list[Run]:
+    return list(schedule_runs(league))
+
+
+def describe_plan(league: League) -> str:
+    """What --dry-run prints: the league, its teams and its schedule."""
+    runs = plan(league)
+    total = len(runs) * league.games_per_run()
+    phases = ", ".join(f"{p.name} {p.games} games ({'learning' if p.learning else 'frozen'})" for p in league.phases)
+    lines = [f"league {league.name} ({league.file}): seed {league.seed}, preset {league.preset}, "
+             f"{league.game_cycles}-cycle games" + (f", physics {league.physics}" if league.physics else ""),
+             f"phases per run: {phases}",
+             "teams:"]
+    width = max(len(n) for n in league.teams)
+    for t in league.teams.values():
+        lines.append(f"  {t.name:<{width}}  {t.kind:<10} {_team_summary(t)}" +
+                     (f"  [{t.source}]" if t.source else ""))
+    pr = league.pairings
+    how = (f"round robin of {len(pr.teams)} teams" if pr.mode == "round_robin" else f"{len(pr.pairs)} pairs") + \
+          (", both sides" if pr.sides == "both" else "")
+    lines.append(f"schedule: {how}, {league.repeats} repeat(s): {len(runs)} runs, {total} games")
+    w2 = max(len(r.home) for r in runs)
+    for r in runs:
+        lines.append(f"  r{r.index:03d}  pairing {r.pairing:<3} repeat {r.repeat:<3} {r.home:>{w2}} vs {r.away}")
+    return "\n".join(lines)
+
+
+def _team_summary(t) -> str:
+    f = t.fields
+    if t.kind == "tpot-rl":
+        spec = t.spec
+        W = "{" + ", ".join(map(str, spec.resolved_W())) + "}"
+        return f"e={spec.feature} |U|={spec.resolved_n_values()} W={W} alpha={spec.alpha:g} {spec.exploration}"
+    if t.kind == "frozen":
+        return f"table {f.get('table')}"
+    shown = {k: v for k, v in f.items() if v not in (None, 0, "normal", ())}
+    return " ".join(f"{k}={v}" for k, v in shown.items())
+
+
+# ---- checkpoints and tables ----------------------------------------------------------------------
+
+def _checkpoint_path(out: Path, run: int) -> Path:
+    return out / CHECKPOINTS_DIR / f"r{run:03d}.json"
+
+
+def _read_checkpoint(out: Path, run: int, sha: str) -> dict | None:
+    path = _checkpoint_path(out, run)
+    try:
+        ck = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None           # none, or damaged: the run starts over, which gives the same games
+    if not isinstance(ck, dict) or ck.get("config_sha256") != sha or ck.get("run") != run:
+        return None
+    return ck
+
+
+def _games_before(league: League, phase_index: int, game: int) -> int:
+    return sum(p.games for p in league.phases[:phase_index]) + game
+
+
+def _save_tables(out: Path, league: League, run: Run, msg: dict) -> None:
+    phase = msg["record"]["phase"]
+    for side, name in enumerate((run.home, run.away)):
+        state, meta = msg["states"][side], msg["metas"][side]
+        if state is None or meta is None:
+            continue
+        doc = dict(state)
+        doc["meta"] = {**meta, "league": league.name, "run": run.index, "phase": phase, "team": name,
+                       "side": ("home", "away")[side], "games": msg["record"]["game"] + 1}
+        write_atomic(out / TABLES_DIR / run.slug / f"{name}.{phase}.json", json.dumps(doc, indent=1) + "\n")
+
+
+# ---- the league ----------------------------------------------------------------------------------
+
+def _new_manifest(league: League, sha: str, runs: list, total: int) -> dict:
+    return {
+        "format": MANIFEST_FORMAT, "results_schema": RESULTS_SCHEMA, "package_version": __version__,
+        "league": league.name, "league_file": league.file, "seed": league.seed, "config_sha256": sha,
+        "command": None, "runs": len(runs), "games_per_run": league.games_per_run(), "games_total": total,
+        "phases": {p.name: p.games for p in league.phases}, "status": "running", "created": _now(), "finished": None,
+        "python": platform.python_version(), "numpy": np.__version__, "platform": platform.platform(),
+        "sessions": [],
+    }
+
+
+def _resume_manifest(out: Path, league: League, sha: str) -> dict:
+    path = out / MANIFEST_FILE
+    if not path.is_file():
+        raise LeagueError(f"{out}: nothing to resume (no {MANIFEST_FILE}); leave out --resume to start the league")
+    try:
+        manifest = json.loads(path.read_text(encoding="utf-8"))
+    except ValueError:
+        raise LeagueError(f"{path}: not valid JSON; cannot resume") from None
+    if manifest.get("format") != MANIFEST_FORMAT:
+        raise LeagueError(f"{path}: not a tpot-tournament manifest; cannot resume")
+    if manifest.get("config_sha256") != sha:
+        differs = ""
+        try:
+            old = yaml.safe_load((out / RESOLVED_FILE).read_text(encoding="utf-8"))
+            keys = [k for k in league.resolved() if old.get(k) != league.resolved()[k]]
+            if not keys and old != league.resolved():
+                keys = ["inputs"]
+            differs = f" (it differs in: {', '.join(keys) or 'the files it reads'})"
+        except (OSError, yaml.YAMLError, AttributeError):
+            pass
+        raise LeagueError(f"{out}: holds league {manifest.get('league')!r} with other settings{differs}; resume with "
+                          f"the same league file, --set and --seed, or choose another --out")
+    return manifest
+
+
+def play_league(league: League, out: str | Path, *, executor: str = "serial", jobs: int = 1, resume: bool = False,
+                address: str | None = None, argv: Sequence[str] = (), progress: bool = True,
+                log: Callable[[str], None] = print) -> Outcome:
+    """Plays (or, with `resume`, finishes) a league into the folder `out`."""
+    t0 = time.perf_counter()
+    out = Path(out)
+    runs = plan(league)
+    per_run = league.games_per_run()
+    total = len(runs) * per_run
+    sha = league.config_sha256()
+    journal_path = out / RESULTS_FILE
+    records: list = []
+    if resume:
+        manifest = _resume_manifest(out, league, sha)
+        if journal_path.is_file():
+            try:
+                records, tail, _ = read_journal(journal_path)
+            except ResultsError as e:
+                raise LeagueError(f"{e}; cannot resume") from None
+            if tail:
+                drop_partial_line(journal_path)
+                log(f"resume: {journal_path} ended in a half-written line ({len(tail)} bytes); that game is "
+                    f"played again")
+    else:
+        if out.exists() and not out.is_dir():
+            raise LeagueError(f"{out}: exists and is not a folder; choose another --out")
+        if any((out / f).exists() for f in (MANIFEST_FILE, RESULTS_FILE)):
+            raise LeagueError(f"{out}: already holds a league's results; add --resume to finish it, or choose "
+                              f"another --out")
+        out.mkdir(parents=True, exist_ok=True)
+        write_atomic(out / RESOLVED_FILE, resolved_yaml(league))
+        manifest = _new_manifest(league, sha, runs, total)
+        manifest["command"] = shlex.join(["tpot-tournament", *argv])
+    session = {"started": _now(), "argv": list(argv), "executor": executor, "jobs": jobs, "resume": resume,
+               "games_played": 0, "elapsed_s": None, "status": "running"}
+    manifest["sessions"].append(session)
+    manifest["status"] = "running"
+    write_atomic(out / MANIFEST_FILE, json.dumps(manifest, indent=1) + "\n")
+
+    by_run: dict = defaultdict(dict)
+    for rec in records:
+        by_run[rec["run"]][(rec["phase"], rec["game"])] = rec
+    tasks = []
+    for run in runs:
+        have = by_run[run.index]
+        ck = _read_checkpoint(out, run.index, sha) if resume else None
+        if ck and ck.get("complete") and len(have) == per_run:
+            continue
+        start = None
+        if ck and ck.get("checkpointable") and not ck.get("complete") and ck["games_done"] <= len(have):
+            start = {"phase": ck["next"]["phase"], "game": ck["next"]["game"], "states": ck["states"]}
+        tasks.append(make_task(league, run, start))
+
+    played = 0
+    status = "failed"
+    cum = defaultdict(lambda: [0, 0])
+    for rec in records:
+        cum[(rec["run"], rec["phase"])][0] += rec["home_goals"]
+        cum[(rec["run"], rec["phase"])][1] += rec["away_goals"]
+    bar = _progress(total, len(records), league.name, progress)
+    journal = Journal(journal_path)
+    try:
+        for msg in execute(tasks, executor, jobs, address):
+            if msg["type"] == "error":
+                raise RunFailed(f"run r{msg['run']:03d} failed: {msg['error']}", msg.get("traceback", ""))
+            rec = msg["record"]
+            run = runs[rec["run"]]
+            have = by_run[run.index]
+            key = (rec["phase"], rec["game"])
+            if key in have:
+                if json.dumps(have[key], sort_keys=True) != json.dumps(rec, sort_keys=True):
+                    raise RunFailed(f"run {run.id}, {rec['phase']} game {rec['game']} came out differently from "
+                                    f"the line in {journal_path}: that folder was written by another version of "
+                                    f"tpot-rl or another league; start it again in a new --out")
+            else:
+                journal.append(rec)
+                have[key] = rec
+                played += 1
+                session["games_played"] = played
+                c = cum[(run.index, rec["phase"])]
+                c[0] += rec["home_goals"]
+                c[1] += rec["away_goals"]
+                if bar is not None:
+                    bar.set_postfix_str(f"{run.id} {rec['phase']} {run.home} {c[0]}-{c[1]} {run.away}", refresh=False)
+                    bar.update(1)
+            if msg["phase_end"]:
+                _save_tables(out, league, run, msg)
+            nxt = msg["next"]
+            complete = nxt["phase"] >= len(league.phases)
+            ck = {"config_sha256": sha, "run": run.index, "games_done": _games_before(league, nxt["phase"], nxt["game"]),
+                  "next": nxt, "complete": complete, "checkpointable": bool(msg["checkpointable"]),
+                  "states": msg["states"] if msg["checkpointable"] else None}
+            write_atomic(_checkpoint_path(out, run.index), json.dumps(ck, separators=(",", ":")))
+        status = "complete"
+    except KeyboardInterrupt:
+        status = "interrupted"
+        raise
+    finally:
+        journal.close()
+        if bar is not None:
+            bar.close()
+        elapsed = time.perf_counter() - t0
+        all_records = sorted((r for have in by_run.values() for r in have.values()),
+                             key=lambda r: (r["run"], 0 if r["phase"] == "training" else 1, r["game"]))
+        if status == "complete" and len(all_records) == total:
+            write_atomic(out / STANDINGS_FILE, to_csv(all_records))
+            manifest["finished"] = _now()
+        elif status == "complete":
+            status = "incomplete"
+        session.update(status=status, elapsed_s=round(elapsed, 3))
+        manifest["status"] = status
+        write_atomic(out / MANIFEST_FILE, json.dumps(manifest, indent=1) + "\n")
+    return Outcome(out, all_records, played, total, elapsed)
+
+
+def _progress(total: int, done: int, name: str, enabled: bool):
+    if not enabled:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, initial=done, desc=name, unit="game", dynamic_ncols=True, smoothing=0.05, leave=True)
+
+
+def report(outcome: Outcome) -> str:
+    """The printed summary: standings per phase and each run's cumulative score."""
+    recs = outcome.records
+    parts = [format_standings(recs, phase) for phase in phases_played(recs)]
+    parts.append(format_run_scores(recs))
+    rate = outcome.played / outcome.elapsed_s if outcome.elapsed_s > 0 else 0.0
+    parts.append(f"{outcome.played} games played in {outcome.elapsed_s:.1f} s ({rate:.2f} games/s); "
+                 f"results in {outcome.out}/")
+    return "\n\n".join(parts)
