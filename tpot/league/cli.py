@@ -78,7 +78,10 @@ def parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    args = parser().parse_args(argv)
+    try:
+        args = parser().parse_args(argv)
+    except SystemExit as e:          # --help, or a bad flag (already reported in one line)
+        return int(e.code or 0)
     if args.address and args.executor not in (None, "ray"):
         print(f"{PROG}: --address is for --executor ray, not {args.executor}", file=sys.stderr)
         return 2

@@ -207,7 +207,7 @@ def _mapping(d: YDict, key: str, where: str, what: str) -> YDict | None:
 def _suggest_file(name: str, folder: Path, shown_prefix: str = "") -> str:
     """' (did you mean 'teams/x.yaml'?)' for the YAML file in `folder` whose stem is closest to `name`'s."""
     try:
-        options = {p.stem: p.name for p in folder.iterdir() if p.suffix in (".yaml", ".yml")}
+        options = {p.stem: p.name for p in folder.iterdir() if p.suffix in (".yaml", ".yml") and p.is_file()}
     except OSError:
         return ""
     close = difflib.get_close_matches(Path(name).stem, sorted(options), n=1, cutoff=0.6)

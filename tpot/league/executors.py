@@ -18,6 +18,7 @@ import logging
 import multiprocessing as mp
 import os
 import queue as queue_mod
+from pathlib import Path
 from typing import Iterator, Sequence
 
 from .runner import play_run
@@ -113,6 +114,16 @@ def _ray_play(task: dict):
     yield from play_run(task)
 
 
+def _worker_env() -> dict:
+    """Ray starts its workers in a folder of its own: let them import this tpot (a source checkout too)
+    and load the same core library."""
+    here = str(Path(__file__).resolve().parents[2])
+    env = {"PYTHONPATH": os.pathsep.join(p for p in (here, os.environ.get("PYTHONPATH")) if p)}
+    if os.environ.get("TPOT_CORE_LIB"):
+        env["TPOT_CORE_LIB"] = os.environ["TPOT_CORE_LIB"]
+    return {"env_vars": env}
+
+
 def _ray(tasks, jobs: int, address: str | None) -> Iterator[dict]:
     if not tasks:
         return
@@ -125,7 +136,7 @@ def _ray(tasks, jobs: int, address: str | None) -> Iterator[dict]:
         kwargs = {"address": address} if address else {"num_cpus": max(1, jobs)}
         ray.init(include_dashboard=False, log_to_driver=False, logging_level=logging.ERROR, **kwargs)
         started = True
-    remote = ray.remote(num_cpus=1, max_retries=0)(_ray_play)
+    remote = ray.remote(num_cpus=1, max_retries=0, runtime_env=_worker_env())(_ray_play)
     todo = list(tasks)
     limit = max(1, jobs)
     gens: dict = {}

@@ -129,12 +129,18 @@ def _item_loc(value, i: int, loc: Loc) -> Loc:
     return value.item_loc(i) if isinstance(value, YList) else loc
 
 
-def _plain(value, where: str, loc: Loc, depth: int = 0):
+MAX_ITEMS = 10_000      # values in one field, aliases expanded: YAML anchors can multiply a small file
+
+
+def _plain(value, where: str, loc: Loc, depth: int = 0, budget: list | None = None):
     """A bare `tuple` field (formation, targets): nested lists of numbers or strings, as tuples."""
-    if depth > 8:
-        raise ConfigError(loc, where, "nested too deeply")
+    budget = [MAX_ITEMS] if budget is None else budget
+    budget[0] -= 1
+    if depth > 8 or budget[0] < 0:
+        raise ConfigError(loc, where, "nested too deeply or too large")
     if isinstance(value, list):
-        return tuple(_plain(v, f"{where}[{i}]", _item_loc(value, i, loc), depth + 1) for i, v in enumerate(value))
+        return tuple(_plain(v, f"{where}[{i}]", _item_loc(value, i, loc), depth + 1, budget)
+                     for i, v in enumerate(value))
     if isinstance(value, bool) or not isinstance(value, (int, float, str)) or value is None:
         raise ConfigError(loc, where, f"must be a number or a list, got {got(value)}")
     if isinstance(value, float) and not math.isfinite(value):
@@ -197,11 +203,13 @@ def coerce(value, tp, where: str, loc: Loc):
                 out.append((k, coerce(v, inner[1], f"{where}.{k}", value.value_loc(k))))
             return tuple(out)
         if isinstance(value, list):
+            if len(value) > MAX_ITEMS:
+                raise ConfigError(loc, where, f"must be {describe(tp)} of at most {MAX_ITEMS} items, got {len(value)}")
             if variadic:
                 items = [coerce(v, args[0], f"{where}[{i}]", _item_loc(value, i, loc)) for i, v in enumerate(value)]
             else:
                 if len(value) != len(args):
-                    raise ConfigError(loc, where, f"must be {describe(tp)}, got {len(value)} items")
+                    raise ConfigError(loc, where, f"must be {describe(tp)}, got a list of {len(value)}")
                 items = [coerce(v, a, f"{where}[{i}]", _item_loc(value, i, loc))
                          for i, (v, a) in enumerate(zip(value, args))]
             return tuple(items) if origin is tuple else items
