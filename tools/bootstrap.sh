@@ -43,7 +43,7 @@ echo "bootstrap: building and installing tpot-rl$extras"
 
 case "$mode" in
   league)
-    exec .venv/bin/python -m tpot.demo "$@"
+    exec .venv/bin/tpot-tournament tournaments/quickstart.yaml "$@"
     ;;
   test)
     echo "bootstrap: the core's tests under AddressSanitizer and UndefinedBehaviorSanitizer"

@@ -1,0 +1,4 @@
+# TPOT-RL with e = rand, |U| = 2, |W| = 1 (section 4's text: "loses 167-60"): actions are filtered out
+# at random.
+include: tpot-rand-w2.yaml
+W: [1]
