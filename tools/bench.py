@@ -128,7 +128,72 @@ def bench_match(repeats: int) -> dict:
     return res
 
 
-BENCHES = {"core": bench_core, "match": bench_match}
+LEAGUE_BENCH = """\
+name: bench
+seed: 1
+game_cycles: 6000
+teams:
+  tpot-u1: {root}/tournaments/teams/tpot-u1.yaml
+  tpot-heur: {root}/tournaments/teams/tpot-heur.yaml
+  random: {root}/tournaments/teams/random.yaml
+  switching: {root}/tournaments/teams/switching.yaml
+phases:
+  training: {{games: 10}}
+  evaluation: {{games: 2}}
+pairings:
+  pairs: [[tpot-u1, random], [tpot-u1, switching], [tpot-heur, random], [tpot-heur, switching]]
+"""
+
+
+def bench_league(repeats: int) -> dict:
+    """Games per second of a small league (4 runs of 12 ten-minute games, two learners), played serially
+    (--jobs 1) and by 2 worker processes (--jobs 2), end to end: worker start-up, journal and
+    checkpoints included (the workers start in about 0.4 s, which a longer league amortises)."""
+    import os
+    import shutil
+    import tempfile
+
+    from tpot.league import load_league, play_league
+
+    tmp = Path(tempfile.mkdtemp(prefix="tpot-bench-league-"))
+    try:
+        path = tmp / "bench.yaml"
+        path.write_text(LEAGUE_BENCH.format(root=Path(__file__).resolve().parents[1]))
+        league = load_league(path)
+        n_games = 4 * league.games_per_run()
+        one, two = [], []
+        for r in range(repeats):
+            for jobs, executor, samples in ((1, "serial", one), (2, "process", two)):
+                out = tmp / f"out-{r}-{jobs}"
+                t0 = time.perf_counter()
+                play_league(league, out, executor=executor, jobs=jobs, progress=False, log=lambda s: None)
+                samples.append(time.perf_counter() - t0)
+                shutil.rmtree(out)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    s1, s2 = statistics.median(one), statistics.median(two)
+    res = {
+        "benchmark": "league",
+        "runs": 4,
+        "games": n_games,
+        "game_cycles": league.game_cycles,
+        "repeats": repeats,
+        "seconds_jobs1": round(s1, 2),
+        "seconds_jobs2": round(s2, 2),
+        "games_per_s_jobs1": round(n_games / s1, 3),
+        "games_per_s_jobs2": round(n_games / s2, 3),
+        "speedup": round(s1 / s2, 3),
+        "cpus": os.cpu_count(),
+        "load_avg_1min": round(os.getloadavg()[0], 2),
+    }
+    print(f"league: {n_games} games of {league.game_cycles} cycles in 4 runs (2 learners vs random and switching)")
+    print(f"  --jobs 1 (serial)     {s1:6.2f} s  {res['games_per_s_jobs1']:6.2f} games/s")
+    print(f"  --jobs 2 (processes)  {s2:6.2f} s  {res['games_per_s_jobs2']:6.2f} games/s")
+    print(f"  speedup {res['speedup']:.3f}  (target >= 1.8 on 2 cores; load average now {res['load_avg_1min']})")
+    return res
+
+
+BENCHES = {"core": bench_core, "match": bench_match, "league": bench_league}
 
 
 def main(argv=None) -> int:
