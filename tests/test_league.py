@@ -449,6 +449,29 @@ def test_resume_redoes_a_half_written_last_line(league_dir):
     assert _folder(league_dir / "a") == whole
 
 
+def test_a_failing_run_exits_1_and_resumes(league_dir, monkeypatch):
+    import tpot.league.runner as runner
+    assert run_cli("league.yaml", "--out", "whole", "--no-progress")[0] == 0
+    real, calls = runner.play_game, []
+
+    def flaky(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 3:
+            raise RuntimeError("the core said no")
+        return real(*args, **kwargs)
+    monkeypatch.setattr(runner, "play_game", flaky)
+    rc, out, err = run_cli("league.yaml", "--out", "broken", "--no-progress")
+    assert rc == 1 and out == ""
+    assert err.startswith("Traceback (most recent call last):")
+    assert err.splitlines()[-1] == "tpot-tournament: run r000 failed: RuntimeError: the core said no"
+    assert load_manifest("broken")["status"] == "failed"
+    assert len(load_results("broken", allow_partial=True)) == 2
+    monkeypatch.setattr(runner, "play_game", real)
+    rc, out, err = run_cli("league.yaml", "--out", "broken", "--no-progress", "--resume")
+    assert (rc, err) == (0, "") and "3 games played" in out
+    assert _folder(league_dir / "broken") == _folder(league_dir / "whole")
+
+
 def test_results_folder_errors(league_dir):
     with pytest.raises(ResultsError, match="nope: no such results folder"):
         load_results(league_dir / "nope")

@@ -7,6 +7,7 @@ Exit status: 0 done; 1 a run failed (its traceback is printed); 2 bad input (one
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import shlex
 import sys
@@ -101,6 +102,9 @@ def main(argv=None) -> int:
         if args.address:
             jobs = n_runs            # a cluster: as many runs at once as Ray will place
     executor = executor or ("serial" if min(jobs, n_runs) == 1 else "process")
+    if executor == "ray" and importlib.util.find_spec("ray") is None:
+        print(f"{PROG}: --executor ray needs Ray: pip install 'tpot-rl[ray]'", file=sys.stderr)
+        return 2
     out = Path(args.out) if args.out else default_out(league)
     try:
         outcome = play_league(league, out, executor=executor, jobs=jobs, resume=args.resume, address=args.address,
