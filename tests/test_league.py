@@ -366,9 +366,10 @@ def test_standings_table_and_csv():
 
 # ---- identical results: serial, processes, Ray; and resume ----------------------------------------
 
-TWO_RUNS = LEAGUE.replace("  random: {kind: random}\n", "  random: {kind: random}\n  heur: {include: teams/learner.yaml,"
-                          " feature: heur, W: [1]}\n").replace("pairs: [[learner, random]]",
-                                                                 "pairs: [[learner, random], [heur, learner]]")
+TWO_RUNS = LEAGUE.replace(
+    "  random: {kind: random}\n",
+    "  random: {kind: random}\n  heur: {include: teams/learner.yaml, feature: heur, W: [1]}\n").replace(
+    "pairs: [[learner, random]]", "pairs: [[learner, random], [heur, learner]]")
 
 
 def _folder(out: Path) -> dict:
@@ -400,8 +401,8 @@ def test_same_results_serial_processes_and_ray(league_dir):
                            "tables/r001-heur-vs-learner/learner.training.json"]
     assert _folder(league_dir / "process") == ref
     assert _folder(league_dir / "ray") == ref
-    assert [m["executor"] for m in (load_manifest(league_dir / x)["sessions"][0] for x in ("serial", "process", "ray"))] \
-        == ["serial", "process", "ray"]
+    sessions = [load_manifest(league_dir / x)["sessions"][0] for x in ("serial", "process", "ray")]
+    assert [s["executor"] for s in sessions] == ["serial", "process", "ray"]
 
 
 def test_resume_after_kill_9(league_dir):
@@ -424,7 +425,7 @@ def test_resume_after_kill_9(league_dir):
     with pytest.raises(ResultsError, match=r"holds \d+ of 28 games: the league is unfinished|ends in a half-written"):
         load_results(league_dir / "killed")
     rc, out, err = run_cli("league.yaml", "--out", "killed", "--no-progress", "-j", "2", "--resume")
-    assert (rc, err) == (0, "")
+    assert rc == 0 and (err == "" or re.fullmatch(r"resume: [^\n]+ ended in a half-written line [^\n]+\n", err))
     assert f"{28 - done} games played" in out
     assert _folder(league_dir / "killed") == _folder(league_dir / "whole")
     manifest = load_manifest(league_dir / "killed")
@@ -443,8 +444,7 @@ def test_resume_redoes_a_half_written_last_line(league_dir):
     assert len(load_results(league_dir / "a", allow_partial=True)) == 4
     rc, out, err = run_cli("league.yaml", "--out", "a", "--no-progress", "--resume")
     assert rc == 0 and "1 games played" in out
-    assert err == ""
-    assert out.startswith(f"resume: a/{RESULTS_FILE} ended in a half-written line (")
+    assert err.startswith(f"resume: a/{RESULTS_FILE} ended in a half-written line (") and err.count("\n") == 1
     assert journal.read_bytes() == data
     assert _folder(league_dir / "a") == whole
 
@@ -516,7 +516,8 @@ def test_quickstart_end_to_end(tmp_path, monkeypatch):
     assert games[0]["stats"]["away"] == {} and len(home["chosen"]) == 8 and home["decisions"] == sum(home["chosen"])
     manifest = load_manifest("q")
     assert manifest["package_version"] == "0.1.0" and manifest["seed"] == 1 and manifest["status"] == "complete"
-    assert manifest["command"].startswith("tpot-tournament ") and manifest["command"].endswith("teams.tpot-u1.alpha=0.05")
+    assert manifest["command"].startswith("tpot-tournament ")
+    assert manifest["command"].endswith("teams.tpot-u1.alpha=0.05")
     # The resolved league is a league file that plays the same games.
     resolved = load_league("q/league.resolved.yaml")
     assert resolved.config_sha256() == manifest["config_sha256"]

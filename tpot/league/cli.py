@@ -108,7 +108,7 @@ def main(argv=None) -> int:
     out = Path(args.out) if args.out else default_out(league)
     try:
         outcome = play_league(league, out, executor=executor, jobs=jobs, resume=args.resume, address=args.address,
-                              argv=argv, progress=not args.no_progress)
+                              argv=argv, progress=not args.no_progress, log=lambda line: print(line, file=sys.stderr))
     except LeagueError as e:
         print(f"{PROG}: {e}", file=sys.stderr)
         return 2
@@ -121,7 +121,8 @@ def main(argv=None) -> int:
         print(f"{PROG}: {e}; finish the league with --resume", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
-        again = shlex.join([PROG, *argv] + ([] if args.resume else ["--resume"]) + ([] if args.out else ["--out", str(out)]))
+        again = shlex.join([PROG, *argv] + ([] if args.resume else ["--resume"]) +
+                           ([] if args.out else ["--out", str(out)]))
         print(f"\n{PROG}: interrupted; finish the league with: {again}", file=sys.stderr)
         return 130
     print(report(outcome))

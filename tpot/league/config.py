@@ -303,7 +303,8 @@ def _team_file(ref: str, where: str, loc: Loc, base_dir: Path, chain: list) -> t
         raise ConfigError(loc, where, f"team files include each other more than {MAX_INCLUDE_DEPTH} deep")
     if not path.is_file():
         prefix = ref[: len(ref) - len(Path(ref).name)]
-        raise ConfigError(loc, where, f"team file {ref!r} not found{_suggest_file(Path(ref).name, path.parent, prefix)}")
+        close = _suggest_file(Path(ref).name, path.parent, prefix)
+        raise ConfigError(loc, where, f"team file {ref!r} not found{close}")
     shown = display_path(path)
     doc = read_yaml(path, shown, root=where)
     if not isinstance(doc, YDict):
@@ -332,8 +333,8 @@ def _build_team(name: str, body: YDict, source, where: str, ctx: Context, inputs
         raise ConfigError(body.loc, where, f"missing key 'kind' (one of {', '.join(kinds)})")
     kind = body["kind"]
     if not isinstance(kind, str) or kind not in TEAM_KINDS:
-        raise ConfigError(body.value_loc("kind"), f"{where}.kind", f"unknown team kind {got(kind)}"
-                                                                  f"{suggest(kind, kinds) or ' (kinds: ' + ', '.join(kinds) + ')'}")
+        hint = suggest(kind, kinds) or f" (kinds: {', '.join(kinds)})"
+        raise ConfigError(body.value_loc("kind"), f"{where}.kind", f"unknown team kind {got(kind)}{hint}")
     if "description" in body and not isinstance(body["description"], str):
         raise ConfigError(body.value_loc("description"), f"{where}.description",
                           f"must be a string, got {got(body['description'])}")
@@ -451,7 +452,8 @@ def _pairings(doc: YDict, teams: dict) -> Pairings:
     if "pairs" in p:
         raw = p["pairs"]
         if not isinstance(raw, YList):
-            raise ConfigError(p.value_loc("pairs"), "pairings.pairs", f"must be a list of [home, away] pairs, got {got(raw)}")
+            raise ConfigError(p.value_loc("pairs"), "pairings.pairs",
+                              f"must be a list of [home, away] pairs, got {got(raw)}")
         if not raw:
             raise ConfigError(p.value_loc("pairs"), "pairings.pairs", "the league plays no games: no pairs")
         pairs = []

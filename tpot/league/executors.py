@@ -30,7 +30,8 @@ class ExecutorError(RuntimeError):
     """A worker was lost (a crash, a dead Ray node), as opposed to a run that failed with an error."""
 
 
-def execute(tasks: Sequence[dict], executor: str = "serial", jobs: int = 1, address: str | None = None) -> Iterator[dict]:
+def execute(tasks: Sequence[dict], executor: str = "serial", jobs: int = 1,
+            address: str | None = None) -> Iterator[dict]:
     """The messages of all tasks' runs, as they arrive."""
     if executor == "serial":
         return _serial(tasks)

@@ -257,7 +257,8 @@ def in_range(lo=None, hi=None, unit: str = "", lo_open: bool = False, hi_open: b
                 span = f"{'(' if lo_open else '['}{_num(lo)}, {_num(hi)}{')' if hi_open else ']'}"
                 raise ConfigError(loc, where, f"must be within {span}{u}, got {shown}")
             if lo is not None:
-                raise ConfigError(loc, where, f"must be {'above' if lo_open else 'at least'} {_num(lo)}{u}, got {shown}")
+                word = "above" if lo_open else "at least"
+                raise ConfigError(loc, where, f"must be {word} {_num(lo)}{u}, got {shown}")
             raise ConfigError(loc, where, f"must be {'below' if hi_open else 'at most'} {_num(hi)}{u}, got {shown}")
     return rule
 

@@ -2,10 +2,11 @@
 
 A round robin uses the circle method (Berger tables): one team stays put while the others rotate, so
 each round every team plays once (one sits out when the count is odd); home and away alternate so that
-within a cycle no team is at home more than once more than away (exactly as often, for an odd count). With ``sides: both`` a second cycle
-plays every pairing again with the sides swapped. Explicit pairs are played as written (and swapped too
-with ``sides: both``). Every pairing is repeated ``repeats`` times; each (pairing, repeat) is a *run*:
-training games then evaluation games, one continuous run for the learners in it.
+within a cycle no team is at home more than once more than away (exactly as often, for an odd count).
+With ``sides: both`` a second cycle plays every pairing again with the sides swapped. Explicit pairs
+are played as written (and swapped too with ``sides: both``). Every pairing is repeated ``repeats``
+times; each (pairing, repeat) is a *run*: training games then evaluation games, one continuous run for
+the learners in it.
 """
 
 from __future__ import annotations

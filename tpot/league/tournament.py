@@ -309,8 +309,9 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
                 _save_tables(out, league, run, msg)
             nxt = msg["next"]
             complete = nxt["phase"] >= len(league.phases)
-            ck = {"config_sha256": sha, "run": run.index, "games_done": _games_before(league, nxt["phase"], nxt["game"]),
-                  "next": nxt, "complete": complete, "checkpointable": bool(msg["checkpointable"]),
+            ck = {"config_sha256": sha, "run": run.index,
+                  "games_done": _games_before(league, nxt["phase"], nxt["game"]), "next": nxt, "complete": complete,
+                  "checkpointable": bool(msg["checkpointable"]),
                   "states": msg["states"] if msg["checkpointable"] else None}
             write_atomic(_checkpoint_path(out, run.index), json.dumps(ck, separators=(",", ":")))
         status = "complete"
