@@ -40,7 +40,7 @@ from .. import __version__
 from .config import League
 from .executors import execute
 from .results import (MANIFEST_FILE, RESULTS_FILE, RESULTS_SCHEMA, Journal, ResultsError, drop_partial_line,
-                      read_journal)
+                      load_manifest, read_journal)
 from .runner import make_task
 from .schedule import Run, runs as schedule_runs
 from .standings import format_run_scores, format_standings, phases_played, to_csv
@@ -196,22 +196,20 @@ def _new_manifest(league: League, sha: str, runs: list, total: int) -> dict:
 
 
 def _resume_manifest(out: Path, league: League, sha: str) -> dict:
-    path = out / MANIFEST_FILE
-    if not path.is_file():
+    if not (out / MANIFEST_FILE).is_file():
         raise LeagueError(f"{out}: nothing to resume (no {MANIFEST_FILE}); leave out --resume to start the league")
     try:
-        manifest = json.loads(path.read_text(encoding="utf-8"))
-    except ValueError:
-        raise LeagueError(f"{path}: not valid JSON; cannot resume") from None
+        manifest = load_manifest(out)
+    except ResultsError as e:
+        raise LeagueError(f"{e}; cannot resume") from None
     if manifest.get("format") != MANIFEST_FORMAT:
-        raise LeagueError(f"{path}: not a tpot-tournament manifest; cannot resume")
+        raise LeagueError(f"{out / MANIFEST_FILE}: not a tpot-tournament manifest; cannot resume")
     if manifest.get("config_sha256") != sha:
         differs = ""
         try:
             old = yaml.safe_load((out / RESOLVED_FILE).read_text(encoding="utf-8"))
-            keys = [k for k in league.resolved() if old.get(k) != league.resolved()[k]]
-            if not keys and old != league.resolved():
-                keys = ["inputs"]
+            new = league.resolved()
+            keys = [k for k in new if old.get(k) != new[k]] + [k for k in old if k not in new]
             differs = f" (it differs in: {', '.join(keys) or 'the files it reads'})"
         except (OSError, yaml.YAMLError, AttributeError):
             pass
