@@ -155,6 +155,7 @@ def bench_league(repeats: int) -> dict:
 
     from tpot.league import load_league, play_league
 
+    load_before = os.getloadavg()[0]      # other users of the machine skew the speedup: say how busy it was
     tmp = Path(tempfile.mkdtemp(prefix="tpot-bench-league-"))
     try:
         path = tmp / "bench.yaml"
@@ -184,12 +185,14 @@ def bench_league(repeats: int) -> dict:
         "games_per_s_jobs2": round(n_games / s2, 3),
         "speedup": round(s1 / s2, 3),
         "cpus": os.cpu_count(),
-        "load_avg_1min": round(os.getloadavg()[0], 2),
+        "load_avg_1min_before": round(load_before, 2),
+        "load_avg_1min_after": round(os.getloadavg()[0], 2),
     }
     print(f"league: {n_games} games of {league.game_cycles} cycles in 4 runs (2 learners vs random and switching)")
     print(f"  --jobs 1 (serial)     {s1:6.2f} s  {res['games_per_s_jobs1']:6.2f} games/s")
     print(f"  --jobs 2 (processes)  {s2:6.2f} s  {res['games_per_s_jobs2']:6.2f} games/s")
-    print(f"  speedup {res['speedup']:.3f}  (target >= 1.8 on 2 cores; load average now {res['load_avg_1min']})")
+    print(f"  speedup {res['speedup']:.3f}  (target >= 1.8 on 2 cores; 1-minute load average "
+          f"{res['load_avg_1min_before']} before, {res['load_avg_1min_after']} after)")
     return res
 
 
