@@ -24,6 +24,8 @@ import statistics
 from dataclasses import dataclass
 from typing import Iterable
 
+from .results import PHASE_ORDER
+
 Z95 = statistics.NormalDist().inv_cdf(0.975)      # 1.959963984540054
 POINTS_WIN, POINTS_DRAW = 3, 1
 CSV_COLUMNS = ("phase", "rank", "team", "games", "wins", "draws", "losses", "goals_for", "goals_against", "goal_diff",
@@ -120,7 +122,7 @@ def standings(records: Iterable[dict], phase: str) -> list[Row]:
 
 def phases_played(records: Iterable[dict]) -> list[str]:
     seen = {r["phase"] for r in records}
-    return [p for p in ("training", "evaluation") if p in seen]
+    return [p for p in PHASE_ORDER if p in seen]
 
 
 def _fmt(x: float, digits: int) -> str:
@@ -171,8 +173,7 @@ def run_scores(records: list[dict]) -> list[dict]:
         s["games"] += 1
         s["home_goals"] += r["home_goals"]
         s["away_goals"] += r["away_goals"]
-    order = {"training": 0, "evaluation": 1}
-    return [out[k] for k in sorted(out, key=lambda k: (k[0], order[k[1]]))]
+    return [out[k] for k in sorted(out, key=lambda k: (k[0], PHASE_ORDER[k[1]]))]
 
 
 def format_run_scores(records: list[dict]) -> str:

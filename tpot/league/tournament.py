@@ -40,7 +40,7 @@ from .. import __version__
 from .config import League
 from .executors import execute
 from .results import (MANIFEST_FILE, RESULTS_FILE, RESULTS_SCHEMA, Journal, ResultsError, drop_partial_line,
-                      load_manifest, read_journal)
+                      load_manifest, read_journal, record_key)
 from .runner import make_task
 from .schedule import Run, runs as schedule_runs
 from .standings import format_run_scores, format_standings, phases_played, to_csv
@@ -321,8 +321,7 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
         if bar is not None:
             bar.close()
         elapsed = time.perf_counter() - t0
-        all_records = sorted((r for have in by_run.values() for r in have.values()),
-                             key=lambda r: (r["run"], 0 if r["phase"] == "training" else 1, r["game"]))
+        all_records = sorted((r for have in by_run.values() for r in have.values()), key=record_key)
         if status == "complete" and len(all_records) == total:
             write_atomic(out / STANDINGS_FILE, to_csv(all_records))
             manifest["finished"] = _now()
@@ -337,10 +336,7 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
 def _progress(total: int, done: int, name: str, enabled: bool):
     if not enabled:
         return None
-    try:
-        from tqdm import tqdm
-    except ImportError:
-        return None
+    from tqdm import tqdm
     return tqdm(total=total, initial=done, desc=name, unit="game", dynamic_ncols=True, smoothing=0.05, leave=True)
 
 
