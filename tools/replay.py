@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
-"""Match replays: record one, and turn one into a GIF, an HTML page or an rcg log.
+"""Match replays: record one, list a league's, and turn one into a GIF, an HTML page or an rcg log.
 
     python tools/replay.py record --home random --away switching --seed 1 -o game.replay.npz
+    python tools/replay.py list out/quickstart                    # the games a league recorded
+    python tools/replay.py html out/quickstart r000-tpot-u1-vs-random/training-g0000   # -> DIR/replays/...html
     python tools/replay.py html game.replay.npz                   # -> game.html (one file, any browser)
     python tools/replay.py gif game.replay.npz --start 0 --end 600 # -> game.gif
     python tools/replay.py rcg game.replay.npz                    # -> game.rcg (rcssmonitor, soccerwindow2)
     python tools/replay.py info game.replay.npz
 
-A REPLAY argument is a replay file (.replay.npz, see tpot.replay). See docs/tools.md.
+A REPLAY argument is a replay file (.replay.npz, see tpot.replay) or a league's results folder followed
+by the name of one of its recordings, as `list` prints it. See docs/tools.md.
 """
 
 from __future__ import annotations
@@ -39,6 +42,13 @@ def _param(text: str) -> tuple[str, float]:
 def _open(args) -> tuple[Replay, Path]:
     """The replay the arguments name, and the path outputs are named after."""
     src = Path(args.replay)
+    if src.is_dir():
+        from tpot.league.replays import REPLAYS_DIR, load_recording
+        if not args.name:
+            raise ReplayError(f"{src} is a folder: name one of its recordings (python tools/replay.py list {src})")
+        return load_recording(src, args.name), src / REPLAYS_DIR / args.name
+    if args.name:
+        raise ReplayError(f"{src}: not a results folder (NAME goes with a league's folder only)")
     return Replay.load(src), src
 
 
@@ -59,6 +69,15 @@ def cmd_record(args) -> None:
     out = Path(args.output or f"{args.home}-{args.away}-{args.seed}.replay.npz")
     Replay.from_match(m, seed=args.seed).save(out)
     print(f"{out}: {args.home} {m.score[0]} - {m.score[1]} {args.away}, {m.cycle} cycles")
+
+
+def cmd_list(args) -> None:
+    from tpot.league.replays import list_recordings
+    rows = list_recordings(args.dir)
+    if not rows:
+        print(f"{args.dir}: no recorded games (a league records those its replays key names; docs/league.md)")
+    for r in rows:
+        print(f"{r['name']}  {r['home']} {r['score'][0]} - {r['score'][1]} {r['away']}")
 
 
 def cmd_info(args) -> None:
@@ -98,7 +117,8 @@ def main(argv=None) -> int:
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     def with_replay(p):
-        p.add_argument("replay", metavar="REPLAY", help="a replay file (.replay.npz)")
+        p.add_argument("replay", metavar="REPLAY", help="a replay file (.replay.npz), or a league's results folder")
+        p.add_argument("name", metavar="NAME", nargs="?", help="with a folder: the recording's name (see list)")
         p.add_argument("-o", "--output", help="output file (default: REPLAY with the new extension)")
         return p
 
@@ -111,6 +131,10 @@ def main(argv=None) -> int:
                    help="override a core parameter, e.g. half_cycles=600 (repeatable)")
     p.add_argument("-o", "--output", help="replay file (default: HOME-AWAY-SEED.replay.npz)")
     p.set_defaults(run=cmd_record)
+
+    p = sub.add_parser("list", help="the recorded games of a league's results folder")
+    p.add_argument("dir", metavar="DIR", help="a tpot-tournament results folder")
+    p.set_defaults(run=cmd_list)
 
     with_replay(sub.add_parser("info", help="teams, score, length and notes of a replay")).set_defaults(run=cmd_info)
 

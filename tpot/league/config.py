@@ -15,6 +15,7 @@
     pairings:
       pairs: [[learner, random], [heur, random]]   # or round_robin: all (or a list), sides: both | one
     repeats: 1                        # runs per pairing
+    replays: {training: [0, -1], evaluation: [0]}   # games to record (tools/replay.py); runs: [...] to choose
 
 Team files hold ``kind`` and the fields of that kind's spec dataclass (:data:`tpot.teams.TEAM_KINDS`),
 and may ``include`` another team file whose keys they override. Errors are one line,
@@ -41,11 +42,12 @@ from .fields import RULES, Context, KindRules, coerce, got, required, settable_f
 from .yamlio import ConfigError, Loc, YDict, YList, display_path, parse_yaml, read_yaml, suggest
 
 LEAGUE_KEYS = ("name", "description", "seed", "preset", "game_cycles", "physics", "teams", "phases", "pairings",
-               "repeats")
+               "repeats", "replays")
 TEAM_META_KEYS = ("kind", "include", "description")
 PHASES = {"training": True, "evaluation": False}       # phase -> learning on; played in this order
 PHASE_KEYS = ("games",)
 PAIRING_KEYS = ("round_robin", "pairs", "sides")
+REPLAY_KEYS = (*PHASES, "runs")
 SIDES = ("both", "one")
 NAME_RE = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]{0,39}")
 NAME_RULE = "letters, digits, '-' and '_', at most 40, starting with a letter or digit"
@@ -96,6 +98,8 @@ class League:
     pairings: Pairings
     repeats: int
     inputs: dict = field(default_factory=dict)  # files the league reads (frozen tables): path -> sha256
+    replays: dict = field(default_factory=dict)  # games to record: phase -> game indices, "runs" -> run
+                                                 # indices or None (every run); {} records nothing
 
     def params_overrides(self) -> dict:
         """The physics overrides a game is played with, game length included."""
@@ -118,7 +122,16 @@ class League:
         else:
             d["pairings"] = {"pairs": [list(p) for p in pr.pairs], "sides": pr.sides}
         d["teams"] = {t.name: {"kind": t.kind, **to_plain(t.fields)} for t in self.teams.values()}
+        if self.replays:            # only when set: the fingerprint of a league without it is unchanged
+            d["replays"] = {k: (None if v is None else list(v)) for k, v in self.replays.items()}
         return d
+
+    def recorded_games(self, run: int) -> dict:
+        """The games of run `run` to record: phase -> set of game indices (empty when none)."""
+        runs = self.replays.get("runs")
+        if not self.replays or (runs is not None and run not in runs):
+            return {}
+        return {p.name: set(self.replays.get(p.name, ())) for p in self.phases if self.replays.get(p.name)}
 
     def config_sha256(self) -> str:
         """A fingerprint of what decides the results: the resolved league and the files it reads."""
@@ -167,9 +180,10 @@ def load_league(path: str | Path, sets: Sequence[str] = (), seed: int | None = N
     repeats = _take(doc, "repeats", int, "league", 1)
     if not 1 <= repeats <= MAX_REPEATS:
         raise ConfigError(doc.value_loc("repeats"), "repeats", f"must be within [1, {MAX_REPEATS}], got {repeats}")
+    replays = _replays(doc, phases, pairings, repeats)
     return League(name=name, description=description, file=shown, seed=league_seed, preset=preset,
                   game_cycles=game_cycles, physics=physics, teams=teams, phases=phases, pairings=pairings,
-                  repeats=repeats, inputs=inputs)
+                  repeats=repeats, inputs=inputs, replays=replays)
 
 
 def _default_name(path: Path) -> str:
@@ -421,6 +435,58 @@ def _phases(doc: YDict) -> tuple[Phase, ...]:
             out.append(Phase(name, games[name], learning, clock))
             clock += games[name]
     return tuple(out)
+
+
+# ---- replays -------------------------------------------------------------------------------------
+
+def _replays(doc: YDict, phases: tuple[Phase, ...], pairings: Pairings, repeats: int) -> dict:
+    """replays: {training: [games], evaluation: [games], runs: [runs]}; a negative game counts from the
+    phase's end (-1: its last game). Returns phase -> sorted game indices, and "runs" -> run indices or
+    None (every run)."""
+    rp = _mapping(doc, "replays", "league", "phases (training, evaluation) to game indices, and runs")
+    if not rp:
+        return {}
+    _check_keys(rp, REPLAY_KEYS, "replays")
+    n_games = {p.name: p.games for p in phases}
+    out: dict = {}
+    for name in PHASES:
+        if name not in rp or rp[name] is None:
+            continue
+        where = f"replays.{name}"
+        n = n_games.get(name, 0)
+        if not n:
+            raise ConfigError(rp.key_loc(name), where, f"the league plays no {name} games")
+        games = set()
+        for i, g in enumerate(_int_list(rp, name, where)):
+            if not -n <= g < n:
+                raise ConfigError(rp[name].item_loc(i), f"{where}[{i}]",
+                                  f"must be a game index within [{-n}, {n - 1}] ({n} {name} games), got {g}")
+            games.add(g % n)
+        out[name] = tuple(sorted(games))
+    out["runs"] = None
+    if rp.get("runs") is not None:
+        n_runs = _count_runs(pairings, repeats)
+        runs = _int_list(rp, "runs", "replays.runs")
+        for i, r in enumerate(runs):
+            if not 0 <= r < n_runs:
+                raise ConfigError(rp["runs"].item_loc(i), f"replays.runs[{i}]",
+                                  f"must be a run within [0, {n_runs - 1}], got {r}")
+        out["runs"] = tuple(sorted(set(runs)))
+    if not any(out.get(p) for p in PHASES):
+        raise ConfigError(rp.loc, "replays", "records nothing: give training and/or evaluation game indices")
+    return out
+
+
+def _int_list(d: YDict, key: str, where: str) -> list[int]:
+    v = d[key]
+    if not isinstance(v, YList):
+        raise ConfigError(d.value_loc(key), where, f"must be a list of whole numbers, got {got(v)}")
+    return [coerce(x, int, f"{where}[{i}]", v.item_loc(i)) for i, x in enumerate(v)]
+
+
+def _count_runs(pairings: Pairings, repeats: int) -> int:
+    from .schedule import pairings as pairing_records   # schedule imports this module
+    return sum(1 for _ in pairing_records(pairings)) * repeats
 
 
 def _team_ref(value, teams: dict, where: str, loc: Loc) -> str:

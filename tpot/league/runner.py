@@ -43,6 +43,7 @@ def make_task(league: League, run: Run, start: dict | None = None) -> dict:
         "phases": [{"name": p.name, "games": p.games, "learning": p.learning, "clock_offset": p.clock_offset}
                    for p in league.phases],
         "start": start,
+        "replays": {phase: sorted(games) for phase, games in league.recorded_games(run.index).items()},
     }
 
 
@@ -133,8 +134,9 @@ def _play_run(task: dict) -> Iterator[dict]:
         n = phase["games"]
         for g in range(first, n):
             gseed = game_seed(seed, run, phase["name"], g)
+            recorded = g in task.get("replays", {}).get(phase["name"], ())
             res = play_game(runtimes, params=task["physics"], preset=task["preset"], seed=gseed,
-                            game=phase["clock_offset"] + g)
+                            game=phase["clock_offset"] + g, record=recorded)
             record = {
                 "run": run, "pairing": task["pairing"], "repeat": task["repeat"], "phase": phase["name"],
                 "game": g, "home": home, "away": away,
@@ -146,4 +148,5 @@ def _play_run(task: dict) -> Iterator[dict]:
             nxt = (pi + 1, 0) if last else (pi, g + 1)
             yield {"type": "game", "run": run, "record": record, "phase_end": last,
                    "next": {"phase": nxt[0], "game": nxt[1]},
-                   "states": [runtime_state(rt) for rt in runtimes], "metas": metas, "checkpointable": resumable}
+                   "states": [runtime_state(rt) for rt in runtimes], "metas": metas, "checkpointable": resumable,
+                   "recording": res.recording}

@@ -2,11 +2,12 @@
 
 The main process alone writes the folder; workers only send messages (:mod:`tpot.league.executors`).
 For each game, in this order: its line in ``results.jsonl`` (appended, flushed), the learned tables if it
-ended a phase, then the run's checkpoint (the learners' state after it, written by renaming a temporary
-file). A kill at any point therefore leaves a journal that is at least as far as the checkpoint, and
-``--resume`` restarts each unfinished run from its checkpoint, plays again the games the journal already
-holds (checking that each comes out the same, without writing it twice), and carries on. A half-written
-last line is cut off first, and that game is played again.
+ended a phase, its recording if the league's ``replays`` chose it, then the run's checkpoint (the
+learners' state after it, written by renaming a temporary file). A kill at any point therefore leaves a
+journal that is at least as far as the checkpoint, and ``--resume`` restarts each unfinished run from its
+checkpoint, plays again the games the journal already holds (checking that each comes out the same,
+without writing it twice), and carries on. A half-written last line is cut off first, and that game is
+played again.
 
 Folder layout (docs/league.md):
 
@@ -17,6 +18,7 @@ Folder layout (docs/league.md):
     league.resolved.yaml   the league with every default filled in (a valid league file)
     manifest.json          package version, seed, command line, counts, status, sessions
     checkpoints/RUN.json   resume state (internal)
+    replays/RUN/PHASE-gGAME.replay.npz   the games the league's replays key records (tpot.league.replays)
 """
 
 from __future__ import annotations
@@ -41,6 +43,7 @@ from .config import League
 from .executors import execute
 from .results import (MANIFEST_FILE, RESULTS_FILE, RESULTS_SCHEMA, Journal, ResultsError, drop_partial_line,
                       load_manifest, read_journal, record_key)
+from .replays import save_recording
 from .runner import make_task
 from .schedule import Run, runs as schedule_runs
 from .standings import format_run_scores, format_standings, phases_played, to_csv
@@ -305,6 +308,8 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
                     bar.update(1)
             if msg["phase_end"]:
                 _save_tables(out, league, run, msg)
+            if msg.get("recording") is not None:
+                save_recording(out, league, run.slug, rec, msg["recording"])
             nxt = msg["next"]
             complete = nxt["phase"] >= len(league.phases)
             ck = {"config_sha256": sha, "run": run.index,
