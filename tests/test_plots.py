@@ -108,6 +108,9 @@ def test_cumulative_goals_figure(res, league_dir, tmp_path):
         marks = sorted(ln.get_gid() for ln in ax.lines if ln.get_gid())
         assert marks == (["breakpoint learner 2", "breakpoint learner 4"] if team == "learner" else
                          ["breakpoint heur 3"])
+        top = ax.child_axes[0]                                          # the values reached, on top
+        assert [t.get_text() for t in top.get_xticklabels()] == (["ε=0.5", "ε=0.1"] if team == "learner" else
+                                                                 ["ε=0.1"])
         assert ax.get_xlabel() == "games played (1-minute games)"
     png, svg = save_figure(fig, tmp_path, "fig2a")
     assert _png_size(png) == (1280, 400)

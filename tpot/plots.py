@@ -129,7 +129,7 @@ def cumulative_goals(games: list[dict]) -> tuple[np.ndarray, np.ndarray, np.ndar
     return np.arange(len(games) + 1), home, away
 
 
-def _figure(width_in: float, height_in: float, rows: int, top_in: float = 0.6) -> Figure:
+def _figure(width_in: float, height_in: float, rows: int, top_in: float) -> Figure:
     """A figure with fixed margins in inches (a layout engine would redo its sums at every save)."""
     fig = Figure(figsize=(width_in, height_in), dpi=DPI)
     fig.subplots_adjust(left=0.75 / width_in, right=1 - 0.25 / width_in, bottom=0.55 / height_in,
@@ -140,7 +140,7 @@ def _figure(width_in: float, height_in: float, rows: int, top_in: float = 0.6) -
 def _grid(n_panels: int, panel_in=PANEL_IN) -> tuple[Figure, list]:
     cols = min(n_panels, COLUMNS)
     rows = math.ceil(n_panels / cols)
-    fig = _figure(panel_in[0] * cols, panel_in[1] * rows, rows)
+    fig = _figure(panel_in[0] * cols, panel_in[1] * rows, rows, top_in=0.95)
     axes = [fig.add_subplot(rows, cols, k + 1) for k in range(n_panels)]
     return fig, axes
 
@@ -184,13 +184,24 @@ def cumulative_goals_figure(res: LeagueResults, phase: str = "training") -> Figu
 
 
 def _mark_breakpoints(ax, res: LeagueResults, teams, n_max: int) -> None:
+    """Dotted lines at the learners' breakpoints; the value reached there as a tick label on top."""
+    ticks, labels, colors = [], [], []
     for team, color in zip(teams, (HOME_COLOR, AWAY_COLOR)):
-        for game, value in breakpoints(res.spec(team)):
+        spec = res.spec(team)
+        symbol = "T" if getattr(spec, "exploration", "epsilon") == "boltzmann" else "ε"   # temperature or P(random)
+        for game, value in breakpoints(spec):
             if 0 < game <= n_max:
                 line = ax.axvline(game, color=color, ls=":", lw=1.2, alpha=0.9)
                 line.set_gid(f"breakpoint {team} {game:g}")
-                ax.annotate(f"{value:g}", (game, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -12),
-                            textcoords="offset points", fontsize=8, color=color)
+                ticks.append(game)
+                labels.append(f"{symbol}={value:g}")
+                colors.append(color)
+    if ticks:
+        top = ax.secondary_xaxis("top")
+        top.set_xticks(ticks, labels=labels)
+        top.tick_params(labelsize=8, length=3)
+        for label, color in zip(top.get_xticklabels(), colors):
+            label.set_color(color)
 
 
 def scores_figure(res: LeagueResults, phase: str = "evaluation") -> Figure:
