@@ -2,6 +2,7 @@
 hand), the GIF, and the HTML page opened in a real headless Chromium whose screenshot shows the pitch
 and both teams."""
 
+import re
 import shutil
 import subprocess
 import sys
@@ -154,6 +155,28 @@ def test_html_replay_in_headless_chromium_shows_pitch_and_players(rep, tmp_path)
     assert home > 11 * 60 and away > 11 * 60, (home, away)
     white = _near(pitch, "#f4f4f4", 12).sum()
     assert white > 2000                                             # the lines
+
+
+def _dom(page, fragment, tmp_path, budget_ms=3000):
+    """The page's DOM after `budget_ms` of virtual time (timers run, nothing waits for real time)."""
+    cmd = [_chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
+           f"--user-data-dir={tmp_path / 'profile'}", f"--virtual-time-budget={budget_ms}", "--dump-dom",
+           page.as_uri() + "#" + fragment]
+    return subprocess.run(cmd, check=True, capture_output=True, text=True, timeout=120).stdout
+
+
+@pytest.mark.skipif(_chromium() is None, reason="chromium is not installed (tools/bootstrap.sh test installs it)")
+def test_html_replay_controls_and_playback_speed_in_chromium(rep, tmp_path):
+    page = write_html(rep, tmp_path / "g.html")
+    paused = _dom(page, "frame=150&pause", tmp_path)
+    assert '<span id="frame">cycle 150 / 400</span>' in paused and ">play</button>" in paused
+    assert re.search(r'<input id="seek" type="range" min="0" value="0" step="1" title="seek" max="400">', paused)
+    assert all(f'<option value="{v}"' in paused for v in ("0.25", "1", "4", "16"))
+    # 3 s of virtual time at 4x real time (100 ms cycles): 120 cycles on.
+    playing = _dom(page, "frame=100&speed=4", tmp_path)
+    cycle = int(re.search(r'<span id="frame">cycle (\d+) / 400</span>', playing).group(1))
+    assert 100 + 114 <= cycle <= 100 + 126 and ">pause</button>" in playing
+    assert re.search(r'<span id="score">\d+ - \d+</span>', playing)
 
 
 def _tool(*args, cwd):

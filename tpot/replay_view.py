@@ -10,8 +10,8 @@ Both draw the field frame as recorded (teams change ends at half time, as in the
 pitch comes from the replay's parameters (:func:`pitch_shapes`, one description both renderers draw).
 The HTML page holds the frames as base64 little-endian int16 arrays beside a small canvas player:
 play/pause (space), step (arrow keys), seek (slider), speed (0.25x to 16x of real time), team colours,
-names, score, clock and play mode. ``#frame=N`` in its URL opens it at frame N; ``&pause`` keeps it
-paused.
+names, score, clock and play mode. ``#frame=N`` in its URL opens it at frame N, ``&speed=4`` at 4x,
+``&pause`` paused.
 """
 
 from __future__ import annotations
@@ -318,7 +318,8 @@ function draw() {
 
 function setFrame(i) { frame = Math.max(0, Math.min(N - 1, i | 0)); draw(); }
 function setPlaying(p) { playing = p && N > 1; playBtn.textContent = playing ? "pause" : "play"; last = null; acc = 0; }
-function tick(now) {
+function tick() {   // a timer, not requestAnimationFrame: it also runs where nothing is painted (headless)
+  const now = performance.now();
   if (playing) {
     if (last !== null) {
       acc += (now - last) * Number(speedSel.value) / R.cycleMs;
@@ -328,7 +329,7 @@ function tick(now) {
     }
     last = now;
   }
-  requestAnimationFrame(tick);
+  setTimeout(tick, 16);
 }
 playBtn.onclick = () => { if (!playing && frame >= N - 1) setFrame(0); setPlaying(!playing); };
 document.getElementById("back").onclick = () => { setPlaying(false); setFrame(frame - 1); };
@@ -342,9 +343,10 @@ window.addEventListener("keydown", e => {
 window.addEventListener("resize", layout);
 const h = new URLSearchParams(location.hash.slice(1));
 if (h.has("frame")) frame = Math.max(0, Math.min(N - 1, Number(h.get("frame")) | 0));
+if (h.has("speed") && [...speedSel.options].some(o => o.value === h.get("speed"))) speedSel.value = h.get("speed");
 setPlaying(!h.has("pause"));
 layout();
-requestAnimationFrame(tick);
+tick();
 </script>
 </body></html>
 """
