@@ -220,6 +220,8 @@ def load_frozen_spec(path: str | Path, name: str | None = None) -> TPOTSpec:
 
 
 def spec_to_dict(spec) -> dict:
+    if hasattr(spec, "to_dict"):        # a kind registered elsewhere knows its own type
+        return spec.to_dict()
     from dataclasses import asdict
     d = asdict(spec)
     d["type"] = "scripted" if isinstance(spec, ScriptedSpec) else "tpot-rl"

@@ -11,7 +11,7 @@ import functools
 import importlib.util
 from dataclasses import dataclass, field
 
-from .. import _core
+from .. import _core, baselines  # noqa: F401 - importing the baselines registers their kinds (iql)
 from ..features import FEATURES
 from ..teams import TEAM_KINDS, ScriptedSpec, TPOTSpec, load_frozen_spec, register_team_kind
 from .fields import Context, in_range, non_empty, one_of, points_on_pitch, register_rules
@@ -26,8 +26,14 @@ class FrozenSpec:
     name: str
     table: str = field(metadata={"path": True})
 
-    def tpot_spec(self) -> TPOTSpec:
-        """The team the table was learned by, frozen (TPOTSpec.frozen_from = the table)."""
+    def tpot_spec(self):
+        """The team the table was learned by, frozen (its spec's frozen_from = the table): a TPOT-RL table, or
+        an IQL baseline's."""
+        import json
+        with open(self.table, encoding="utf-8") as f:
+            fmt = json.load(f).get("format")
+        if fmt == baselines.FORMAT:
+            return baselines.load_frozen_spec(self.table, name=self.name)
         return load_frozen_spec(self.table, name=self.name)
 
     def runtime(self, seed: int = 0):
