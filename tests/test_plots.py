@@ -133,7 +133,8 @@ def test_scores_figure(res, league_dir, tmp_path):
         lo, hi = home.min(axis=0), home.max(axis=0)
         ys = bands[0].get_paths()[0].vertices[:, 1]
         assert ys.min() == lo.min() and ys.max() == hi.max()
-        assert ax.get_title().startswith(f"(b.{k + 1}) {h} {home[:, -1].mean():g} - {away[:, -1].mean():g} {a}")
+        mean = [f"{m:g}" if m.is_integer() else f"{m:.1f}" for m in (home[:, -1].mean(), away[:, -1].mean())]
+        assert ax.get_title().startswith(f"(b.{k + 1}) {h} {mean[0]} - {mean[1]} {a}")
     [png] = save_figure(fig, tmp_path, "fig2b", formats=("png",))
     assert _png_size(png) == (1280, 400)
 

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from .league import ConfigError, ResultsError, load_league, load_manifest, load_results
 from .match import DEFAULT_TARGETS, make_params
@@ -137,6 +138,16 @@ def _figure(width_in: float, height_in: float, rows: int, top_in: float) -> Figu
     return fig
 
 
+def _goals(x: float) -> str:
+    """A (mean) number of goals: whole numbers as such, else one decimal."""
+    return f"{x:g}" if float(x).is_integer() else f"{x:.1f}"
+
+
+def _whole_ticks(ax) -> None:
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+
+
 def _grid(n_panels: int, panel_in=PANEL_IN) -> tuple[Figure, list]:
     cols = min(n_panels, COLUMNS)
     rows = math.ceil(n_panels / cols)
@@ -171,12 +182,13 @@ def cumulative_goals_figure(res: LeagueResults, phase: str = "training") -> Figu
         totals = np.array([[sum(g["home_goals"] for g in i.games.get(phase, [])),
                             sum(g["away_goals"] for g in i.games.get(phase, []))] for i in runs])
         score = (f"{totals[0, 0]}-{totals[0, 1]}" if len(runs) == 1 else
-                 f"mean {totals[:, 0].mean():.1f}-{totals[:, 1].mean():.1f} over {len(runs)} repeats")
+                 f"mean {_goals(totals[:, 0].mean())}-{_goals(totals[:, 1].mean())} over {len(runs)} repeats")
         ax.set_title(f"{info.home} vs {info.away}: {score}")
         ax.set_xlabel(_games_label(res))
         ax.set_ylabel("cumulative goals")
         ax.set_xlim(0, max(n_max, 1))
         ax.set_ylim(bottom=0)
+        _whole_ticks(ax)
         ax.grid(alpha=0.3)
         ax.legend(ax.lines[:2], [f"{info.home} (home)", f"{info.away} (away)"], loc="upper left", fontsize=9)
     fig.suptitle(f"{res.league.name}: cumulative goals over the {phase} games (Fig. 2(a))")
@@ -228,12 +240,13 @@ def scores_figure(res: LeagueResults, phase: str = "evaluation") -> Figure:
         final = np.array([[s[1][-1], s[2][-1]] for s in series], float)
         spread = "" if len(runs) == 1 else (f" (mean of {len(runs)}; {final[:, 0].min():g}-{final[:, 0].max():g} / "
                                             f"{final[:, 1].min():g}-{final[:, 1].max():g})")
-        ax.set_title(f"(b.{k + 1}) {info.home} {final[:, 0].mean():g} - {final[:, 1].mean():g} {info.away}{spread}",
-                     fontsize=10)
+        ax.set_title(f"(b.{k + 1}) {info.home} {_goals(final[:, 0].mean())} - {_goals(final[:, 1].mean())} "
+                     f"{info.away}{spread}", fontsize=10)
         ax.set_xlabel(f"{phase} games played")
         ax.set_ylabel("cumulative goals")
         ax.set_xlim(0, max(n, 1))
         ax.set_ylim(bottom=0)
+        _whole_ticks(ax)
         ax.grid(alpha=0.3)
         ax.legend(loc="upper left", fontsize=9)
     fig.suptitle(f"{res.league.name}: cumulative scores over the {phase} games (Fig. 2(b))")
