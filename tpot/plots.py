@@ -187,7 +187,7 @@ def cumulative_goals_figure(res: LeagueResults, phase: str = "training") -> Figu
         ax.set_xlabel(_games_label(res))
         ax.set_ylabel("cumulative goals")
         ax.set_xlim(0, max(n_max, 1))
-        ax.set_ylim(bottom=0)
+        ax.set_ylim(0, max(ax.get_ylim()[1], 1.0))     # no goals yet: 0..1, not 0..0.05
         _whole_ticks(ax)
         ax.grid(alpha=0.3)
         ax.legend(ax.lines[:2], [f"{info.home} (home)", f"{info.away} (away)"], loc="upper left", fontsize=9)
@@ -245,7 +245,7 @@ def scores_figure(res: LeagueResults, phase: str = "evaluation") -> Figure:
         ax.set_xlabel(f"{phase} games played")
         ax.set_ylabel("cumulative goals")
         ax.set_xlim(0, max(n, 1))
-        ax.set_ylim(bottom=0)
+        ax.set_ylim(0, max(ax.get_ylim()[1], 1.0))     # no goals yet: 0..1, not 0..0.05
         _whole_ticks(ax)
         ax.grid(alpha=0.3)
         ax.legend(loc="upper left", fontsize=9)
