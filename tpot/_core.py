@@ -297,7 +297,7 @@ class DrillDef(ctypes.Structure):
                 ("n_opps_min", c_int32), ("n_opps_max", c_int32), ("region_min", c_float * 2),
                 ("region_max", c_float * 2), ("radius", c_float), ("n_targets", c_int32),
                 ("targets", (c_float * 2) * MAX_TARGETS), ("target_mode", c_int32), ("warmup_cycles", c_int32),
-                ("reach_radius_x100", c_int32)]
+                ("reach_radius_x100", c_int32), ("pressure_percent", c_int32)]
 
 
 def _check_sizes() -> None:

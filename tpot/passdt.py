@@ -72,6 +72,7 @@ class DrillConfig:
     radius_m: float | None = None              # others are placed within this distance of the passer (25 m)
     warmup_cycles: int | None = None           # cycles of looking around before the kick (10)
     target_mode: str = "targets"               # "targets": a kick target; "mixed": a teammate half the time
+    pressure_percent: int | None = None        # share of drills with an opponent 1.5..4.5 m from the passer (20)
 
     def drill_def(self) -> _core.DrillDef:
         if self.preset not in _core.PRESETS:
@@ -88,6 +89,8 @@ class DrillConfig:
             d.radius = float(self.radius_m)
         if self.warmup_cycles is not None:
             d.warmup_cycles = int(self.warmup_cycles)
+        if self.pressure_percent is not None:
+            d.pressure_percent = int(self.pressure_percent)
         d.target_mode = TARGET_MODES[self.target_mode]
         return d
 
@@ -99,6 +102,7 @@ class DrillConfig:
                 "region_min": [round(float(v), 4) for v in d.region_min],
                 "region_max": [round(float(v), 4) for v in d.region_max],
                 "warmup_cycles": d.warmup_cycles, "target_mode": self.target_mode,
+                "pressure_percent": d.pressure_percent,
                 "reach_radius_m": d.reach_radius_x100 / 100.0, "max_cycles": int(d.params.drill_max_cycles)}
 
 
@@ -339,6 +343,8 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--opps", type=int, nargs=2, metavar=("MIN", "MAX"), help="opponents (1 6)")
     ap.add_argument("--radius", type=float, help="m: others are placed this close to the passer (25)")
     ap.add_argument("--warmup-cycles", type=int, help="cycles of looking around before the kick (10)")
+    ap.add_argument("--pressure", type=int, metavar="PERCENT",
+                    help="share of drills in which an opponent presses the passer from 1.5..4.5 m (20)")
     ap.add_argument("--target-mode", choices=sorted(TARGET_MODES), default="targets",
                     help="kick targets only, or a teammate half the time")
     ap.add_argument("--min-samples-leaf", type=int, default=TrainConfig.min_samples_leaf)
@@ -359,7 +365,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     drill_cfg = DrillConfig(preset=args.preset, seed=split_seed(args.seed)[0],
                             n_mates=tuple(args.mates) if args.mates else None,
                             n_opps=tuple(args.opps) if args.opps else None, radius_m=args.radius,
-                            warmup_cycles=args.warmup_cycles, target_mode=args.target_mode)
+                            warmup_cycles=args.warmup_cycles, target_mode=args.target_mode,
+                            pressure_percent=args.pressure)
     train_cfg = TrainConfig(seed=args.seed, min_samples_leaf=args.min_samples_leaf)
     try:
         drill_def = drill_cfg.drill_def()

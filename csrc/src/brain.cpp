@@ -36,23 +36,27 @@ static float own_pace(const Match &m, int i) {
     return m.st.player_effort[i] / std::max(1e-3f, m.P.effort_max) * chase_power(m, i) / m.P.power_max;
 }
 
-// Walks the ball's predicted path (this player's estimate under ball decay) until the player could be
-// there: path[0..k] is filled and k returned, the first cycle at which the ball is within 0.8 of its
-// kickable area of where the player can be by then; kMaxPredict + 1 (path filled to kMaxPredict) if never.
-int Match::own_intercept(int i, Vec2 *path) const {
+// The ball's predicted path from this player's estimate under ball decay, path.at(k) = p0 + v0 G_k with
+// the geometric sums G_k = (1 - decay^k) / (1 - decay) tabulated at init. own_intercept returns the first
+// k at which the ball is within 0.8 of the kickable area of where the player can be by then, or
+// kMaxPredict + 1. Since the ball covers at most |v0| G_k and the player reach_k, cycles that fail
+// dist(player, p0) <= |v0| G_k + reach_k pace + r cannot be it: a binary search skips them.
+int Match::own_intercept(int i, BallPath &path) const {
     const WorldModel &w = brain[i].wm;
     const float r = kickable_area * 0.8f, pace = own_pace(*this, i);
-    Vec2 p = w.ball.pos, v = w.ball.vel;
-    for (int k = 0; k <= kMaxPredict; ++k) {
-        path[k] = p;
+    path = BallPath{w.ball.pos, w.ball.vel, geom};
+    const float d0 = dist(w.self_pos, w.ball.pos), speed = w.ball.vel.len();
+    int lo = 0, hi = kMaxPredict + 1;   // the first k that passes the necessary condition
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (d0 <= speed * geom[mid] + reach[mid] * pace + r) hi = mid; else lo = mid + 1;
+    }
+    for (int k = lo; k <= kMaxPredict; ++k) {
         float lim = reach[k] * pace + r;
-        if (dist2(w.self_pos, p) <= lim * lim) return k;
-        p += v;
-        v *= P.ball_decay;
+        if (dist2(w.self_pos, path.at(k)) <= lim * lim) return k;
     }
     return kMaxPredict + 1;
 }
-
 
 bool Match::wm_kickable(int i) const {
     const WorldModel &w = brain[i].wm;
@@ -136,10 +140,10 @@ tp_command Match::go_to(int i, Vec2 target, float tol, float power, bool face_ba
 
 
 tp_command Match::intercept(int i, int &k_out) {
-    Vec2 path[kMaxPredict + 1];
+    BallPath path;
     int k = own_intercept(i, path);
     k_out = k;
-    Vec2 target = path[std::min(k, kMaxPredict)];
+    Vec2 target = path.at(std::min(k, kMaxPredict));
     return go_to(i, target, kickable_area * 0.5f, chase_power(*this, i), true);
 }
 
@@ -280,7 +284,7 @@ void Match::choose_native(int i, int &action, Vec2 &target, float &speed, bool &
             int j = t * TP_TEAM_SIZE + k;
             if (j == i || j == T.goalie_player) continue;
             const Estimate &e = w.player[j];
-            if (conf(e.seen) < 0.3f) continue;
+            if (conf(e.seen) < P.wm_min_conf) continue;
             Vec2 q = to_team(t, e.pos);
             float dq = dist(q, S);
             if (q.x < S.x + 4.0f || dq > 40.0f) continue;
@@ -527,7 +531,7 @@ void Match::think_player(int i) {
             int j = t * TP_TEAM_SIZE + k;
             if (j == T.goalie_player && !keeper_ball) continue;
             const Estimate &e = w.player[j];
-            if (e.seen < 0 || (j != i && conf(e.seen) < 0.3f)) continue;
+            if (e.seen < 0 || (j != i && conf(e.seen) < P.wm_min_conf)) continue;
             float d2 = dist2(e.pos, w.ball.pos);
             if (d2 < best) { best = d2; taker = j; }
         }
@@ -537,22 +541,22 @@ void Match::think_player(int i) {
     } else {
         // Play on: go for the ball if no teammate gets there sooner, else hold the position.
         // Teammates are judged as fresh players (their stamina is not seen), at a few cycles before k_self.
-        Vec2 path[kMaxPredict + 1];
+        BallPath path;
         const int k_self = own_intercept(i, path), kmax = std::min(k_self, kMaxPredict);
         bool chasing_own_pass = T.last_kicker == i && st.cycle - T.last_kick_cycle < kChaseCooldown;
         bool fastest = !chasing_own_pass;
         const float r = kickable_area * 0.8f;
-        auto reaches = [&](Vec2 p, int k) { float lim = reach[k] + r; return dist2(p, path[k]) <= lim * lim; };
+        auto reaches = [&](Vec2 p, int k) { float lim = reach[k] + r; return dist2(p, path.at(k)) <= lim * lim; };
         const int step = std::max(1, kmax / 6);
         for (int k = 0; k < TP_TEAM_SIZE && fastest; ++k) {
             int j = t * TP_TEAM_SIZE + k;
             if (j == i) continue;
             if (j == T.last_kicker && st.cycle - T.last_kick_cycle < kChaseCooldown) continue;
             const Estimate &e = w.player[j];
-            if (conf(e.seen) < 0.2f) continue;
+            if (conf(e.seen) < P.wm_min_conf) continue;
             if (!reaches(e.pos, kmax)) continue;  // cannot even make it by then
             if (j == T.goalie_player) {
-                Vec2 q = to_team(t, path[kmax]);
+                Vec2 q = to_team(t, path.at(kmax));
                 if (q.x > -half_len + P.penalty_area_length || std::fabs(q.y) > P.penalty_area_width / 2) continue;
             }
             // Only a teammate that is there sooner holds this player back: on a tie both go, since two
@@ -561,7 +565,7 @@ void Match::think_player(int i) {
                 if (reaches(e.pos, kk)) { fastest = false; break; }
         }
         if (goalie) c = goalie_play(i, fastest);
-        else if (fastest) c = go_to(i, path[std::min(k_self, kMaxPredict)], kickable_area * 0.5f, chase_power(*this, i), true);
+        else if (fastest) c = go_to(i, path.at(std::min(k_self, kMaxPredict)), kickable_area * 0.5f, chase_power(*this, i), true);
         else c = go_to(i, home_position(i), P.home_tolerance, positioning_power(*this, i), true);
     }
     c.neck = neck_toward(i, c);

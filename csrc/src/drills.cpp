@@ -34,6 +34,7 @@ void drill_def_default(tp_drill_def &d, int preset) {
     d.target_mode = 0;
     d.warmup_cycles = 10;
     d.reach_radius_x100 = 300;
+    d.pressure_percent = 20;
 }
 
 static bool validate_drill(const tp_drill_def &d, char *err, size_t n) {
@@ -64,6 +65,7 @@ static bool validate_drill(const tp_drill_def &d, char *err, size_t n) {
     if (d.target_mode < 0 || d.target_mode > 1) { fmt(err, n, "target_mode %d outside 0..1", d.target_mode); return false; }
     if (d.warmup_cycles < 0 || d.warmup_cycles > 100) { fmt(err, n, "warmup_cycles %d outside 0..100", d.warmup_cycles); return false; }
     if (d.reach_radius_x100 < 10 || d.reach_radius_x100 > 2000) { fmt(err, n, "reach_radius_x100 %d outside 10..2000 cm", d.reach_radius_x100); return false; }
+    if (d.pressure_percent < 0 || d.pressure_percent > 100) { fmt(err, n, "pressure_percent %d outside 0..100", d.pressure_percent); return false; }
     return true;
 }
 
@@ -125,11 +127,21 @@ static int run_drill(const tp_drill_def &d, int64_t index, float *attrs, float *
     int n_placed = 0;
     placed[n_placed++] = ps;
     const float clear_ball = m->P.player_size + m->P.ball_size + 0.5f, clear_player = 2.0f * m->P.player_size + 0.2f;
+    // Possession in a game often starts under pressure: sometimes one opponent stands right at the passer.
+    const bool pressed = r.below(100) < d.pressure_percent;
+    bool presser_placed = false;
     for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
         if (i == passer || !m->st.player_active[i]) continue;
         Vec2 p;
         if (i == m->team[1].goalie_player) {
             p = Vec2(hl - 1.5f, clampf(ps.y * 0.1f, -3, 3));
+        } else if (pressed && !presser_placed && team_of(i) == 1) {
+            presser_placed = true;
+            for (int attempt = 0; attempt < 8; ++attempt) {
+                p = ps + polar(r.uniform(1.5f, 4.5f), r.uniform(-180, 180));
+                p = Vec2(clampf(p.x, -hl + 1, hl - 1), clampf(p.y, -hw + 1, hw - 1));
+                if (dist(p, bp) >= clear_ball) break;
+            }
         } else {
             for (int attempt = 0; attempt < 8; ++attempt) {  // the last draw stands if all are crowded
                 float rad = std::max(2.0f, d.radius * std::sqrt(r.uniform())), ang = r.uniform(-180, 180);

@@ -8,10 +8,6 @@
 
 namespace tp {
 
-namespace {
-constexpr float kMinConf = 0.2f;   // estimates below this confidence are treated as unknown
-}
-
 // CMUnited's obstruction-free index of the kick line from `from` to `to`: it starts at 1, and every
 // opponent within heur_base_width + heur_width_slope * s of the line (s = its distance along the line
 // from the kicker, over the first heur_max_length m) multiplies it by (its distance to the line) /
@@ -28,7 +24,7 @@ float Match::heur_index(int i, Vec2 from, Vec2 to) const {
     float index = 1.0f;
     for (int k = 0; k < TP_TEAM_SIZE; ++k) {
         const Estimate &e = w.player[o * TP_TEAM_SIZE + k];
-        if (conf(e.seen) < kMinConf) continue;
+        if (conf(e.seen) < P.wm_min_conf) continue;
         Vec2 r = to_team(t, e.pos) - from;
         float s = r.dot(u);
         if (s < 0 || s > lmax) continue;
@@ -149,7 +145,7 @@ float intercept_cycle(const Match &m, const BallRun &r, float a, float h, float 
 // line at T (deg); distance to the kick segment (m); position along the line from B (m, < 0 behind);
 // interception cycle: the first cycle at which it could be within kickable area of the running ball, if
 // it ran at once at full speed (the brains' own reach table; 100: not while the ball is on the pitch);
-// confidence of the estimate. Unknown players (confidence below kMinConf) get 150, 180, 150, 180, 150,
+// confidence of the estimate. Unknown players (confidence below wm_min_conf) get 150, 180, 150, 180, 150,
 // -100, 100, 0. Ties of the interception cycle go to the nearer player.
 void Match::pass_attributes(int i, Vec2 T, float *out) const {
     const int t = team_of(i);
@@ -177,7 +173,7 @@ void Match::pass_attributes(int i, Vec2 T, float *out) const {
         if (k == i) continue;
         const Estimate &e = w.player[k];
         float c = conf(e.seen);
-        if (c < kMinConf) continue;
+        if (c < P.wm_min_conf) continue;
         const Vec2 p = to_team(t, e.pos), r = p - B;
         Other o;
         o.s = r.dot(u);

@@ -122,6 +122,14 @@ bool Match::init(const tp_match_def &d, char *e, size_t n) {
             reach[k] = x;
         }
     }
+    {
+        float g = 0, dk = 1;
+        for (int k = 0; k <= kMaxPredict; ++k) {
+            geom[k] = g;
+            g += dk;
+            dk *= P.ball_decay;
+        }
+    }
     conf_table[0] = 1.0f;
     for (int a = 1; a < kConfTable; ++a) conf_table[a] = conf_table[a - 1] * P.wm_conf_decay;
     for (int v = 0; v < 3; ++v) {

@@ -54,6 +54,13 @@ struct OpenRecord {
     int32_t next_sample = 0;
 };
 
+// A ball's predicted path under decay: the position after k cycles, in closed form.
+struct BallPath {
+    Vec2 p0, v0;
+    const float *geom = nullptr;   // geom[k] = (1 - decay^k) / (1 - decay)
+    Vec2 at(int k) const { return p0 + v0 * geom[k]; }
+};
+
 struct Brain {
     WorldModel wm;
     float next_sight_ms = 0;
@@ -137,6 +144,7 @@ public:
     // Derived constants.
     float half_len = 0, half_wid = 0, kickable_area = 0;
     float reach[kMaxPredict + 1] = {};     // distance a player covers from rest in k cycles of full dashes
+    float geom[kMaxPredict + 1] = {};      // (1 - ball_decay^k) / (1 - ball_decay): a ball's travel per unit speed
     float conf_table[kConfTable] = {};
     float sight_interval[3] = {}, view_half_angle[3] = {};
     std::vector<float> dq_bound2, dq_value;   // distance quantisation table (perception.cpp)
@@ -200,7 +208,7 @@ public:
     tp_command kick_skill(int i);
     tp_command go_to(int i, Vec2 target, float tolerance, float power, bool face_ball);
     tp_command intercept(int i, int &k_out);
-    int own_intercept(int i, Vec2 *path) const;
+    int own_intercept(int i, BallPath &path) const;
     Vec2 home_position(int i) const;     // field frame
     Vec2 formation_point(int t, int f) const;                    // team frame
     int kick_off_spots(int t, int kicking_team, Vec2 *spots) const; // team frame

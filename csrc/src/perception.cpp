@@ -133,16 +133,21 @@ void Match::sight(int i) {
         bool cone = all_round || (wide_cone ? (dot >= 0.0f || dot * dot <= p2 * c2) : (dot > 0.0f && dot * dot >= p2 * c2));
         if (p2 > near2 && cone) w.ball.seen = -1;
     }
-    // Players.
+    // Players. For matching players whose number is not seen: each team's estimates as plain arrays, built
+    // when first needed, and which of them this sight has updated already.
+    float cand_x[2][TP_TEAM_SIZE], cand_y[2][TP_TEAM_SIZE];
+    bool cand_built[2] = {false, false};
+    bool updated[TP_NUM_PLAYERS] = {};
+    updated[i] = true;
     for (int j = 0; j < TP_NUM_PLAYERS; ++j) {
         if (!visible[j] || !st.player_active[j]) continue;
-        float d;
-        Vec2 pos = observe(j, d);
+        float d = std::sqrt(rd2[j]);
         bool team_known = d <= P.team_far_length ||
                           (d < P.team_too_far_length &&
                            rng_percept.uniform() * (P.team_too_far_length - P.team_far_length) <
                                P.team_too_far_length - d);
         if (!team_known) continue;  // an unidentified shape: not used
+        Vec2 pos = observe(j, d);
         bool unum_known = d <= P.unum_far_length ||
                           (d < P.unum_too_far_length &&
                            rng_percept.uniform() * (P.unum_too_far_length - P.unum_far_length) <
@@ -151,19 +156,27 @@ void Match::sight(int i) {
         if (!unum_known) {
             // Known team, unknown number: the nearest estimate of that team not yet updated in this sight
             // (never-seen estimates come last, in index order).
-            const int base = team_of(j) * TP_TEAM_SIZE, now = st.cycle;
-            float best = 1e18f;
+            const int tj = team_of(j), base = tj * TP_TEAM_SIZE;
+            if (!cand_built[tj]) {
+                for (int k = 0; k < TP_TEAM_SIZE; ++k) {
+                    const Estimate &e = w.player[base + k];
+                    bool never = e.seen < 0;
+                    cand_x[tj][k] = never ? 1e6f + 1e3f * float(k) : e.pos.x;  // far away, in index order
+                    cand_y[tj][k] = never ? 0.0f : e.pos.y;
+                }
+                cand_built[tj] = true;
+            }
+            float best = 1e30f;
             entry = -1;
-            for (int k = base; k < base + TP_TEAM_SIZE; ++k) {
-                const Estimate &e = w.player[k];
-                float dx = e.pos.x - pos.x, dy = e.pos.y - pos.y;
-                float e2 = e.seen < 0 ? 1e12f + float(k) : dx * dx + dy * dy;
-                bool ok = (k != i) & (e.seen != now) & (e2 < best);
+            for (int k = 0; k < TP_TEAM_SIZE; ++k) {
+                float dx = cand_x[tj][k] - pos.x, dy = cand_y[tj][k] - pos.y, e2 = dx * dx + dy * dy;
+                bool ok = !updated[base + k] & (e2 < best);
                 best = ok ? e2 : best;
-                entry = ok ? k : entry;
+                entry = ok ? base + k : entry;
             }
             if (entry < 0) continue;
         }
+        updated[entry] = true;
         Estimate &e = w.player[entry];
         e.pos = pos;
         e.vel = d <= P.unum_far_length ? noisy_vel(pvel(j), d) : Vec2();

@@ -5,4 +5,9 @@ feature: dt
 n_values: 2
 W: [1]
 pass_model: default                # tpot.passmodel's default decision tree
-empty: random                      # B(s) empty: a random action ("estimate": the rough Q-values)
+# B(s) empty: the paper offers a random action or "rough Q-value estimates ... stored using sparse training
+# data"; it never met the case (0 of 10,400 actions). Here the tree filters out all 8 kicks at about one
+# decision in ten (mostly with an opponent within 4 m), so the choice matters: the rough estimates (the
+# Q-values of the filtered actions, learned only from such decisions). docs/reproduction.md has the
+# random variant beside it.
+empty: estimate

@@ -89,6 +89,7 @@ TP_PARAM(F, team_too_far_length,    60.0f,   60.0f,    0.0f,   500.0f, "m", "pla
 /* ---- world model and skills (the players of this project, not the server) ---- */
 TP_PARAM(F, wm_conf_decay,           0.99f,   0.99f,   0.0f,     1.0f, "1/cycle", "confidence of an unseen object is multiplied by this every cycle")
 TP_PARAM(F, wm_known_conf,           0.9f,    0.9f,    0.0f,     1.0f, "", "the ball counts as known at this confidence or more")
+TP_PARAM(F, wm_min_conf,             0.5f,    0.5f,    0.0f,     1.0f, "", "players' estimates below this confidence are not used (CMUnited's min_valid_conf)")
 TP_PARAM(F, formation_shift_x,       0.5f,    0.5f,    0.0f,     1.0f, "", "home positions move this fraction of the ball's x")
 TP_PARAM(F, formation_shift_y,       0.25f,   0.25f,   0.0f,     1.0f, "", "home positions move this fraction of the ball's y")
 TP_PARAM(F, home_tolerance,          2.0f,    2.0f,    0.1f,    20.0f, "m", "a player this close to its home position stops and watches")

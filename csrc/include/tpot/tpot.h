@@ -389,6 +389,8 @@ typedef struct tp_drill_def {
     int32_t warmup_cycles;              /* cycles of looking before the kick, 0..100 (10: the passer looks
                                            left, ahead, right and behind; memories start blank) */
     int32_t reach_radius_x100;          /* success when the ball gets this close to a point target, cm */
+    int32_t pressure_percent;           /* in this share of drills one opponent presses the passer: it stands
+                                           1.5..4.5 m away, facing it, as possession starts in a game (20) */
 } tp_drill_def;
 
 typedef enum tp_drill_label {
