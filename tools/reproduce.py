@@ -43,9 +43,9 @@ LEAGUES = [
 ]
 PAPER_2B = {"tpot-u1": (127, 139), "tpot-dt-w1": (172, 113), "tpot-dt-wu": None, "tpot-rand-w2": None,
             "tpot-heur": None}
-LABEL_2B = {"tpot-u1": "(b.1) \\|U\\| = 1", "tpot-dt-w1": "(b.2) e = DT, \\|W\\| = 1",
-            "tpot-dt-wu": "(b.3) e = DT, W = U", "tpot-rand-w2": "(b.4) e = rand, \\|W\\| = 2",
-            "tpot-heur": "(b.5) e = heur"}
+LABEL_2B = {"tpot-u1": "2(b.1) \\|U\\| = 1", "tpot-dt-w1": "2(b.2) e = DT, \\|W\\| = 1",
+            "tpot-dt-wu": "2(b.3) e = DT, W = U", "tpot-rand-w2": "2(b.4) e = rand, \\|W\\| = 2",
+            "tpot-heur": "2(b.5) e = heur"}
 PAPER_2B_TEXT = {"tpot-u1": "loses 127-139", "tpot-dt-w1": "wins 172-113",
                  "tpot-dt-wu": "between (b.1) and (b.2)", "tpot-rand-w2": "noticeably worse than DT",
                  "tpot-heur": "worse than DT"}
@@ -162,17 +162,19 @@ def diff_stats(sc):
 
 # ---- the document ----------------------------------------------------------------------------------
 
-def copy_plots(src: Path, dst_dir: Path, prefix: str) -> list[str]:
+def copy_plots(src: Path, dst_dir: Path, prefix: str, keep: tuple[str, ...]) -> list[str]:
     dst_dir.mkdir(parents=True, exist_ok=True)
     names = []
     for p in sorted((src / "plots").glob("*.png")):
+        if p.stem not in keep:
+            continue
         name = f"{prefix}-{p.name}"
         shutil.copyfile(p, dst_dir / name)
         names.append(name)
     return names
 
 
-def report(out_root: Path, doc_path: Path, elapsed_s: float | None) -> None:
+def report(out_root: Path, doc_path: Path) -> None:
     img_dir = doc_path.parent / "img" / "reproduction"
     R = {name: out_root / name for name, _, _ in LEAGUES}
     res = {name: load_results(path) for name, path in R.items()}
@@ -185,7 +187,7 @@ def report(out_root: Path, doc_path: Path, elapsed_s: float | None) -> None:
     a_st = learner_stats(a_games, "tpot-u1", "training")
     n_a = len(by_run(a_games, "tpot-u1", "training")[0])
     reinf_pg = a_st["reinforcements"] / (11 * a_st["games"])
-    tried = a_st["chosen"].sum() / 11 / len(a_sc) / 8
+    tried = a_st["reinforcements"] / 11 / len(a_sc) / 8    # as the paper: 1490 / 8 = 186.3
     first40 = [sum(goals(g, "tpot-u1")[0] - goals(g, "tpot-u1")[1] for g in rg[:40]) for rg in
                by_run(a_games, "tpot-u1", "training")]
     last40 = [sum(goals(g, "tpot-u1")[0] - goals(g, "tpot-u1")[1] for g in rg[-40:]) for rg in
@@ -209,9 +211,10 @@ def report(out_root: Path, doc_path: Path, elapsed_s: float | None) -> None:
                    check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
     if img_dir.exists():
         shutil.rmtree(img_dir)
-    copy_plots(R["fig2a"], img_dir, "fig2a")
-    copy_plots(R["fig2b"], img_dir, "fig2b")
-    copy_plots(R["baselines"], img_dir, "baselines")
+    copy_plots(R["fig2a"], img_dir, "fig2a", ("cumulative-goals",))
+    copy_plots(R["fig2b"], img_dir, "fig2b", ("scores", "cumulative-goals", "actions-r001-tpot-dt-w1",
+                                              "q-r001-tpot-dt-w1", "actions-r004-tpot-heur"))
+    copy_plots(R["baselines"], img_dir, "baselines", ("cumulative-goals", "scores"))
 
     w("# Reproducing the paper")
     w("")
@@ -263,7 +266,7 @@ def report(out_root: Path, doc_path: Path, elapsed_s: float | None) -> None:
         paper = f"{PAPER_2B[t][0]}-{PAPER_2B[t][1]}" if PAPER_2B[t] else PAPER_2B_TEXT[t]
         m, per = fmt_scores(b_rows[t])
         dm, dsd = diff_stats(b_rows[t])
-        w(f"| {label} | {paper} | {m} | {dm:+.1f} ± {dsd:.1f} | {per} |")
+        w(f"| {label[2:]} | {paper} | {m} | {dm:+.1f} ± {dsd:.1f} | {per} |")
     w("")
     w("## Learning statistics (e = DT, \\|W\\| = 1)")
     w("")
@@ -283,7 +286,11 @@ def report(out_root: Path, doc_path: Path, elapsed_s: float | None) -> None:
           f"{100 * heur['forward_share']:.1f} % / {100 * heur['filtered_share']:.1f} % / {heur['all_filtered']} of "
           f"{heur['decisions']} |")
     w("")
-    w("![Q-values and actions of e = DT](img/reproduction/fig2b-actions-r001-tpot-dt-w1.png)")
+    w("![Actions of e = DT, |W| = 1 in run r001](img/reproduction/fig2b-actions-r001-tpot-dt-w1.png)")
+    w("")
+    w("![Q-values of e = DT, |W| = 1 in run r001](img/reproduction/fig2b-q-r001-tpot-dt-w1.png)")
+    w("")
+    w("![Actions of e = heur in run r004](img/reproduction/fig2b-actions-r004-tpot-heur.png)")
     w("")
 
     # baselines
@@ -346,10 +353,16 @@ def report(out_root: Path, doc_path: Path, elapsed_s: float | None) -> None:
     for name, file, _ in LEAGUES:
         man = load_manifest(R[name])
         w(f"| {name} | `{file}` | {man.get('games_total')} |")
-    if elapsed_s is not None:
-        w("")
-        w(f"The last full run took {elapsed_s / 60:.0f} minutes on this project's 2-core machine (--jobs 2), "
-          "including the training of the second pass model.")
+    from datetime import datetime
+    mans = [load_manifest(R[name]) for name, _, _ in LEAGUES]
+    start = min(datetime.fromisoformat(m["created"]) for m in mans)
+    end = max(datetime.fromisoformat(m["finished"]) for m in mans)
+    games = sum(m.get("games_total", 0) for m in mans)
+    w("")
+    w(f"These results took {(end - start).total_seconds() / 60:.0f} minutes of wall time to play ({games} games, "
+      "the leagues' manifests' first start to last finish) on this project's 2-core machine with --jobs 2, "
+      "the training of the second pass model included; the paper's own figures cost about 27 hours of "
+      "real-time soccer per run.")
     doc_path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     print(f"wrote {doc_path}")
 
@@ -377,8 +390,9 @@ def main(argv=None) -> int:
                          "--no-progress"], out_root / "pass-model.log")
                 sets = [f"teams.dt-w1-no-pressure.pass_model={model}"]
             play(name, file, sets, out_root, args.jobs)
-    elapsed = None if args.report_only else time.time() - t0
-    report(out_root, ROOT / args.doc, elapsed)
+    report(out_root, ROOT / args.doc)
+    if not args.report_only:
+        print(f"reproduce: done in {(time.time() - t0) / 60:.0f} minutes")
     return 0
 
 
