@@ -3,6 +3,7 @@
 // Everything here reads the player's own world model (Brain::wm), never the true state.
 #include <algorithm>
 
+#include "features.hpp"
 #include "match.hpp"
 
 namespace tp {
@@ -475,13 +476,11 @@ void Match::think_player(int i) {
         } else {
             choose_native(i, action, target, speed, dribble);
         }
-        // A kick at the opponents' goal is a shot: full power, at the side away from their goalie.
-        if (target.x >= half_len - 0.01f && std::fabs(target.y) < P.goal_width / 2) {
-            const int og = team[1 - t].goalie_player;
-            float gy = og >= 0 && w.player[og].seen >= 0 ? to_team(t, w.player[og].pos).y : -to_team(t, w.self_pos).y;
-            target = Vec2(half_len, (gy > 0 ? -1.0f : 1.0f) * std::max(0.0f, P.goal_width / 2 - 0.7f));
-            speed = P.power_max * P.kick_power_rate;
-            if (P.ball_speed_max > 0) speed = std::min(speed, P.ball_speed_max);
+        // A kick at the opponents' goal is a shot (plan_kick: full power, at the side away from their goalie).
+        const KickPlan plan = plan_kick(*this, i, target);
+        if (plan.shot) {
+            target = plan.aim;
+            speed = plan.speed;
         }
         if (T.def.record_outcomes) open_record(i, action, feature);
         event(TP_EV_DECISION, t, i, action, bpos());

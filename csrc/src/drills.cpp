@@ -2,10 +2,11 @@
 //
 // A drill: the passer (team 0) stands with the ball at its feet somewhere in the region; teammates and
 // opponents are placed uniformly within `radius` of it (none on the ball or on another player), facing
-// the ball give or take 90 degrees. Memories start blank. Everyone holds still for warmup_cycles while
+// the ball give or take 90 degrees; in pressure_percent of the drills one opponent instead presses the
+// passer from 1.5..4.5 m. Memories start blank. Everyone holds still for warmup_cycles while
 // perceiving: the passer looks around (left, ahead, right, behind), the others follow the ball with their
 // necks, so that the passer's world model is partial and noisy as in a game. Then the passer kicks toward
-// the drill's target as in a game (plan_kick: a pass that arrives with pass_end_speed, or a shot at the
+// the drill's target as in a game (plan_kick: a kick that stops the ball at the target, or a shot at the
 // far post), and every player plays on with the game's skills. Success: a teammate gets the ball first
 // (within its kickable area), or the ball comes within reach_radius of the target (a goal, when the
 // target is the opponent goal). Failure: an opponent gets it first, it comes back to the passer, it goes

@@ -12,8 +12,8 @@ struct KickPlan {
     bool shot;      // a kick at the opponent goal
 };
 
-// A kick at the opponent goal is a shot at full power at the far post from their goalie (think_player's
-// rule); any other kick is a pass that arrives at the target with pass_end_speed (kick_speed_for).
+// A kick at the opponent goal is a shot at full power at the far post from their goalie (think_player and
+// the drills both use it); any other kick stops the ball at the target (kick_speed_for).
 KickPlan plan_kick(const Match &m, int i, Vec2 target_team);
 
 }  // namespace tp
