@@ -3,6 +3,7 @@ hand), the GIF, and the HTML page opened in a real headless Chromium whose scree
 and both teams."""
 
 import re
+import os
 import shutil
 import subprocess
 import sys
@@ -134,7 +135,12 @@ def test_html_is_one_self_contained_file(rep, tmp_path):
         assert ref not in text, ref
 
 
-@pytest.mark.skipif(_chromium() is None, reason="chromium is not installed (tools/bootstrap.sh test installs it)")
+# Without Chromium the browser checks are skipped, except in CI, where tools/bootstrap.sh test installs it.
+needs_chromium = pytest.mark.skipif(_chromium() is None and not os.environ.get("CI"),
+                                    reason="chromium is not installed (tools/bootstrap.sh test installs it)")
+
+
+@needs_chromium
 def test_html_replay_in_headless_chromium_shows_pitch_and_players(rep, tmp_path):
     page = write_html(rep, tmp_path / "g.html")
     shot = tmp_path / "shot.png"
@@ -165,7 +171,7 @@ def _dom(page, fragment, tmp_path, budget_ms=3000):
     return subprocess.run(cmd, check=True, capture_output=True, text=True, timeout=120).stdout
 
 
-@pytest.mark.skipif(_chromium() is None, reason="chromium is not installed (tools/bootstrap.sh test installs it)")
+@needs_chromium
 def test_html_replay_controls_and_playback_speed_in_chromium(rep, tmp_path):
     page = write_html(rep, tmp_path / "g.html")
     paused = _dom(page, "frame=150&pause", tmp_path)

@@ -32,10 +32,10 @@ from typing import Sequence
 import numpy as np
 
 from . import _core
-from .learner import PAPER_SCHEDULE, Schedule, Stats, save_json_atomic
+from .learner import PAPER_SCHEDULE, Schedule, Stats, check_format, save_table
 from .match import DEFAULT_TARGETS, Team
 from .reward import RewardConfig
-from .teams import register_team_kind
+from .teams import frozen_meta, register_team_kind
 
 __all__ = ["forward_choice", "IQLConfig", "IQLLearner", "IQLSpec", "IQLRuntime", "grid_state", "load_frozen_spec",
            "FORMAT", "FORMAT_VERSION"]
@@ -146,18 +146,11 @@ class IQLLearner:
 
     def save(self, path: str | os.PathLike, extra: dict | None = None) -> None:
         """Writes the tables as JSON, atomically (a temporary file renamed over the target)."""
-        doc = self.to_json()
-        if extra:
-            doc["meta"] = extra
-        save_json_atomic(path, doc)
+        save_table(path, self.to_json(), extra)
 
     @classmethod
     def from_json(cls, doc: dict, seed: int | None = None) -> "IQLLearner":
-        if doc.get("format") != FORMAT:
-            raise ValueError(f"not a {FORMAT} file (format {doc.get('format')!r})")
-        if doc.get("version") != FORMAT_VERSION:
-            raise ValueError(f"{FORMAT} version {doc.get('version')} is not supported (this is version "
-                             f"{FORMAT_VERSION})")
+        check_format(doc, FORMAT, FORMAT_VERSION)
         cfg = dict(doc["config"])
         cfg["schedule"] = Schedule(tuple(tuple(p) for p in cfg["schedule"]))
         learner = cls(IQLConfig(**cfg), seed=seed)
@@ -353,16 +346,9 @@ class IQLRuntime:
 
 def load_frozen_spec(path: str | os.PathLike, name: str | None = None) -> IQLSpec:
     """A frozen IQL team from a saved table: its spec comes from the table's metadata."""
-    with open(path, encoding="utf-8") as f:
-        doc = json.load(f)
-    meta = doc.get("meta", {}).get("spec")
-    if meta is None:
-        raise ValueError(f"{path}: the table has no team spec in its metadata")
-    meta = dict(meta)
+    meta = frozen_meta(path, name)
     if meta.pop("type", "iql") != "iql":
         raise ValueError(f"{path}: the table is not an IQL team's")
-    meta["name"] = name or meta["name"]
-    meta["frozen_from"] = str(path)
     meta["grid"] = tuple(meta["grid"])
     meta["schedule"] = tuple(tuple(p) for p in meta["schedule"])
     meta["r_o"] = tuple(tuple(p) for p in meta.get("r_o", ()))

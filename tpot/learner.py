@@ -227,17 +227,11 @@ class TPOTLearner:
 
     def save(self, path: str | os.PathLike, extra: dict | None = None) -> None:
         """Writes the table as JSON, atomically (a temporary file renamed over the target)."""
-        doc = self.to_json()
-        if extra:
-            doc["meta"] = extra
-        save_json_atomic(path, doc)
+        save_table(path, self.to_json(), extra)
 
     @classmethod
     def from_json(cls, doc: dict, seed: int | None = None) -> "TPOTLearner":
-        if doc.get("format") != FORMAT:
-            raise ValueError(f"not a {FORMAT} file (format {doc.get('format')!r})")
-        if doc.get("version") != FORMAT_VERSION:
-            raise ValueError(f"{FORMAT} version {doc.get('version')} is not supported (this is version {FORMAT_VERSION})")
+        check_format(doc, FORMAT, FORMAT_VERSION)
         cfg = dict(doc["config"])
         cfg["W"] = tuple(cfg["W"])
         cfg["schedule"] = Schedule(tuple(tuple(p) for p in cfg["schedule"]))
@@ -258,6 +252,21 @@ class TPOTLearner:
 
     def set_seed(self, seed: int) -> None:
         self._rng.seed(seed)
+
+
+def check_format(doc: dict, fmt: str, version: int) -> None:
+    """Refuses a document that is not `fmt` at `version` (ValueError)."""
+    if doc.get("format") != fmt:
+        raise ValueError(f"not a {fmt} file (format {doc.get('format')!r})")
+    if doc.get("version") != version:
+        raise ValueError(f"{fmt} version {doc.get('version')} is not supported (this is version {version})")
+
+
+def save_table(path: str | os.PathLike, doc: dict, extra: dict | None = None) -> None:
+    """A learner's table with optional metadata ("meta"), written atomically."""
+    if extra:
+        doc = {**doc, "meta": extra}
+    save_json_atomic(path, doc)
 
 
 def save_json_atomic(path: str | os.PathLike, doc: dict) -> None:

@@ -199,8 +199,8 @@ def register_team_kind(kind: str, spec_class: type, **fixed) -> None:
     TEAM_KINDS[kind] = (spec_class, dict(fixed))
 
 
-def load_frozen_spec(path: str | Path, name: str | None = None) -> TPOTSpec:
-    """A frozen team from a saved table: its spec comes from the table's metadata."""
+def frozen_meta(path: str | Path, name: str | None = None) -> dict:
+    """The team spec a saved table carries in its metadata, named and pointing at the table (frozen_from)."""
     import json
     with open(path, encoding="utf-8") as f:
         doc = json.load(f)
@@ -208,9 +208,15 @@ def load_frozen_spec(path: str | Path, name: str | None = None) -> TPOTSpec:
     if meta is None:
         raise ValueError(f"{path}: the table has no team spec in its metadata")
     meta = dict(meta)
-    meta.pop("type", None)
     meta["name"] = name or meta.get("name", Path(path).stem)
     meta["frozen_from"] = str(path)
+    return meta
+
+
+def load_frozen_spec(path: str | Path, name: str | None = None) -> TPOTSpec:
+    """A frozen team from a saved table: its spec comes from the table's metadata."""
+    meta = frozen_meta(path, name)
+    meta.pop("type", None)
     for k in ("W", "formation", "targets"):
         if meta.get(k) is not None:
             meta[k] = tuple(tuple(x) if isinstance(x, list) else x for x in meta[k])
