@@ -375,7 +375,7 @@ TWO_RUNS = LEAGUE.replace(
 def _folder(out: Path) -> dict:
     """Everything in a results folder that must not depend on how it was played."""
     files = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*"))
-             if p.is_file() and p.parts[-2] != "checkpoints" and p.name not in ("manifest.json", RESULTS_FILE)}
+             if p.is_file() and p.parts[-2] != "checkpoints" and p.name not in ("manifest.json", RESULTS_FILE, ".lock")}
     return {"games": load_results(out), **files}
 
 

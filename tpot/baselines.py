@@ -32,7 +32,8 @@ from typing import Sequence
 import numpy as np
 
 from . import _core
-from .learner import PAPER_SCHEDULE, Schedule, Stats, check_format, save_table
+from .learner import (PAPER_SCHEDULE, Schedule, Stats, check_config, check_format, check_keys, game_clock, json_array,
+                      read_table, save_table, schedule_points)
 from .match import DEFAULT_TARGETS, Team
 from .reward import RewardConfig
 from .teams import frozen_meta, register_team_kind
@@ -151,25 +152,32 @@ class IQLLearner:
     @classmethod
     def from_json(cls, doc: dict, seed: int | None = None) -> "IQLLearner":
         check_format(doc, FORMAT, FORMAT_VERSION)
-        cfg = dict(doc["config"])
-        cfg["schedule"] = Schedule(tuple(tuple(p) for p in cfg["schedule"]))
+        check_keys(doc, ("format", "version", "config", "game", "rows", "stats"), ("meta",))
+        cfg = check_config(doc["config"], {"n_states": int, "n_actions": int, "n_partitions": int, "alpha": float,
+                                           "gamma": float, "schedule": list, "q_init": float},
+                           dims=("n_partitions", "n_states", "n_actions"))
+        cfg["schedule"] = schedule_points(cfg["schedule"])
         learner = cls(IQLConfig(**cfg), seed=seed)
         c = learner.config
-        for row in doc["rows"]:
+        rows = doc["rows"]
+        if not isinstance(rows, list):
+            raise ValueError("rows must be a list of [partition, state, q, visits] rows")
+        for i, row in enumerate(rows):
+            if not (isinstance(row, list) and len(row) == 4 and all(isinstance(x, int) and not isinstance(x, bool)
+                                                                    for x in row[:2])):
+                raise ValueError(f"rows[{i}] must be [partition, state, q, visits]")
             p, s, qs, vs = row
-            in_range = 0 <= p < c.n_partitions and 0 <= s < c.n_states
-            if not in_range or len(qs) != c.n_actions or len(vs) != c.n_actions:
-                raise ValueError(f"bad row for partition {p}, state {s}: expected {c.n_actions} values each")
-            learner.q[p, s] = qs
-            learner.visits[p, s] = vs
+            if not (0 <= p < c.n_partitions and 0 <= s < c.n_states):
+                raise ValueError(f"rows[{i}]: partition {p}, state {s} outside the table")
+            learner.q[p, s] = json_array(qs, (c.n_actions,), f"rows[{i}] q")
+            learner.visits[p, s] = json_array(vs, (c.n_actions,), f"rows[{i}] visits", counts=True)
         learner.stats = Stats.from_json(doc["stats"], c.n_partitions, c.n_actions)
-        learner.game = float(doc.get("game", 0.0))
+        learner.game = game_clock(doc["game"])
         return learner
 
     @classmethod
     def load(cls, path: str | os.PathLike, seed: int | None = None) -> "IQLLearner":
-        with open(path, encoding="utf-8") as f:
-            return cls.from_json(json.load(f), seed=seed)
+        return cls.from_json(read_table(path), seed=seed)
 
 
 # ---- soccer: the state grid, the spec and the runtime ----

@@ -47,6 +47,8 @@ class Schedule:
 
     def __post_init__(self):
         pts = tuple((float(g), float(v)) for g, v in self.points)
+        if not all(math.isfinite(g) and math.isfinite(v) for g, v in pts):
+            raise ValueError("schedule points must be finite numbers")
         if not pts:
             raise ValueError("a schedule needs at least one (game, value) point")
         if any(b[0] <= a[0] for a, b in zip(pts, pts[1:])):
@@ -119,11 +121,12 @@ class Stats:
     @classmethod
     def from_json(cls, d: dict, m: int, n: int) -> "Stats":
         s = cls(m, n)
+        if not isinstance(d, dict):
+            raise ValueError("stats must be an object of counters")
         for k, v in d.items():
-            arr = np.asarray(v, np.int64)
-            if arr.shape != getattr(s, k).shape:
-                raise ValueError(f"stats {k} has shape {arr.shape}, expected {getattr(s, k).shape}")
-            setattr(s, k, arr)
+            if k not in cls.FIELDS + ("available", "chosen", "filtered"):
+                raise ValueError(f"stats: unknown counter {str(k)[:40]!r}")
+            setattr(s, k, json_array(v, getattr(s, k).shape, f"stats.{k}", counts=True))
         return s
 
     def reset(self) -> None:
@@ -231,24 +234,24 @@ class TPOTLearner:
 
     @classmethod
     def from_json(cls, doc: dict, seed: int | None = None) -> "TPOTLearner":
+        """A learner from its table (what :meth:`to_json` wrote), every value checked: ValueError otherwise."""
         check_format(doc, FORMAT, FORMAT_VERSION)
-        cfg = dict(doc["config"])
-        cfg["W"] = tuple(cfg["W"])
-        cfg["schedule"] = Schedule(tuple(tuple(p) for p in cfg["schedule"]))
+        check_keys(doc, ("format", "version", "config", "game", "q", "visits", "stats"), ("meta",))
+        cfg = check_config(doc["config"], {"n_actions": int, "n_values": int, "n_partitions": int, "W": list,
+                                           "alpha": float, "exploration": str, "schedule": list, "empty": str,
+                                           "q_init": float}, dims=("n_partitions", "n_actions", "n_values"))
+        cfg["W"] = tuple(json_array(cfg["W"], (len(cfg["W"]),), "config.W", counts=True).tolist())
+        cfg["schedule"] = schedule_points(cfg["schedule"])
         learner = cls(LearnerConfig(**cfg), seed=seed)
-        q = np.asarray(doc["q"], float)
-        if q.shape != learner.q.shape:
-            raise ValueError(f"q has shape {q.shape}, expected {learner.q.shape}")
-        learner.q[...] = q
-        learner.visits[...] = np.asarray(doc["visits"], np.int64)
+        learner.q[...] = json_array(doc["q"], learner.q.shape, "q")
+        learner.visits[...] = json_array(doc["visits"], learner.visits.shape, "visits", counts=True)
         learner.stats = Stats.from_json(doc["stats"], cfg["n_partitions"], cfg["n_actions"])
-        learner.game = float(doc.get("game", 0.0))
+        learner.game = game_clock(doc["game"])
         return learner
 
     @classmethod
     def load(cls, path: str | os.PathLike, seed: int | None = None) -> "TPOTLearner":
-        with open(path, encoding="utf-8") as f:
-            return cls.from_json(json.load(f), seed=seed)
+        return cls.from_json(read_table(path), seed=seed)
 
     def set_seed(self, seed: int) -> None:
         self._rng.seed(seed)
@@ -256,10 +259,113 @@ class TPOTLearner:
 
 def check_format(doc: dict, fmt: str, version: int) -> None:
     """Refuses a document that is not `fmt` at `version` (ValueError)."""
+    if not isinstance(doc, dict):
+        raise ValueError(f"not a {fmt} file (a JSON {type(doc).__name__}, not an object)")
     if doc.get("format") != fmt:
         raise ValueError(f"not a {fmt} file (format {doc.get('format')!r})")
     if doc.get("version") != version:
         raise ValueError(f"{fmt} version {doc.get('version')} is not supported (this is version {version})")
+
+
+# ---- reading a table: every value checked ---------------------------------------------------------
+
+MAX_TABLE_BYTES = 64 << 20      # a TPOT-RL table is a few KiB, an IQL one at most a few MiB
+MAX_TABLE_VALUES = 10_000_000   # values in one array of a table
+
+
+def read_table(path: str | os.PathLike) -> dict:
+    """The JSON document of a table file; ValueError (naming the file) for one that is too big or not JSON,
+    and for whatever the loader then refuses."""
+    from . import inputs
+    try:
+        text = inputs.read_text(path, MAX_TABLE_BYTES)
+        return json.loads(text)
+    except RecursionError:
+        raise ValueError(f"{path}: JSON nested too deeply") from None
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{path}: invalid JSON ({e})") from None
+
+
+def check_keys(doc: dict, required: Sequence[str], optional: Sequence[str] = ()) -> None:
+    missing = [k for k in required if k not in doc]
+    if missing:
+        raise ValueError(f"the table lacks {', '.join(missing)}")
+    extra = [str(k)[:40] for k in doc if k not in required and k not in optional]
+    if extra:
+        raise ValueError(f"the table has unknown keys {', '.join(map(repr, extra))}")
+
+
+def check_config(cfg, types: dict, dims: Sequence[str] = ()) -> dict:
+    """A table's config: exactly the keys of `types`, each of its type (int: whole numbers within
+    [1, 10^6]; float: finite numbers); the table's shape, the product of the `dims`, at most
+    MAX_TABLE_VALUES values."""
+    if not isinstance(cfg, dict):
+        raise ValueError("config must be an object")
+    check_keys(cfg, tuple(types))
+    out = {}
+    for k, tp in types.items():
+        v = cfg[k]
+        if tp is int:
+            if not isinstance(v, int) or isinstance(v, bool) or not 1 <= v <= 1_000_000:
+                raise ValueError(f"config.{k} must be a whole number within [1, 1000000], got {_shown(v)}")
+        elif tp is float:
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+                raise ValueError(f"config.{k} must be a finite number, got {_shown(v)}")
+            v = float(v)
+        elif not isinstance(v, tp):
+            raise ValueError(f"config.{k} must be a {'list' if tp is list else 'string'}, got {_shown(v)}")
+        out[k] = v
+    size = math.prod(out[k] for k in dims)
+    if size > MAX_TABLE_VALUES:
+        raise ValueError(f"the table would hold {size} values ({' x '.join(str(out[k]) for k in dims)}), more than "
+                         f"{MAX_TABLE_VALUES}")
+    return out
+
+
+def schedule_points(points) -> Schedule:
+    arr = json_array(points, (len(points), 2), "config.schedule") if isinstance(points, list) and points else None
+    if arr is None:
+        raise ValueError("config.schedule must be a non-empty list of [game, value] points")
+    return Schedule(tuple((float(g), float(v)) for g, v in arr))
+
+
+def game_clock(value) -> float:
+    if not isinstance(value, (int, float)) or isinstance(value, bool) or not 0 <= value <= 1e12:
+        raise ValueError(f"game must be a number within [0, 1e12], got {_shown(value)}")
+    return float(value)
+
+
+def json_array(value, shape: tuple, where: str, counts: bool = False) -> np.ndarray:
+    """A JSON array of exactly `shape`: finite numbers, or (`counts`) whole numbers at least 0."""
+    if not isinstance(value, list):
+        raise ValueError(f"{where} must be an array of shape {list(shape)}, got {_shown(value)}")
+    if math.prod(shape) > MAX_TABLE_VALUES:
+        raise ValueError(f"{where} would hold {math.prod(shape)} values, more than {MAX_TABLE_VALUES}")
+    try:
+        arr = np.asarray(value)
+    except (ValueError, TypeError, OverflowError):
+        raise ValueError(f"{where} must be an array of shape {list(shape)} (it is ragged)") from None
+    if arr.shape != tuple(shape):
+        raise ValueError(f"{where} has shape {list(arr.shape)}, expected {list(shape)}")
+    if counts:
+        if arr.size and arr.dtype.kind not in "iu":
+            raise ValueError(f"{where} must hold whole numbers")
+        arr = arr.astype(np.int64)
+        if arr.size and arr.min() < 0:
+            raise ValueError(f"{where} must hold counts (at least 0), got {arr.min()}")
+        return arr
+    if arr.size and arr.dtype.kind not in "iuf":
+        raise ValueError(f"{where} must hold numbers")
+    arr = arr.astype(np.float64)
+    bad = np.argwhere(~np.isfinite(arr))
+    if len(bad):
+        raise ValueError(f"{where}{list(map(int, bad[0]))} is {arr[tuple(bad[0])]}, not a finite number")
+    return arr
+
+
+def _shown(v) -> str:
+    text = repr(v) if isinstance(v, (int, float, str, type(None))) else f"a {type(v).__name__}"
+    return text if len(text) <= 40 else text[:37] + "..."
 
 
 def save_table(path: str | os.PathLike, doc: dict, extra: dict | None = None) -> None:

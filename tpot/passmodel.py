@@ -29,7 +29,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from . import _core
+from . import _core, inputs
 
 __all__ = ["FORMAT", "VERSION", "ATTRIBUTE_NAMES", "DEFAULT_MODEL", "load_nodes", "load_model", "save_model",
            "nodes_from_sklearn", "evaluate", "mean_path_length", "threshold_to_float32", "validate_nodes"]
@@ -75,26 +75,54 @@ def threshold_to_float32(t64: np.ndarray) -> np.ndarray:
 
 # ---- validation ----------------------------------------------------------------------------------
 
+MAX_NODES = 1_000_000        # the shipped tree has 95 nodes; a tree grown on a million drills stays far below
+MAX_DEPTH = 256              # tests from the root to a leaf (the shipped tree: 9)
+MAX_MODEL_BYTES = 256 << 20  # a model file of MAX_NODES nodes takes about 60 MB
+
+
 def validate_nodes(nodes: np.ndarray, where: str = "pass model") -> None:
-    """The core's checks (csrc/src/features.cpp, Match::set_pass_model), in Python, with ValueError."""
+    """The core's checks (csrc/src/features.cpp, Match::set_pass_model), in Python, with ValueError; and
+    the caps, MAX_NODES nodes and MAX_DEPTH tests from the root to a leaf."""
     n = len(nodes)
     if n == 0:
         raise ValueError(f"{where}: the tree has no nodes")
-    feature, left, right = nodes["feature"], nodes["left"], nodes["right"]
+    if n > MAX_NODES:
+        raise ValueError(f"{where}: the tree has {n} nodes, more than {MAX_NODES}")
+    feature, left, right = (nodes[k].astype(np.int64) for k in ("feature", "left", "right"))
     threshold, p = nodes["threshold"], nodes["p_success"]
-    for k in range(n):
-        if left[k] < 0:
-            if left[k] != -1 or right[k] != -1:
-                raise ValueError(f"{where}: node {k}: a leaf must have left = right = -1 (got {left[k]}, {right[k]})")
-            if not (math.isfinite(p[k]) and 0.0 <= p[k] <= 1.0):
-                raise ValueError(f"{where}: node {k}: p_success {p[k]:g} outside [0, 1]")
-        else:
-            if not 0 <= feature[k] < _core.NUM_PASS_ATTRS:
-                raise ValueError(f"{where}: node {k}: feature {feature[k]} outside 0..{_core.NUM_PASS_ATTRS - 1}")
-            if not (k < left[k] < n and k < right[k] < n):
-                raise ValueError(f"{where}: node {k}: children {left[k]}, {right[k]} must lie in {k + 1}..{n - 1}")
-            if not math.isfinite(threshold[k]):
-                raise ValueError(f"{where}: node {k}: threshold is not finite")
+    k_all = np.arange(n)
+    leaf = left < 0
+    bad = np.flatnonzero(leaf & ((left != -1) | (right != -1)))
+    first = {int(bad[0]): "leaf"} if len(bad) else {}
+    checks = (
+        ("p", leaf & ~(np.isfinite(p) & (p >= 0.0) & (p <= 1.0))),
+        ("feature", ~leaf & ~((feature >= 0) & (feature < _core.NUM_PASS_ATTRS))),
+        ("children", ~leaf & ~((k_all < left) & (left < n) & (k_all < right) & (right < n))),
+        ("threshold", ~leaf & ~np.isfinite(threshold)),
+    )
+    for what, mask in checks:
+        hits = np.flatnonzero(mask)
+        if len(hits) and int(hits[0]) not in first:
+            first[int(hits[0])] = what
+    if first:
+        k = min(first)
+        what = first[k]
+        if what == "leaf":
+            raise ValueError(f"{where}: node {k}: a leaf must have left = right = -1 (got {left[k]}, {right[k]})")
+        if what == "p":
+            raise ValueError(f"{where}: node {k}: p_success {p[k]:g} outside [0, 1]")
+        if what == "feature":
+            raise ValueError(f"{where}: node {k}: feature {feature[k]} outside 0..{_core.NUM_PASS_ATTRS - 1}")
+        if what == "children":
+            raise ValueError(f"{where}: node {k}: children {left[k]}, {right[k]} must lie in {k + 1}..{n - 1}")
+        raise ValueError(f"{where}: node {k}: threshold is not finite")
+    frontier, depth = np.array([0]), 0        # children come after their parents: the walk ends
+    while len(frontier):
+        inner = frontier[~leaf[frontier]]
+        if len(inner) and depth == MAX_DEPTH:
+            raise ValueError(f"{where}: the tree is more than {MAX_DEPTH} tests deep")
+        frontier = np.unique(np.concatenate([left[inner], right[inner]]))
+        depth += 1
 
 
 def _nodes_from_columns(cols: Mapping[str, Sequence], where: str) -> np.ndarray:
@@ -106,6 +134,8 @@ def _nodes_from_columns(cols: Mapping[str, Sequence], where: str) -> np.ndarray:
         if not isinstance(cols[key], list):
             raise ValueError(f"{where}: nodes.{key} must be an array")
     lengths = {key: len(cols[key]) for key in _NODE_FIELDS}
+    if lengths["feature"] > MAX_NODES:
+        raise ValueError(f"{where}: the tree has {lengths['feature']} nodes, more than {MAX_NODES}")
     if len(set(lengths.values())) != 1:
         raise ValueError(f"{where}: the node arrays differ in length ("
                          + ", ".join(f"{k} {v}" for k, v in lengths.items()) + ")")
@@ -137,7 +167,7 @@ def _resolve(path_or_name: str | Path) -> tuple[str, str]:
         return res.read_text(encoding="utf-8"), f"tpot/data/{_DEFAULT_FILE}"
     p = Path(path_or_name)
     try:
-        return p.read_text(encoding="utf-8"), str(p)
+        return inputs.read_text(p, MAX_MODEL_BYTES), str(p)
     except FileNotFoundError:
         raise FileNotFoundError(f"pass model {str(p)!r} not found (give a model file written by "
                                 f"tpot-train-pass-dt, or {DEFAULT_MODEL!r} for the shipped one)") from None
@@ -150,6 +180,8 @@ def load_model(path_or_name: str | Path = DEFAULT_MODEL) -> dict[str, Any]:
         doc = json.loads(text)
     except json.JSONDecodeError as err:
         raise ValueError(f"{where}: not a pass model: invalid JSON ({err})") from None
+    except RecursionError:
+        raise ValueError(f"{where}: not a pass model: JSON nested too deeply") from None
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
         got = doc.get("format") if isinstance(doc, dict) else type(doc).__name__
         raise ValueError(f"{where}: not a tpot-rl pass model (format is {got!r}, expected {FORMAT!r})")

@@ -34,6 +34,7 @@ change and one ``(show ...)`` line per cycle. Two conversions make a monitor dra
 from __future__ import annotations
 
 import json
+import math
 import os
 import re
 import zipfile
@@ -150,27 +151,32 @@ class Replay:
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "Replay":
-        """Reads a file written by :meth:`save` (ReplayError if it is not one)."""
+        """Reads a file written by :meth:`save` (ReplayError if it is not one). The zip's entries are
+        checked before they are unpacked: only the header and the columns, at most MAX_FRAMES frames."""
         path = Path(path)
         if not path.is_file():
             raise ReplayError(f"{path}: no such replay file")
         try:
+            _check_entries(path)
             with np.load(path, allow_pickle=False) as z:
-                arrays = {k: z[k] for k in z.files}
-        except (OSError, ValueError, zipfile.BadZipFile) as e:
-            raise ReplayError(f"{path}: not a replay file ({e})") from None
+                arrays = {k: z[k] for k in z.files if k == "meta" or k in _COLUMNS}
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile, zipfile.LargeZipFile, NotImplementedError) as e:
+            raise ReplayError(f"{path}: not a replay file ({' '.join(str(e).split())[:200]})") from None
         try:
             meta = json.loads(arrays.pop("meta").tobytes().decode())
-        except (KeyError, ValueError):
+        except (KeyError, ValueError, RecursionError):
             raise ReplayError(f"{path}: not a replay file (no header)") from None
-        if meta.get("format") != REPLAY_FORMAT:
+        if not isinstance(meta, dict) or meta.get("format") != REPLAY_FORMAT:
             raise ReplayError(f"{path}: not a {REPLAY_FORMAT} file")
         if meta.get("version") != REPLAY_VERSION:
             raise ReplayError(f"{path}: replay version {meta.get('version')!r}; this reader knows {REPLAY_VERSION}")
+        _check_meta(meta, path)
         missing = [c for c in _COLUMNS if c not in arrays]
         if missing:
             raise ReplayError(f"{path}: damaged replay, missing {', '.join(missing)}")
-        n = arrays["cycle"].shape[-1]
+        n = arrays["cycle"].shape[-1] if arrays["cycle"].ndim else 0
+        if not 1 <= n <= MAX_FRAMES:
+            raise ReplayError(f"{path}: damaged replay, {n} frames (a replay holds 1 to {MAX_FRAMES})")
         frames = np.zeros(n, _core.FRAME_DTYPE)
         for name in _COLUMNS:
             d = arrays[name]
@@ -180,6 +186,53 @@ class Replay:
                                   f"expected {frames[name].dtype}{list(want)}")
             frames[name] = np.moveaxis(np.cumsum(d, axis=-1, dtype=d.dtype), -1, 0)
         return cls(frames, meta)
+
+
+MAX_FRAMES = 4_200_000       # frames of one replay: a league's longest game (2,000,000 cycles) and its stoppages
+MAX_HEADER_BYTES = 1 << 20   # the JSON header: names, parameters, notes (a few KiB)
+
+
+def _check_entries(path: Path) -> None:
+    """Refuses a zip whose header or columns would unpack to more than a replay of MAX_FRAMES frames (a
+    zip bomb); other entries are never unpacked."""
+    frame = _core.FRAME_DTYPE
+    names = {"meta.npy": MAX_HEADER_BYTES}
+    for c in _COLUMNS:
+        names[f"{c}.npy"] = frame[c].itemsize * MAX_FRAMES + 4096      # + the .npy header
+    with zipfile.ZipFile(path) as z:
+        for info in z.infolist():
+            cap = names.get(info.filename)
+            if cap is not None and info.file_size > cap:
+                raise ValueError(f"entry {info.filename} unpacks to {info.file_size} bytes, more than a replay's "
+                                 f"{cap}")
+
+
+def _check_meta(meta: dict, path: Path) -> None:
+    """The header's fields, of the types the viewers and the .rcg writer read."""
+    def bad(what):
+        raise ReplayError(f"{path}: damaged replay header: {what}")
+
+    teams = meta.get("teams")
+    if not (isinstance(teams, list) and len(teams) == 2 and all(isinstance(t, str) for t in teams)):
+        bad("teams must be two names")
+    goalies = meta.get("goalies", [0, 0])
+    if not (isinstance(goalies, list) and len(goalies) == 2 and
+            all(isinstance(g, int) and not isinstance(g, bool) and -1 <= g < _core.TEAM_SIZE for g in goalies)):
+        bad(f"goalies must be two player indices within [-1, {_core.TEAM_SIZE - 1}]")
+    params = meta.get("params")
+    if not isinstance(params, dict):
+        bad("params must be an object of parameter values")
+    for p in _core.PARAMS:
+        v = params.get(p.name)
+        if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+            bad(f"params.{p.name} must be a finite number, got {v!r:.40}")
+    if not isinstance(meta.get("notes", {}), dict):
+        bad("notes must be an object")
+    if not isinstance(meta.get("preset", ""), str):
+        bad("preset must be a name")
+    seed = meta.get("seed")
+    if seed is not None and (not isinstance(seed, int) or isinstance(seed, bool)):
+        bad("seed must be a whole number or null")
 
 
 def team0_attack_sign(cycles: np.ndarray, params: dict) -> np.ndarray:

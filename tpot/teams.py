@@ -201,11 +201,11 @@ def register_team_kind(kind: str, spec_class: type, **fixed) -> None:
 
 def frozen_meta(path: str | Path, name: str | None = None) -> dict:
     """The team spec a saved table carries in its metadata, named and pointing at the table (frozen_from)."""
-    import json
-    with open(path, encoding="utf-8") as f:
-        doc = json.load(f)
-    meta = doc.get("meta", {}).get("spec")
-    if meta is None:
+    from .learner import read_table
+    doc = read_table(path)
+    meta = doc.get("meta", {}) if isinstance(doc, dict) else None
+    meta = meta.get("spec") if isinstance(meta, dict) else None
+    if not isinstance(meta, dict):
         raise ValueError(f"{path}: the table has no team spec in its metadata")
     meta = dict(meta)
     meta["name"] = name or meta.get("name", Path(path).stem)

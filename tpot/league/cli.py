@@ -1,7 +1,8 @@
 """tpot-tournament LEAGUE.yaml: plays a league of soccer teams and writes its results folder.
 
-Exit status: 0 done; 1 a run failed (its traceback is printed); 2 bad input (one line
-``FILE:LINE: where: what is wrong``, nothing written); 130 interrupted (finish it with --resume).
+Exit status: 0 done; 1 a run failed (its traceback is printed) or the results folder could not be written
+(one line naming the file); 2 bad input (one line ``FILE[:LINE]: where: what is wrong``, nothing written),
+or the folder is in use by another tpot-tournament; 130 interrupted (finish it with --resume).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from pathlib import Path
 
 from .config import load_league
 from .executors import EXECUTORS, ExecutorError
-from .tournament import LeagueError, RunFailed, default_out, describe_plan, plan, play_league, report
+from .tournament import FolderFault, LeagueError, RunFailed, default_out, describe_plan, plan, play_league, report
 from .yamlio import ConfigError
 
 PROG = "tpot-tournament"
@@ -119,6 +120,9 @@ def main(argv=None) -> int:
         return 1
     except ExecutorError as e:
         print(f"{PROG}: {e}; finish the league with --resume", file=sys.stderr)
+        return 1
+    except FolderFault as e:
+        print(f"{PROG}: {e}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         again = shlex.join([PROG, *argv] + ([] if args.resume else ["--resume"]) +

@@ -55,6 +55,10 @@ MAX_GAMES = 1_000_000
 MAX_REPEATS = 10_000
 SEED_MAX = 2 ** 63 - 1
 MAX_INCLUDE_DEPTH = 16
+MAX_TEAMS = 1_000               # teams in one league
+MAX_ROUND_ROBIN = 100           # teams in a round robin: 9,900 runs with both sides
+MAX_RUNS = 100_000              # runs (pairings x repeats) in one league
+MAX_LIST = 10_000               # items in one list of a league file (pairs, replays' games and runs)
 
 
 @dataclass(frozen=True)
@@ -180,10 +184,28 @@ def load_league(path: str | Path, sets: Sequence[str] = (), seed: int | None = N
     repeats = _take(doc, "repeats", int, "league", 1)
     if not 1 <= repeats <= MAX_REPEATS:
         raise ConfigError(doc.value_loc("repeats"), "repeats", f"must be within [1, {MAX_REPEATS}], got {repeats}")
+    _check_size(doc, pairings, repeats)
     replays = _replays(doc, phases, pairings, repeats)
     return League(name=name, description=description, file=shown, seed=league_seed, preset=preset,
                   game_cycles=game_cycles, physics=physics, teams=teams, phases=phases, pairings=pairings,
                   repeats=repeats, inputs=inputs, replays=replays)
+
+
+def _check_size(doc: YDict, pairings: Pairings, repeats: int) -> None:
+    """The caps on a league's size (far beyond any league that can be played), so that a typo such as
+    repeats: 10000 with a round robin of 100 teams gets one line instead of a schedule that never ends."""
+    if pairings.mode == "round_robin":
+        n = len(pairings.teams)
+        if n > MAX_ROUND_ROBIN:
+            raise ConfigError(doc.value_loc("pairings") if "pairings" in doc else doc.loc, "pairings.round_robin",
+                              f"a round robin of at most {MAX_ROUND_ROBIN} teams, got {n}")
+        per_cycle = n * (n - 1) // 2
+    else:
+        per_cycle = len(pairings.pairs)
+    n_runs = per_cycle * (2 if pairings.sides == "both" else 1) * repeats
+    if n_runs > MAX_RUNS:
+        raise ConfigError(doc.value_loc("repeats") if "repeats" in doc else doc.loc, "repeats",
+                          f"the schedule has {n_runs} runs (pairings x repeats), more than {MAX_RUNS}")
 
 
 def _default_name(path: Path) -> str:
@@ -240,8 +262,8 @@ def _physics(doc: YDict, preset: str):
             make_params(preset, {k: v})
         except KeyError as e:
             raise ConfigError(physics.key_loc(k), "physics", e.args[0]) from None
-        except (ValueError, _core.CoreError) as e:
-            raise ConfigError(physics.value_loc(k), f"physics.{k}", str(e)) from None
+        except (ValueError, TypeError, OverflowError, _core.CoreError) as e:
+            raise ConfigError(physics.value_loc(k), f"physics.{k}", " ".join(str(e).split())) from None
         overrides[k] = v
     if "game_cycles" in doc and doc["game_cycles"] is not None:
         if "half_cycles" in overrides:
@@ -272,6 +294,8 @@ def _teams(doc: YDict, ctx: Context, inputs: dict) -> dict:
     teams_doc = _mapping(doc, "teams", "league", "team names to team files or team mappings")
     if not teams_doc:
         raise ConfigError(teams_doc.loc, "teams", "the league plays no games: it has no teams")
+    if len(teams_doc) > MAX_TEAMS:
+        raise ConfigError(teams_doc.loc, "teams", f"at most {MAX_TEAMS} teams, got {len(teams_doc)}")
     out = {}
     for name, value in teams_doc.items():
         if not isinstance(name, str) or not NAME_RE.fullmatch(name):
@@ -481,6 +505,8 @@ def _int_list(d: YDict, key: str, where: str) -> list[int]:
     v = d[key]
     if not isinstance(v, YList):
         raise ConfigError(d.value_loc(key), where, f"must be a list of whole numbers, got {got(v)}")
+    if len(v) > MAX_LIST:
+        raise ConfigError(d.value_loc(key), where, f"at most {MAX_LIST} items, got {len(v)}")
     return [coerce(x, int, f"{where}[{i}]", v.item_loc(i)) for i, x in enumerate(v)]
 
 
@@ -522,6 +548,8 @@ def _pairings(doc: YDict, teams: dict) -> Pairings:
                               f"must be a list of [home, away] pairs, got {got(raw)}")
         if not raw:
             raise ConfigError(p.value_loc("pairs"), "pairings.pairs", "the league plays no games: no pairs")
+        if len(raw) > MAX_LIST:
+            raise ConfigError(p.value_loc("pairs"), "pairings.pairs", f"at most {MAX_LIST} pairs, got {len(raw)}")
         pairs = []
         for i, pair in enumerate(raw):
             w, at = f"pairings.pairs[{i}]", raw.item_loc(i)
@@ -540,6 +568,9 @@ def _pairings(doc: YDict, teams: dict) -> Pairings:
     if rr == "all":
         names = tuple(teams)
     elif isinstance(rr, YList):
+        if len(rr) > MAX_ROUND_ROBIN:
+            raise ConfigError(at, "pairings.round_robin", f"a round robin of at most {MAX_ROUND_ROBIN} teams, "
+                                                          f"got {len(rr)}")
         names = tuple(_team_ref(v, teams, f"pairings.round_robin[{i}]", rr.item_loc(i)) for i, v in enumerate(rr))
         dup = next((n for i, n in enumerate(names) if n in names[:i]), None)
         if dup:

@@ -16,8 +16,10 @@ from __future__ import annotations
 
 import logging
 import multiprocessing as mp
+import multiprocessing.connection as mp_connection
 import os
 import queue as queue_mod
+import threading
 from pathlib import Path
 from typing import Iterator, Sequence
 
@@ -49,8 +51,29 @@ def _serial(tasks) -> Iterator[dict]:
 
 # ---- worker processes ----------------------------------------------------------------------------
 
-def _worker_main(tasks, results, parent_pid: int) -> None:
-    """A worker process: plays the tasks it takes until it takes None, or its parent is gone (killed)."""
+def _die_with_parent() -> None:
+    """Ends this worker the moment its parent is gone, whatever the worker is doing (inside a game in the
+    core, or blocked writing to the results pipe that nobody reads any more).
+
+    multiprocessing gives every spawned child a *sentinel*: the read end of a pipe whose write end only
+    the parent holds, so it reads end-of-file as soon as the parent exits, however it exits (kill -9
+    included). A daemon thread waits on it and calls os._exit. (Linux's PR_SET_PDEATHSIG would need
+    prctl through ctypes, outside tpot._core, and fires when the parent *thread* that started the child
+    exits; polling os.getppid() would add a delay and misses a parent whose orphans are adopted by a
+    subreaper.) The core's calls release the GIL, so the thread runs while a game is being played."""
+    parent = mp.parent_process()
+    if parent is None:
+        return
+
+    def watch():
+        mp_connection.wait([parent.sentinel])
+        os._exit(1)
+    threading.Thread(target=watch, name="tpot-die-with-parent", daemon=True).start()
+
+
+def _worker_main(tasks, results) -> None:
+    """A worker process: plays the tasks it takes until it takes None; ends when its parent does."""
+    _die_with_parent()
     while True:
         task = tasks.get()
         if task is None:
@@ -58,8 +81,6 @@ def _worker_main(tasks, results, parent_pid: int) -> None:
         results.put({"type": "start", "run": task["run"]})
         for msg in play_run(task):
             results.put(msg)
-            if os.getppid() != parent_pid:
-                return
         results.put({"type": "done", "run": task["run"]})
 
 
@@ -73,7 +94,7 @@ def _process(tasks, jobs: int) -> Iterator[dict]:
     n = max(1, min(jobs, len(tasks)))
     for _ in range(n):
         task_q.put(None)
-    procs = [ctx.Process(target=_worker_main, args=(task_q, result_q, os.getpid()), daemon=True,
+    procs = [ctx.Process(target=_worker_main, args=(task_q, result_q), daemon=True,
                          name=f"tpot-league-{i}")
              for i in range(n)]
     for p in procs:

@@ -71,8 +71,11 @@ def got(value) -> str:
         return "true" if value else "false"
     if isinstance(value, str):
         return repr(value) if len(value) <= 40 else repr(value[:37] + "...")
-    if isinstance(value, (int, float)):
-        return repr(value) if len(repr(value)) <= 40 else f"{float(value):.6g}"
+    if isinstance(value, int):
+        text = repr(value)
+        return text if len(text) <= 40 else f"an integer of {len(text.lstrip('-'))} digits"
+    if isinstance(value, float):
+        return repr(value) if len(repr(value)) <= 40 else f"{value:.6g}"
     if isinstance(value, list):
         return "a list"
     if isinstance(value, dict):
@@ -176,7 +179,7 @@ def coerce(value, tp, where: str, loc: Loc):
             return int(value)
     elif tp is float:
         if isinstance(value, (int, float)) and not isinstance(value, bool):
-            if not math.isfinite(float(value)):
+            if isinstance(value, int) and abs(value) > 2 ** 1000 or not math.isfinite(float(value)):
                 raise ConfigError(loc, where, f"must be a finite number, got {got(value)}")
             return float(value)
     elif tp is str:
@@ -290,6 +293,8 @@ def points_on_pitch(n_min: int, n_max: int) -> Rule:
             w, loc_i = f"{where}[{i}]", _item_loc(raw, i, loc)
             if not isinstance(p, tuple) or len(p) != 2 or not all(
                     isinstance(c, (int, float)) and not isinstance(c, bool) for c in p):
+                raise ConfigError(loc_i, w, f"must be an [x, y] point in metres, got {_show_point(p)}")
+            if any(isinstance(c, int) and abs(c) > 2 ** 1000 for c in p):
                 raise ConfigError(loc_i, w, f"must be an [x, y] point in metres, got {_show_point(p)}")
             x, y = float(p[0]), float(p[1])
             if not -ctx.half_length_m <= x <= ctx.half_length_m:

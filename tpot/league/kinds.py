@@ -15,7 +15,8 @@ from .. import _core, baselines  # noqa: F401 - importing the baselines register
 from ..features import FEATURES
 from ..teams import TEAM_KINDS, ScriptedSpec, TPOTSpec, load_frozen_spec, register_team_kind
 from .fields import Context, in_range, non_empty, one_of, points_on_pitch, register_rules
-from .yamlio import ConfigError, YDict, suggest
+from ..learner import read_table
+from .yamlio import ConfigError, YDict, YList, display_path, suggest
 
 
 @dataclass(frozen=True)
@@ -29,10 +30,8 @@ class FrozenSpec:
     def tpot_spec(self):
         """The team the table was learned by, frozen (its spec's frozen_from = the table): a TPOT-RL table, or
         an IQL baseline's."""
-        import json
-        with open(self.table, encoding="utf-8") as f:
-            fmt = json.load(f).get("format")
-        if fmt == baselines.FORMAT:
+        doc = read_table(self.table)
+        if isinstance(doc, dict) and doc.get("format") == baselines.FORMAT:
             return baselines.load_frozen_spec(self.table, name=self.name)
         return load_frozen_spec(self.table, name=self.name)
 
@@ -142,16 +141,70 @@ register_rules(ScriptedSpec, fields={"switch_interval_cycles": in_range(0, 10_00
 # ---- frozen ---------------------------------------------------------------------------------------
 
 def _frozen_check(spec: FrozenSpec, body: YDict, where: str, ctx: Context) -> None:
+    """A frozen table is checked whole before the league starts: its team spec as a league team's (the
+    same rules, on this league's pitch), and every value of the table (finite Q, counts, the shapes its
+    configuration gives) by loading it as the team will."""
     at, w = body.value_loc("table"), f"{where}.table"
-    try:
-        inner = spec.tpot_spec()
-    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
+    shown = display_path(spec.table)
+
+    def refuse(e: Exception, why: str):
         what = e.strerror if isinstance(e, OSError) and e.strerror else " ".join(str(e).split())
-        raise ConfigError(at, w, f"not a learned table with its team spec: {what}") from None
-    if inner.feature == "dt":
+        what = what.removeprefix(f"{spec.table}: ")
+        raise ConfigError(at, w, f"{shown}: {why}: {what[:300]}") from None
+
+    try:
+        doc = read_table(spec.table)
+        inner = spec.tpot_spec()
+    except (OSError, ValueError, KeyError, TypeError, AttributeError, RecursionError) as e:
+        refuse(e, "not a learned table with its team spec")
+    _check_table_spec(doc, spec, f"{w} ({shown}) meta.spec", at, ctx)
+    if getattr(inner, "feature", None) == "dt":
         problem = pass_model_problem(inner.pass_model)
         if problem:
             raise ConfigError(at, w, f"the table was learned with e = dt: {problem}")
+    try:
+        inner.runtime(0)
+    except (ValueError, KeyError, TypeError, OSError) as e:
+        refuse(e, "not a table its team can play")
+
+
+def _check_table_spec(doc: dict, spec: FrozenSpec, where: str, at, ctx: Context) -> None:
+    """The team spec a table carries, validated as if a league file had written it."""
+    from .config import _build_team      # config imports this module (it registers the kinds first)
+    kind = "iql" if doc.get("format") == baselines.FORMAT else "tpot-rl"
+    body = _as_yaml(doc["meta"]["spec"], at)
+    for k in ("name", "type", "frozen_from"):
+        body.pop(k, None)
+    body["kind"] = kind
+    _build_team(spec.name, body, None, where, ctx, {})
+
+
+def _as_yaml(value, at):
+    """JSON data as the YAML reader would give it (mappings and lists that know where they were written)."""
+    if isinstance(value, dict):
+        d = YDict(loc=at)
+        for k, v in value.items():
+            d[k] = _as_yaml(v, at)
+        return d
+    if isinstance(value, list):
+        return YList([_as_yaml(v, at) for v in value], loc=at)
+    return value
 
 
 register_rules(FrozenSpec, checks=[_frozen_check])
+
+def _grid(value, where, loc, ctx, raw=None):
+    if value is not None and not all(1 <= g <= 32 for g in value):
+        raise ConfigError(loc, where, f"each cell count must be within [1, 32], got [{', '.join(map(str, value))}]")
+
+
+register_rules(baselines.IQLSpec, fields={
+    "grid": _grid,
+    "alpha": in_range(0.0, 1.0, lo_open=True),
+    "gamma": in_range(0.0, 1.0, hi_open=True),
+    "t_lim": in_range(1, 100_000, "cycles"),
+    "sample_cycles": in_range(1, 100_000, "cycles"),
+    "phi": in_range(1.0, 1e6),
+    "r_o": _r_o_names,
+    **_PLACES,
+})

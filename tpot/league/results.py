@@ -48,21 +48,90 @@ def record_key(rec: dict) -> tuple[int, int, int]:
     return rec["run"], PHASE_ORDER[rec["phase"]], rec["game"]
 
 
+MAX_LINE_BYTES = 1 << 20       # a game's line is about 2 KiB
+MAX_INDEX = 2 ** 63 - 1        # counts and indices: a league seed is the largest (tpot.league.config)
+
+
+def _is_int(v, lo: int = 0, hi: int = MAX_INDEX) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool) and lo <= v <= hi
+
+
+def check_record(rec, where: str) -> None:
+    """One journal line against the schema: its keys and the type and range of each value."""
+    if not isinstance(rec, dict):
+        raise ResultsError(f"{where}: record: must be a JSON object (a game), got a JSON {type(rec).__name__}")
+    missing = [k for k in RECORD_KEYS if k not in rec]
+    if missing:
+        raise ResultsError(f"{where}: record: lacks {', '.join(missing)} (results schema {RESULTS_SCHEMA})")
+    extra = [k for k in rec if k not in RECORD_KEYS]
+    if extra:
+        raise ResultsError(f"{where}: record: unknown key {str(extra[0])[:40]!r} (results schema {RESULTS_SCHEMA})")
+    for k in ("run", "pairing", "repeat", "game", "home_goals", "away_goals", "cycles"):
+        if not _is_int(rec[k]):
+            raise ResultsError(f"{where}: {k}: must be a whole number at least 0, got {_shown(rec[k])}")
+    if not _is_int(rec["seed"], 0, 2 ** 32 - 1):
+        raise ResultsError(f"{where}: seed: must be a 32-bit seed, got {_shown(rec['seed'])}")
+    if rec["phase"] not in PHASE_ORDER:
+        raise ResultsError(f"{where}: phase: must be one of {', '.join(PHASE_ORDER)}, got {_shown(rec['phase'])}")
+    for k in ("home", "away"):
+        if not isinstance(rec[k], str) or not rec[k]:
+            raise ResultsError(f"{where}: {k}: must be a team name, got {_shown(rec[k])}")
+    stats = rec["stats"]
+    if not (isinstance(stats, dict) and set(stats) == {"home", "away"} and
+            all(isinstance(v, dict) for v in stats.values())):
+        raise ResultsError(f"{where}: stats: must be an object of home and away statistics")
+
+
+def _shown(v) -> str:
+    text = json.dumps(v) if isinstance(v, (int, float, str, bool, type(None))) else f"a JSON {type(v).__name__}"
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 def read_journal(path: str | os.PathLike) -> tuple[list[dict], bytes, int]:
-    """(the complete records in file order, a half-written last line or b"", the size up to it)."""
+    """(the complete records in file order, a half-written last line or b"", the size up to it). Each
+    line is checked against the schema (ResultsError ``FILE:LINE: where: what``)."""
     path = Path(path)
     data = path.read_bytes()
     *lines, tail = data.split(b"\n")
     records = []
     for i, line in enumerate(lines, 1):
+        if len(line) > MAX_LINE_BYTES:
+            raise ResultsError(f"{path}:{i}: record: {len(line)} bytes, more than a game's line holds")
         try:
             rec = json.loads(line)
-        except ValueError:
-            raise ResultsError(f"{path}:{i}: not a JSON record: the journal is damaged") from None
-        if not isinstance(rec, dict) or any(k not in rec for k in RECORD_KEYS) or rec["phase"] not in PHASE_ORDER:
-            raise ResultsError(f"{path}:{i}: not a game record of results schema {RESULTS_SCHEMA}")
+        except (ValueError, RecursionError):
+            raise ResultsError(f"{path}:{i}: record: not a JSON object: the journal is damaged") from None
+        check_record(rec, f"{path}:{i}")
         records.append(rec)
     return records, tail, len(data) - len(tail)
+
+
+def check_schedule(records: list[dict], path: str | os.PathLike, n_runs: int, phases: dict,
+                   runs: list | None = None) -> None:
+    """The records (in file order) against the league's schedule: each game's run, phase and game exist
+    (`phases`: name -> games per run), no game twice; with `runs` (tpot.league.schedule.Run per index),
+    each line's pairing, repeat and teams are its run's."""
+    seen: dict = {}
+    for i, rec in enumerate(records, 1):
+        where = f"{path}:{i}"
+        run, phase, game = rec["run"], rec["phase"], rec["game"]
+        if run >= n_runs:
+            raise ResultsError(f"{where}: run: {run} is not a run of this league (it has runs 0..{n_runs - 1})")
+        if phase not in phases:
+            raise ResultsError(f"{where}: phase: this league plays no {phase} games")
+        if game >= phases[phase]:
+            raise ResultsError(f"{where}: game: {game} is not a {phase} game of this league (it plays "
+                               f"0..{phases[phase] - 1})")
+        if runs is not None:
+            r = runs[run]
+            for key, want in (("pairing", r.pairing), ("repeat", r.repeat), ("home", r.home), ("away", r.away)):
+                if rec[key] != want:
+                    raise ResultsError(f"{where}: {key}: run {run} has {key} {want!r}, the line {_shown(rec[key])}")
+        key = (run, phase, game)
+        if key in seen:
+            raise ResultsError(f"{where}: game: run {run}, {phase} game {game} is also at line {seen[key]}: the "
+                               f"journal is damaged")
+        seen[key] = i
 
 
 def drop_partial_line(path: str | os.PathLike) -> bytes:
@@ -82,8 +151,11 @@ class Journal:
         self._f = open(self.path, "a", encoding="utf-8", newline="\n")
 
     def append(self, record: dict) -> None:
-        self._f.write(json.dumps(record, separators=(",", ":")) + "\n")
-        self._f.flush()
+        try:
+            self._f.write(json.dumps(record, separators=(",", ":")) + "\n")
+            self._f.flush()
+        except OSError as e:         # a full disk, an I/O error: name the file
+            raise OSError(e.errno, e.strerror, str(self.path)) from None
 
     def close(self) -> None:
         self._f.close()
@@ -104,13 +176,44 @@ def load_manifest(out_dir: str | os.PathLike) -> dict:
     if not path.is_file():
         raise ResultsError(f"{out}: not a tpot-tournament results folder (no {MANIFEST_FILE})")
     try:
+        if path.stat().st_size > MAX_MANIFEST_BYTES:
+            raise ResultsError(f"{path}: manifest: more than {MAX_MANIFEST_BYTES} bytes; not a tpot-tournament "
+                               f"manifest")
         manifest = json.loads(path.read_text(encoding="utf-8"))
-    except ValueError:
-        raise ResultsError(f"{path}: not valid JSON") from None
+    except (ValueError, RecursionError):
+        raise ResultsError(f"{path}: manifest: not valid JSON (UTF-8)") from None
+    if not isinstance(manifest, dict):
+        raise ResultsError(f"{path}: manifest: must be a JSON object, got a JSON {type(manifest).__name__}")
     if manifest.get("results_schema") != RESULTS_SCHEMA:
-        raise ResultsError(f"{path}: results schema {manifest.get('results_schema')!r}; this reader knows "
+        raise ResultsError(f"{path}: results_schema: {_shown(manifest.get('results_schema'))}; this reader knows "
                            f"{RESULTS_SCHEMA}")
+    check_manifest(manifest, path)
     return manifest
+
+
+MAX_MANIFEST_BYTES = 64 << 20
+MANIFEST_TYPES = {"format": str, "league": str, "seed": int, "config_sha256": str, "runs": int, "games_per_run": int,
+                  "games_total": int, "phases": dict, "status": str, "sessions": list}
+
+
+def check_manifest(manifest: dict, path) -> None:
+    """The keys a reader and a resume rely on, of their types, and counts that agree with each other."""
+    for k, tp in MANIFEST_TYPES.items():
+        v = manifest.get(k)
+        if k not in manifest:
+            raise ResultsError(f"{path}: {k}: missing; not a tpot-tournament manifest")
+        if not isinstance(v, tp) or isinstance(v, bool) or (tp is int and not _is_int(v)):
+            what = {str: "a string", int: "a whole number at least 0", dict: "an object", list: "a list"}[tp]
+            raise ResultsError(f"{path}: {k}: must be {what}, got {_shown(v)}")
+    phases = manifest["phases"]
+    if not phases or any(p not in PHASE_ORDER or not _is_int(n) for p, n in phases.items()):
+        raise ResultsError(f"{path}: phases: must map training and/or evaluation to games per run")
+    if sum(phases.values()) != manifest["games_per_run"] or \
+            manifest["runs"] * manifest["games_per_run"] != manifest["games_total"]:
+        raise ResultsError(f"{path}: games_total: {manifest['games_total']} is not runs x games_per_run "
+                           f"({manifest['runs']} x {manifest['games_per_run']}, phases {sum(phases.values())})")
+    if not all(isinstance(x, dict) for x in manifest["sessions"]):
+        raise ResultsError(f"{path}: sessions: must be a list of objects")
 
 
 def load_results(out_dir: str | os.PathLike, allow_partial: bool = False) -> list[dict]:
@@ -125,16 +228,11 @@ def load_results(out_dir: str | os.PathLike, allow_partial: bool = False) -> lis
     if not path.is_file():
         raise ResultsError(f"{out}: no {RESULTS_FILE}")
     records, tail, _ = read_journal(path)
-    resume = f"finish it with: tpot-tournament {manifest.get('league_file', 'LEAGUE.yaml')} --out {out} --resume"
+    league_file = manifest.get("league_file") if isinstance(manifest.get("league_file"), str) else "LEAGUE.yaml"
+    resume = f"finish it with: tpot-tournament {league_file} --out {out} --resume"
     if tail and not allow_partial:
         raise ResultsError(f"{path}: ends in a half-written line: the league was interrupted ({resume})")
-    seen = {}
-    for i, rec in enumerate(records, 1):
-        key = record_key(rec)
-        if key in seen:
-            raise ResultsError(f"{path}:{i}: game {rec['game']} of run {rec['run']} ({rec['phase']}) is also at "
-                               f"line {seen[key]}: the journal is damaged")
-        seen[key] = i
+    check_schedule(records, path, manifest["runs"], manifest["phases"])
     total = manifest.get("games_total")
     if not allow_partial and total is not None and len(records) < total:
         raise ResultsError(f"{path}: holds {len(records)} of {total} games: the league is unfinished ({resume})")

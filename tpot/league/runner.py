@@ -17,10 +17,12 @@ from __future__ import annotations
 
 import importlib
 import traceback
+from pathlib import Path
 from dataclasses import fields as dc_fields
 from typing import Iterator
 
 from ..game import play_game
+from ..inputs import provide, read_text
 from ..teams import TEAM_KINDS, ScriptedRuntime, spec_to_dict
 from .config import League
 from .fields import to_plain
@@ -29,22 +31,40 @@ from .seeds import game_seed, runtime_seed
 
 
 def make_task(league: League, run: Run, start: dict | None = None) -> dict:
-    """The plain-data specification of one run (what a worker receives)."""
-    teams = []
+    """The plain-data specification of one run (what a worker receives), with the text of every file its
+    teams read (``files``: tables, pass models; see :mod:`tpot.inputs`), so that no worker needs the
+    league's filesystem."""
+    teams, files = [], {}
     for name in (run.home, run.away):
         entry = league.teams[name]
         cls, fixed = TEAM_KINDS[entry.kind]
         teams.append({"name": name, "kind": entry.kind, "spec_class": f"{cls.__module__}:{cls.__qualname__}",
                       "fixed": dict(fixed), "fields": dict(entry.fields)})
+        for path in input_files(entry.spec):
+            files[path] = read_text(path)
     return {
         "league": league.name, "league_seed": league.seed, "run": run.index, "pairing": run.pairing,
         "repeat": run.repeat, "slug": run.slug, "preset": league.preset, "physics": league.params_overrides(),
         "teams": teams,
         "phases": [{"name": p.name, "games": p.games, "learning": p.learning, "clock_offset": p.clock_offset}
                    for p in league.phases],
-        "start": start,
+        "start": start, "files": files,
         "replays": {phase: sorted(games) for phase, games in league.recorded_games(run.index).items()},
     }
+
+
+def input_files(spec) -> list[str]:
+    """The files a team reads while it plays, as it names them: a frozen team's table (and what the team
+    it was learned by reads), an e = dt team's pass model unless it is the shipped one."""
+    from ..passmodel import DEFAULT_MODEL
+    files = [v for v in (getattr(spec, "table", None), getattr(spec, "frozen_from", None)) if isinstance(v, str)]
+    model = getattr(spec, "pass_model", None)
+    if getattr(spec, "feature", None) == "dt" and isinstance(model, str) and model != DEFAULT_MODEL:
+        files += [model, str(Path(model))]
+    inner = getattr(spec, "tpot_spec", None)       # kind frozen: the team the table was learned by
+    if callable(inner):
+        files += input_files(inner())
+    return list(dict.fromkeys(files))
 
 
 def build_spec(team: dict):
@@ -88,8 +108,14 @@ def restore_state(rt, state: dict | None, seed: int) -> None:
     if hasattr(rt, "load_state_dict"):
         rt.load_state_dict(state)
         return
+    if getattr(rt, "learner", None) is None:
+        raise ValueError(f"team {rt.spec.name} has no table to restore")
     learning = rt.learner.learning
-    rt.learner = type(rt.learner).from_json(state, seed=seed)
+    learner = type(rt.learner).from_json(state, seed=seed)
+    if learner.config != rt.learner.config:
+        raise ValueError(f"the table of team {rt.spec.name} in the checkpoint has another configuration than the "
+                         f"team's")
+    rt.learner = learner
     rt.learner.learning = learning
 
 
@@ -113,16 +139,35 @@ def play_run(task: dict) -> Iterator[dict]:
                "traceback": traceback.format_exc()}
 
 
-def _play_run(task: dict) -> Iterator[dict]:
+def _runtimes(task: dict) -> tuple[list, dict]:
+    """The run's two teams, restored to the task's start; and the start."""
     run, seed = task["run"], task["league_seed"]
     specs = [build_spec(t) for t in task["teams"]]
     side_seeds = [runtime_seed(seed, run, side) for side in (0, 1)]
     runtimes = [spec.runtime(s) for spec, s in zip(specs, side_seeds)]
-    metas = [table_meta(rt) for rt in runtimes]
-    resumable = all(checkpointable(rt) for rt in runtimes)
     start = task.get("start") or {"phase": 0, "game": 0, "states": [None, None]}
     for rt, state, s in zip(runtimes, start["states"], side_seeds):
         restore_state(rt, state, s)
+    return runtimes, start
+
+
+def check_start(task: dict) -> None:
+    """Builds the run's teams and restores them to the task's start, as a worker will: whatever a team
+    refuses (a damaged checkpoint) raises here, in the main process, before anything is written."""
+    with provide(task.get("files", {})):
+        _runtimes(task)
+
+
+def _play_run(task: dict) -> Iterator[dict]:
+    with provide(task.get("files", {})):
+        yield from _play_games(task)
+
+
+def _play_games(task: dict) -> Iterator[dict]:
+    run, seed = task["run"], task["league_seed"]
+    runtimes, start = _runtimes(task)
+    metas = [table_meta(rt) for rt in runtimes]
+    resumable = all(checkpointable(rt) for rt in runtimes)
     home, away = (t["name"] for t in task["teams"])
     for pi, phase in enumerate(task["phases"]):
         if pi < start["phase"]:

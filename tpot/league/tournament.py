@@ -41,10 +41,11 @@ import yaml
 from .. import __version__
 from .config import League
 from .executors import execute
-from .results import (MANIFEST_FILE, RESULTS_FILE, RESULTS_SCHEMA, Journal, ResultsError, drop_partial_line,
-                      load_manifest, read_journal, record_key)
+from .lock import FolderBusy, FolderLock
+from .results import (MANIFEST_FILE, RESULTS_FILE, RESULTS_SCHEMA, Journal, ResultsError, check_schedule,
+                      drop_partial_line, load_manifest, read_journal, record_key)
 from .replays import save_recording
-from .runner import make_task
+from .runner import check_start, make_task
 from .schedule import Run, runs as schedule_runs
 from .standings import format_run_scores, format_standings, phases_played, to_csv
 
@@ -57,6 +58,11 @@ MANIFEST_FORMAT = "tpot-tournament-results"
 
 class LeagueError(Exception):
     """A bad request (an occupied folder, a resume of something else): one line, nothing written."""
+
+
+class FolderFault(RuntimeError):
+    """The results folder could not be written (a full disk, an I/O error, a folder that cannot be made):
+    one line naming the file. What was written is whole; --resume finishes the league once it is fixed."""
 
 
 class RunFailed(RuntimeError):
@@ -91,15 +97,20 @@ _FILE_MODE = 0o666 & ~_umask()
 
 def write_atomic(path: Path, text: str) -> None:
     """Writes a file by renaming a temporary one over it: a kill leaves the old file or the new one."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    except OSError as e:
+        raise OSError(e.errno, e.strerror, str(path)) from None
     try:
         os.fchmod(fd, _FILE_MODE)      # mkstemp makes 0600; results are for everyone who may read the folder
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
             f.write(text)
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as e:
         Path(tmp).unlink(missing_ok=True)
+        if isinstance(e, OSError):     # a full disk, an I/O error: name the file
+            raise OSError(e.errno, e.strerror, str(path)) from None
         raise
 
 
@@ -158,15 +169,69 @@ def _checkpoint_path(out: Path, run: int) -> Path:
     return out / CHECKPOINTS_DIR / f"r{run:03d}.json"
 
 
-def _read_checkpoint(out: Path, run: int, sha: str) -> dict | None:
-    path = _checkpoint_path(out, run)
-    try:
-        ck = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None           # none, or damaged: the run starts over, which gives the same games
-    if not isinstance(ck, dict) or ck.get("config_sha256") != sha or ck.get("run") != run:
+CHECKPOINT_KEYS = ("config_sha256", "run", "games_done", "next", "complete", "checkpointable", "states")
+MAX_CHECKPOINT_BYTES = 256 << 20
+
+
+def _read_checkpoint(out: Path, league: League, run: Run, sha: str) -> dict | None:
+    """A run's checkpoint, checked whole (its learners' states restored into fresh teams); None when the
+    run has none. A damaged one is refused (LeagueError): deleting it plays the run again from its start,
+    which gives the same games."""
+    path = _checkpoint_path(out, run.index)
+    if not path.exists():
         return None
+
+    def bad(where, what):
+        raise LeagueError(f"{path}: {where}: {what}; delete it to play run {run.id} again from its start")
+
+    try:
+        if path.stat().st_size > MAX_CHECKPOINT_BYTES:
+            bad("checkpoint", f"more than {MAX_CHECKPOINT_BYTES} bytes")
+        ck = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError, RecursionError) as e:
+        bad("checkpoint", "not valid JSON" if not isinstance(e, OSError) else e.strerror or str(e))
+    if not isinstance(ck, dict) or sorted(ck) != sorted(CHECKPOINT_KEYS):
+        bad("checkpoint", f"must be an object of {', '.join(CHECKPOINT_KEYS)}")
+    if ck["config_sha256"] != sha:
+        bad("config_sha256", "the checkpoint is of another league or other settings")
+    if ck["run"] != run.index or isinstance(ck["run"], bool):
+        bad("run", f"must be {run.index}, got {ck['run']!r:.40}")
+    nxt, n_phases = ck["next"], len(league.phases)
+    ok = isinstance(nxt, dict) and sorted(nxt) == ["game", "phase"] and \
+        all(isinstance(v, int) and not isinstance(v, bool) for v in nxt.values())
+    if not ok or not (0 <= nxt["phase"] < n_phases and 0 <= nxt["game"] < league.phases[nxt["phase"]].games or
+                      (nxt["phase"], nxt["game"]) == (n_phases, 0)):
+        bad("next", "must be the next game of the run's schedule ({phase, game})")
+    if ck["games_done"] != _games_before(league, nxt["phase"], nxt["game"]) or isinstance(ck["games_done"], bool):
+        bad("games_done", f"must be {_games_before(league, nxt['phase'], nxt['game'])}, the games before next")
+    if ck["complete"] is not (nxt["phase"] == n_phases):
+        bad("complete", f"must be {str(nxt['phase'] == n_phases).lower()}")
+    if not isinstance(ck["checkpointable"], bool):
+        bad("checkpointable", "must be true or false")
+    states = ck["states"]
+    if ck["checkpointable"]:
+        if not (isinstance(states, list) and len(states) == 2 and all(x is None or isinstance(x, dict)
+                                                                      for x in states)):
+            bad("states", "must be the two sides' states (objects or null)")
+        try:
+            check_start(make_task(league, run, {"phase": nxt["phase"], "game": nxt["game"], "states": states}))
+        except Exception as e:  # noqa: BLE001 - whatever a team refuses to restore is reported as one line
+            bad("states", " ".join(str(e).split())[:300] or type(e).__name__)
+    elif states is not None:
+        bad("states", "must be null for a run that cannot be checkpointed")
     return ck
+
+
+def _remove_stale_temporaries(out: Path) -> int:
+    """Deletes the temporary files (``*.tmp``) a killed league left behind; the folder's lock is held,
+    so none is being written. Returns how many."""
+    n = 0
+    for folder, dirs, files in os.walk(out):
+        for name in files:
+            if name.endswith(".tmp"):
+                Path(folder, name).unlink(missing_ok=True)
+                n += 1
+    return n
 
 
 def _games_before(league: League, phase_index: int, game: int) -> int:
@@ -199,8 +264,6 @@ def _new_manifest(league: League, sha: str, runs: list, total: int) -> dict:
 
 
 def _resume_manifest(out: Path, league: League, sha: str) -> dict:
-    if not (out / MANIFEST_FILE).is_file():
-        raise LeagueError(f"{out}: nothing to resume (no {MANIFEST_FILE}); leave out --resume to start the league")
     try:
         manifest = load_manifest(out)
     except ResultsError as e:
@@ -214,43 +277,84 @@ def _resume_manifest(out: Path, league: League, sha: str) -> dict:
             new = league.resolved()
             keys = [k for k in new if old.get(k) != new[k]] + [k for k in old if k not in new]
             differs = f" (it differs in: {', '.join(keys) or 'the files it reads'})"
-        except (OSError, yaml.YAMLError, AttributeError):
+        except (OSError, ValueError, yaml.YAMLError, AttributeError, RecursionError):
             pass
         raise LeagueError(f"{out}: holds league {manifest.get('league')!r} with other settings{differs}; resume with "
                           f"the same league file, --set and --seed, or choose another --out")
     return manifest
 
 
+def _check_fresh(out: Path) -> None:
+    if out.exists() and not out.is_dir():
+        raise LeagueError(f"{out}: exists and is not a folder; choose another --out")
+    if any((out / f).exists() for f in (MANIFEST_FILE, RESULTS_FILE)):
+        raise LeagueError(f"{out}: already holds a league's results; add --resume to finish it, or choose "
+                          f"another --out")
+
+
+def _fault(e: OSError, out: Path) -> str:
+    where = e.filename if e.filename is not None else out
+    started = (out / MANIFEST_FILE).is_file()
+    return f"{where}: {e.strerror or e}" + ("; fix that and finish the league with --resume" if started else "")
+
+
 def play_league(league: League, out: str | Path, *, executor: str = "serial", jobs: int = 1, resume: bool = False,
                 address: str | None = None, argv: Sequence[str] = (), progress: bool = True,
                 log: Callable[[str], None] = print) -> Outcome:
-    """Plays (or, with `resume`, finishes) a league into the folder `out`."""
-    t0 = time.perf_counter()
+    """Plays (or, with `resume`, finishes) a league into the folder `out`, holding the folder's lock
+    (tpot.league.lock) throughout. LeagueError: a bad request, nothing written; FolderFault: the folder
+    could not be written; RunFailed: a run failed."""
     out = Path(out)
+    if resume and not (out / MANIFEST_FILE).is_file():
+        raise LeagueError(f"{out}: nothing to resume (no {MANIFEST_FILE}); leave out --resume to start the league")
+    if not resume:
+        _check_fresh(out)
+    lock = FolderLock(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        lock.acquire()
+    except FolderBusy as e:
+        raise LeagueError(str(e)) from None
+    except OSError as e:
+        raise FolderFault(_fault(e, out)) from None
+    try:
+        if not resume:
+            _check_fresh(out)        # again, now that no one else can start here
+        return _play_locked(league, out, executor=executor, jobs=jobs, resume=resume, address=address, argv=argv,
+                            progress=progress, log=log)
+    except OSError as e:
+        raise FolderFault(_fault(e, out)) from None
+    finally:
+        lock.release()
+
+
+def _play_locked(league: League, out: Path, *, executor: str, jobs: int, resume: bool, address: str | None,
+                 argv: Sequence[str], progress: bool, log: Callable[[str], None]) -> Outcome:
+    t0 = time.perf_counter()
     runs = plan(league)
     per_run = league.games_per_run()
     total = len(runs) * per_run
     sha = league.config_sha256()
     journal_path = out / RESULTS_FILE
     records: list = []
+    checkpoints: dict = {}
     if resume:
+        # Everything the folder holds is checked before anything in it is written.
         manifest = _resume_manifest(out, league, sha)
+        tail = b""
         if journal_path.is_file():
             try:
                 records, tail, _ = read_journal(journal_path)
+                check_schedule(records, journal_path, len(runs), {p.name: p.games for p in league.phases}, runs)
             except ResultsError as e:
                 raise LeagueError(f"{e}; cannot resume") from None
-            if tail:
-                drop_partial_line(journal_path)
-                log(f"resume: {journal_path} ended in a half-written line ({len(tail)} bytes); that game is "
-                    f"played again")
+        checkpoints = {run.index: _read_checkpoint(out, league, run, sha) for run in runs}
+        _remove_stale_temporaries(out)
+        if tail:
+            drop_partial_line(journal_path)
+            log(f"resume: {journal_path} ended in a half-written line ({len(tail)} bytes); that game is "
+                f"played again")
     else:
-        if out.exists() and not out.is_dir():
-            raise LeagueError(f"{out}: exists and is not a folder; choose another --out")
-        if any((out / f).exists() for f in (MANIFEST_FILE, RESULTS_FILE)):
-            raise LeagueError(f"{out}: already holds a league's results; add --resume to finish it, or choose "
-                              f"another --out")
-        out.mkdir(parents=True, exist_ok=True)
         write_atomic(out / RESOLVED_FILE, resolved_yaml(league))
         manifest = _new_manifest(league, sha, runs, total)
         manifest["command"] = shlex.join(["tpot-tournament", *argv])
@@ -266,7 +370,7 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
     tasks = []
     for run in runs:
         have = by_run[run.index]
-        ck = _read_checkpoint(out, run.index, sha) if resume else None
+        ck = checkpoints.get(run.index)
         if ck and ck.get("complete") and len(have) == per_run:
             continue
         start = None
@@ -309,7 +413,10 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
             if msg["phase_end"]:
                 _save_tables(out, league, run, msg)
             if msg.get("recording") is not None:
-                save_recording(out, league, run.slug, rec, msg["recording"])
+                try:
+                    save_recording(out, league, run.slug, rec, msg["recording"])
+                except OSError as e:
+                    raise OSError(e.errno, e.strerror, str(out / "replays" / run.slug)) from None
             nxt = msg["next"]
             complete = nxt["phase"] >= len(league.phases)
             ck = {"config_sha256": sha, "run": run.index,
@@ -322,19 +429,28 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
         status = "interrupted"
         raise
     finally:
-        journal.close()
+        # With an error on its way out, a second one (the disk is still full) must not hide it.
+        try:
+            journal.close()
+        except OSError:
+            if status == "complete":
+                raise
         if bar is not None:
             bar.close()
         elapsed = time.perf_counter() - t0
         all_records = sorted((r for have in by_run.values() for r in have.values()), key=record_key)
-        if status == "complete" and len(all_records) == total:
-            write_atomic(out / STANDINGS_FILE, to_csv(all_records))
-            manifest["finished"] = _now()
-        elif status == "complete":
-            status = "incomplete"
-        session.update(status=status, elapsed_s=round(elapsed, 3))
-        manifest["status"] = status
-        write_atomic(out / MANIFEST_FILE, json.dumps(manifest, indent=1) + "\n")
+        try:
+            if status == "complete" and len(all_records) == total:
+                write_atomic(out / STANDINGS_FILE, to_csv(all_records))
+                manifest["finished"] = _now()
+            elif status == "complete":
+                status = "incomplete"
+            session.update(status=status, elapsed_s=round(elapsed, 3))
+            manifest["status"] = status
+            write_atomic(out / MANIFEST_FILE, json.dumps(manifest, indent=1) + "\n")
+        except OSError:
+            if status in ("complete", "incomplete"):
+                raise
     return Outcome(out, all_records, played, total, elapsed)
 
 

@@ -146,13 +146,33 @@ def _refuse_duplicates(node, file: str, where: str, seen_nodes: set) -> None:
             _refuse_duplicates(item, file, f"{where}[{i}]", seen_nodes)
 
 
+MAX_YAML_BYTES = 1 << 20      # a league or team file; the shipped ones are under 4 KiB
+MAX_YAML_NODES = 100_000      # scalars, lists and mappings in one document (PyYAML reads ~50,000 a second)
+
+
+def _count_nodes(loader_class):
+    """Makes the loader refuse a document of more than MAX_YAML_NODES nodes while composing it, before the
+    time it takes grows with a huge list (aliases are counted once: they share their node)."""
+    def compose_node(self, parent, index):
+        self.node_count = getattr(self, "node_count", 0) + 1
+        if self.node_count > MAX_YAML_NODES:
+            raise yaml.YAMLError(f"more than {MAX_YAML_NODES} values in one document")
+        return yaml.composer.Composer.compose_node(self, parent, index)
+    loader_class.compose_node = compose_node
+    return loader_class
+
+
 def parse_yaml(text: str, file: str, root: str = "", base_dir: Path | None = None):
     """Parses one YAML document (safe: plain data only). Raises ConfigError with the file and line; `root`
     is the path errors give the document's top level ("" for a league file, e.g. "teams.learner" for a
     team file); `base_dir` is where relative paths in it start (default the working directory)."""
-    loader = _make_loader(file, base_dir or Path.cwd())(text)
+    if len(text) > MAX_YAML_BYTES:
+        raise ConfigError(Loc(file, 1), "YAML", f"{len(text)} characters: more than a league's YAML holds "
+                                                f"(at most {MAX_YAML_BYTES})")
+    loader = None
     try:
-        node = loader.get_single_node()
+        loader = _count_nodes(_make_loader(file, base_dir or Path.cwd()))(text)   # reading refuses NUL and
+        node = loader.get_single_node()                                           # control characters
         if node is None:
             return None
         _refuse_duplicates(node, file, root, set())
@@ -164,18 +184,29 @@ def parse_yaml(text: str, file: str, root: str = "", base_dir: Path | None = Non
         line = mark.line + 1 if mark is not None else 1
         what = "; ".join(str(x) for x in (e.context, e.problem) if x) or "not valid YAML"
         raise ConfigError(Loc(file, line), "YAML", " ".join(what.split())) from None
+    except yaml.reader.ReaderError as e:
+        line = text.count("\n", 0, e.position) + 1
+        char = f"#x{e.character:04x}" if isinstance(e.character, int) else repr(e.character)
+        raise ConfigError(Loc(file, line), "YAML", f"character {char} is not allowed ({e.reason})") from None
     except yaml.YAMLError as e:
         raise ConfigError(Loc(file, 1), "YAML", " ".join(str(e).split())) from None
     except RecursionError:
         raise ConfigError(Loc(file, 1), "YAML", "nested too deeply") from None
+    except ValueError as e:      # e.g. an integer beyond Python's 4300-digit limit for converting text
+        raise ConfigError(Loc(file, 1), "YAML", " ".join(str(e).split())) from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
 
 
 def read_yaml(path: str | os.PathLike, shown: str | None = None, root: str = ""):
     """Reads and parses a YAML file; `shown` is the name errors use (default :func:`display_path`)."""
     shown = shown or display_path(path)
     try:
+        size = os.stat(path).st_size
+        if size > MAX_YAML_BYTES:
+            raise ConfigError(Loc(shown, 1), "YAML", f"{size} bytes: more than a league's YAML holds "
+                                                     f"(at most {MAX_YAML_BYTES})")
         text = Path(path).read_text(encoding="utf-8")
     except UnicodeDecodeError as e:
         raise ConfigError(Loc(shown, 1), "YAML", f"not UTF-8 text ({e.reason})") from None
