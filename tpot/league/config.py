@@ -58,7 +58,7 @@ MAX_INCLUDE_DEPTH = 16
 MAX_TEAMS = 1_000               # teams in one league
 MAX_ROUND_ROBIN = 100           # teams in a round robin: 9,900 runs with both sides
 MAX_RUNS = 100_000              # runs (pairings x repeats) in one league
-MAX_LIST = 10_000               # items in one list of a league file (pairs, replays' games and runs)
+MAX_LIST = 5_000                # items in one list of a league file (pairs, replays' games and runs)
 
 
 @dataclass(frozen=True)
@@ -183,7 +183,8 @@ def load_league(path: str | Path, sets: Sequence[str] = (), seed: int | None = N
     pairings = _pairings(doc, teams)
     repeats = _take(doc, "repeats", int, "league", 1)
     if not 1 <= repeats <= MAX_REPEATS:
-        raise ConfigError(doc.value_loc("repeats"), "repeats", f"must be within [1, {MAX_REPEATS}], got {repeats}")
+        raise ConfigError(doc.value_loc("repeats"), "repeats",
+                          f"must be within [1, {MAX_REPEATS}], got {got(repeats)}")
     _check_size(doc, pairings, repeats)
     replays = _replays(doc, phases, pairings, repeats)
     return League(name=name, description=description, file=shown, seed=league_seed, preset=preset,
@@ -272,7 +273,7 @@ def _physics(doc: YDict, preset: str):
         game_cycles = coerce(doc["game_cycles"], int, "game_cycles", doc.value_loc("game_cycles"))
         if not 2 <= game_cycles <= 2_000_000 or game_cycles % 2:
             raise ConfigError(doc.value_loc("game_cycles"), "game_cycles",
-                              f"must be an even number of cycles within [2, 2000000], got {game_cycles}")
+                              f"must be an even number of cycles within [2, 2000000], got {got(game_cycles)}")
     else:
         half = overrides.pop("half_cycles", None)
         game_cycles = 2 * int(half) if half is not None else 2 * int(make_params(preset).half_cycles)
@@ -449,7 +450,8 @@ def _phases(doc: YDict) -> tuple[Phase, ...]:
             raise ConfigError(body.loc, where, "missing key 'games'")
         n = coerce(body["games"], int, f"{where}.games", body.value_loc("games"))
         if not 0 <= n <= MAX_GAMES:
-            raise ConfigError(body.value_loc("games"), f"{where}.games", f"must be within [0, {MAX_GAMES}], got {n}")
+            raise ConfigError(body.value_loc("games"), f"{where}.games",
+                              f"must be within [0, {MAX_GAMES}], got {got(n)}")
         games[name] = n
     if not any(games.values()):
         raise ConfigError(doc.value_loc("phases"), "phases", "the league plays no games: every phase has 0 games")

@@ -147,7 +147,8 @@ def _refuse_duplicates(node, file: str, where: str, seen_nodes: set) -> None:
 
 
 MAX_YAML_BYTES = 1 << 20      # a league or team file; the shipped ones are under 4 KiB
-MAX_YAML_NODES = 100_000      # scalars, lists and mappings in one document (PyYAML reads ~50,000 a second)
+MAX_YAML_NODES = 20_000       # scalars, lists and mappings in one document (the shipped ones: under 400);
+                              # PyYAML composes 5,000 to 20,000 a second
 
 
 def _count_nodes(loader_class):
