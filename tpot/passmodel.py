@@ -151,9 +151,14 @@ def _nodes_from_columns(cols: Mapping[str, Sequence], where: str) -> np.ndarray:
         values = cols[key]
         if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values):
             raise ValueError(f"{where}: nodes.{key} must hold numbers")
+    try:
+        threshold, p_success = (np.asarray(cols[k], np.float64) for k in ("threshold", "p_success"))
+    except OverflowError:
+        raise ValueError(f"{where}: nodes.threshold or nodes.p_success holds an integer beyond a float") from None
     # A threshold written with more digits than a float32 holds keeps its meaning (x <= t) when rounded down.
-    nodes["threshold"] = threshold_to_float32(np.asarray(cols["threshold"], np.float64))
-    nodes["p_success"] = np.asarray(cols["p_success"], np.float64).astype(np.float32)
+    with np.errstate(over="ignore"):           # beyond float32: infinite, refused below
+        nodes["threshold"] = threshold_to_float32(threshold)
+        nodes["p_success"] = p_success.astype(np.float32)
     validate_nodes(nodes, where)
     return nodes
 

@@ -38,6 +38,7 @@ import math
 import os
 import re
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -160,7 +161,8 @@ class Replay:
             _check_entries(path)
             with np.load(path, allow_pickle=False) as z:
                 arrays = {k: z[k] for k in z.files if k == "meta" or k in _COLUMNS}
-        except (OSError, ValueError, EOFError, zipfile.BadZipFile, zipfile.LargeZipFile, NotImplementedError) as e:
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile, zipfile.LargeZipFile, NotImplementedError,
+                zlib.error) as e:
             raise ReplayError(f"{path}: not a replay file ({' '.join(str(e).split())[:200]})") from None
         try:
             meta = json.loads(arrays.pop("meta").tobytes().decode())
