@@ -385,7 +385,7 @@ def test_same_results_serial_processes_and_ray(league_dir):
     league = load_league("league.yaml")
     play_league(league, "serial", executor="serial", progress=False, log=lambda s: None)
     play_league(league, "process", executor="process", jobs=2, progress=False, log=lambda s: None)
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
         play_league(league, "ray", executor="ray", jobs=2, progress=False, log=lambda s: None)
     finally:

@@ -12,6 +12,7 @@ import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -68,8 +69,11 @@ def test_a_two_node_ray_cluster_plays_what_serial_plays(tmp_path, monkeypatch):
 
     port = _free_port()
     address = f"127.0.0.1:{port}"
+    # A Ray folder of its own (short: Ray's sockets live there), so that this cluster is never the one
+    # another ray.init() on this machine finds in /tmp/ray/ray_current_cluster.
+    ray_tmp = tempfile.mkdtemp(prefix="tpr", dir="/tmp")
     env = {k: v for k, v in os.environ.items() if not k.startswith("RAY_")}
-    env.update(RAY_USAGE_STATS_ENABLED="0", RAY_ENABLE_UV_RUN_RUNTIME_ENV="0")
+    env.update(RAY_USAGE_STATS_ENABLED="0", RAY_ENABLE_UV_RUN_RUNTIME_ENV="0", RAY_TMPDIR=ray_tmp)
     common = ["--block", "--disable-usage-stats"]
     nodes = [subprocess.Popen([str(RAY), "start", "--head", f"--port={port}", "--node-ip-address=127.0.0.1",
                                "--num-cpus=0", "--resources={\"head_node\": 1}", "--include-dashboard=false",
@@ -113,6 +117,7 @@ def test_a_two_node_ray_cluster_plays_what_serial_plays(tmp_path, monkeypatch):
             except subprocess.TimeoutExpired:
                 os.killpg(p.pid, signal.SIGKILL)
                 p.wait()
+        shutil.rmtree(ray_tmp, ignore_errors=True)
     assert not (tmp_path / "files").exists()
     assert _folder(tmp_path / "cluster") == _folder(tmp_path / "serial")
     assert len(load_results(tmp_path / "cluster")) == 6

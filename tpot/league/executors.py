@@ -155,7 +155,8 @@ def _ray(tasks, jobs: int, address: str | None) -> Iterator[dict]:
         raise ExecutorError("the ray executor needs Ray: pip install 'tpot-rl[ray]'") from None
     started = False
     if not ray.is_initialized():
-        kwargs = {"address": address} if address else {"num_cpus": max(1, jobs)}
+        # Without an address, a Ray of our own: "local" never joins a cluster someone started on this machine.
+        kwargs = {"address": address} if address else {"address": "local", "num_cpus": max(1, jobs)}
         ray.init(include_dashboard=False, log_to_driver=False, logging_level=logging.ERROR, **kwargs)
         started = True
     remote = ray.remote(num_cpus=1, max_retries=0, runtime_env=_worker_env())(_ray_play)
