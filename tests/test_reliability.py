@@ -477,7 +477,8 @@ def test_replay_header_and_zip_bomb(replay_file, tmp_path, monkeypatch):
     with pytest.raises(ReplayError, match=r"teams.npz: damaged replay header: teams must be two names$"):
         Replay.load(tmp_path / "teams.npz")
     _rewrite(replay_file, tmp_path / "params.npz", **{"meta.npy": meta({**good, "params": {}})})
-    with pytest.raises(ReplayError, match=r"params.npz: damaged replay header: params.\w+ must be a finite number"):
+    with pytest.raises(ReplayError, match=r"params.npz: damaged replay header: params.\w+ must be a number within "
+                                          r"\[[-\d.e+]+, [-\d.e+]+\], got None$"):
         Replay.load(tmp_path / "params.npz")
     # A bomb: a column that unpacks far beyond what its frames can hold (here the cap is made small).
     monkeypatch.setattr("tpot.replay.MAX_FRAMES", 50)

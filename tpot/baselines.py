@@ -23,7 +23,6 @@ team that always passes toward the opponent goal when it can is the core's nativ
 
 from __future__ import annotations
 
-import json
 import os
 import random
 from dataclasses import asdict, dataclass, field, replace

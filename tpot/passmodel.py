@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import importlib.resources
 import json
-import math
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 

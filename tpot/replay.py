@@ -34,7 +34,6 @@ change and one ``(show ...)`` line per cycle. Two conversions make a monitor dra
 from __future__ import annotations
 
 import json
-import math
 import os
 import re
 import zipfile
@@ -209,6 +208,11 @@ def _check_entries(path: Path) -> None:
                                  f"{cap}")
 
 
+def _short(v) -> str:
+    text = repr(v)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 def _check_meta(meta: dict, path: Path) -> None:
     """The header's fields, of the types the viewers and the .rcg writer read."""
     def bad(what):
@@ -226,8 +230,8 @@ def _check_meta(meta: dict, path: Path) -> None:
         bad("params must be an object of parameter values")
     for p in _core.PARAMS:
         v = params.get(p.name)
-        if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
-            bad(f"params.{p.name} must be a finite number, got {v!r:.40}")
+        if not isinstance(v, (int, float)) or isinstance(v, bool) or not p.min <= v <= p.max:   # NaN fails too
+            bad(f"params.{p.name} must be a number within [{p.min:g}, {p.max:g}], got {_short(v)}")
     if not isinstance(meta.get("notes", {}), dict):
         bad("notes must be an object")
     if not isinstance(meta.get("preset", ""), str):

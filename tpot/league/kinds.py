@@ -13,9 +13,9 @@ from dataclasses import dataclass, field
 
 from .. import _core, baselines  # noqa: F401 - importing the baselines registers their kinds (iql)
 from ..features import FEATURES
+from ..learner import read_table
 from ..teams import TEAM_KINDS, ScriptedSpec, TPOTSpec, load_frozen_spec, register_team_kind
 from .fields import Context, in_range, non_empty, one_of, points_on_pitch, register_rules
-from ..learner import read_table
 from .yamlio import ConfigError, YDict, YList, display_path, suggest
 
 

@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import importlib
 import traceback
-from pathlib import Path
 from dataclasses import fields as dc_fields
+from pathlib import Path
 from typing import Iterator
 
 from ..game import play_game
