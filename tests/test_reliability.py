@@ -167,8 +167,9 @@ def test_kill_9_leaves_no_orphans_frees_the_lock_and_resume_cleans_up(here):
         time.sleep(0.01)
     children = _children_of(proc.pid)
     assert len(children) >= 2, "the workers were not running"
-    rc, out, err = run_cli("league.yaml", "--out", "k", "--no-progress", "--resume")
-    assert rc == 2 and err.startswith(f"{PROG}: k: in use by another tpot-tournament (pid {proc.pid} ")
+    for args in (["--resume"], []):       # a resume, or a fresh start on the same folder
+        rc, out, err = run_cli("league.yaml", "--out", "k", "--no-progress", *args)
+        assert rc == 2 and err.startswith(f"{PROG}: k: in use by another tpot-tournament (pid {proc.pid} ")
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     t0 = time.monotonic()

@@ -285,8 +285,6 @@ def _resume_manifest(out: Path, league: League, sha: str) -> dict:
 
 
 def _check_fresh(out: Path) -> None:
-    if out.exists() and not out.is_dir():
-        raise LeagueError(f"{out}: exists and is not a folder; choose another --out")
     if any((out / f).exists() for f in (MANIFEST_FILE, RESULTS_FILE)):
         raise LeagueError(f"{out}: already holds a league's results; add --resume to finish it, or choose "
                           f"another --out")
@@ -307,8 +305,8 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
     out = Path(out)
     if resume and not (out / MANIFEST_FILE).is_file():
         raise LeagueError(f"{out}: nothing to resume (no {MANIFEST_FILE}); leave out --resume to start the league")
-    if not resume:
-        _check_fresh(out)
+    if not resume and out.exists() and not out.is_dir():
+        raise LeagueError(f"{out}: exists and is not a folder; choose another --out")
     lock = FolderLock(out)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -319,7 +317,7 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
         raise FolderFault(_fault(e, out)) from None
     try:
         if not resume:
-            _check_fresh(out)        # again, now that no one else can start here
+            _check_fresh(out)        # under the lock: two fresh starts at once cannot both pass
         return _play_locked(league, out, executor=executor, jobs=jobs, resume=resume, address=address, argv=argv,
                             progress=progress, log=log)
     except OSError as e:
