@@ -1,4 +1,4 @@
-"""Fuzzing what users hand in (hypothesis, part of the default run, about 40 s in all): random bytes of the
+"""Fuzzing what users hand in (hypothesis, part of the default run, 22 to 33 s in all here): random bytes of the
 shipped YAML files, damaged results folders (journal, manifest, checkpoints) resumed and read, frozen
 tables, replays and pass models. Each case ends in exit 0, or exit 2 with one line on stderr and
 nothing written (or, for a resume that replays a game the damage changed, exit 1 with one line) —
