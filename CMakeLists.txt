@@ -17,6 +17,7 @@ set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 find_package(box2d 2.4 REQUIRED)
 
 add_library(tpot_core SHARED
+  csrc/src/abi_tables.cpp
   csrc/src/api.cpp
   csrc/src/brain.cpp
   csrc/src/control.cpp

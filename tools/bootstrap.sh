@@ -52,7 +52,7 @@ case "$mode" in
     .venv/bin/cmake --build build/asan >/dev/null
     TPOT_CORE_LIB="$PWD/build/asan/libtpot_core.so" LD_PRELOAD="$(gcc -print-file-name=libasan.so)" \
       ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-      .venv/bin/pytest -q -p no:cacheprovider tests/test_core.py tests/test_players.py
+      .venv/bin/pytest -q -p no:cacheprovider tests/test_core.py tests/test_players.py tests/test_abi.py
     echo "bootstrap: the whole test suite"
     exec .venv/bin/pytest -q "$@"
     ;;

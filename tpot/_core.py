@@ -1,8 +1,15 @@
 """The binding to the C core (csrc/include/tpot/tpot.h): the only module that imports ctypes.
 
 It finds ``libtpot_core.so`` (``$TPOT_CORE_LIB``, beside this file, or in the installed ``tpot-rl``
-distribution), checks the ABI version and every struct size against the library, declares every
-function in one table, and turns a failed status into :class:`CoreError` carrying the C message.
+distribution) and checks its ABI version. The library describes itself: its enums (each item's C
+constant, value and name), its structs and their fields (offset, size, element type, shape, unit) and
+its parameters are tables this module reads at load time, so the ctypes structures and the name tables
+below are built from the library that was loaded and cannot disagree with it; the few structures needed
+to read the tables are declared here and checked against them. Every function is declared in one table,
+a line each, with an opaque pointer type for the match handle; a failed status becomes
+:class:`CoreError` carrying the C message. :class:`MatchHandle` owns one ``tp_match *`` and is the only
+way to call into it: it refuses use from a thread other than its owner's, and Python integers are
+range-checked before they reach a C integer (ctypes would wrap them silently).
 """
 
 from __future__ import annotations
@@ -10,21 +17,19 @@ from __future__ import annotations
 import ctypes
 import importlib.metadata
 import importlib.resources
+import operator
 import os
+import threading
 from ctypes import POINTER, c_char_p, c_double, c_float, c_int16, c_int32, c_int64, c_size_t, c_uint64, c_void_p
 from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 
-ABI_VERSION = 1
-TEAM_SIZE = 11
-NUM_PLAYERS = 22
-MAX_TARGETS = 16
-NUM_PASS_ATTRS = 200
-ERROR_LEN = 256
-
+ABI_VERSION = 1          # the tpot.h this binding is written for (TP_ABI_VERSION)
 LIB_NAME = "libtpot_core.so"
+INT32_MIN, INT32_MAX = -2 ** 31, 2 ** 31 - 1
+UINT64_MAX = 2 ** 64 - 1
 
 
 class CoreError(RuntimeError):
@@ -33,128 +38,6 @@ class CoreError(RuntimeError):
     def __init__(self, status: str, message: str):
         super().__init__(message)
         self.status = status
-
-
-# ---- status, enums ------------------------------------------------------------------------------
-
-TP_OK = 0
-STATUS_NAMES = {0: "TP_OK", 1: "TP_ERR_NULL", 2: "TP_ERR_ARG", 3: "TP_ERR_RANGE", 4: "TP_ERR_STATE",
-                5: "TP_ERR_MEMORY", 6: "TP_ERR_INTERNAL"}
-
-PRESETS = {"rcss-1998": 0, "rcss-19": 1}
-
-TEAM_KINDS = {"commands": 0, "idle": 1, "random": 2, "switching": 3, "forward": 4, "external": 5}
-VIEW_MODES = {"narrow": 0, "normal": 1, "wide": 2}
-
-MODE_NAMES = ("before_kick_off", "play_on", "kick_off", "kick_in", "corner_kick", "goal_kick", "free_kick",
-              "goal", "time_over")
-MODE = {name: i for i, name in enumerate(MODE_NAMES)}
-
-CMD_NONE, CMD_DASH, CMD_TURN, CMD_KICK, CMD_CATCH, CMD_MOVE = range(6)
-
-EVENT_NAMES = ("mode", "goal", "restart", "touch", "catch", "offside", "half", "kick", "decision")
-EVENT = {name: i for i, name in enumerate(EVENT_NAMES)}
-
-RUN_CYCLES, RUN_DECISION, RUN_GAME_OVER = range(3)
-
-OUTCOME_OUT, OUTCOME_RETURN, OUTCOME_TLIM, OUTCOME_CUT = 1, 2, 3, 4
-
-
-# ---- structs ------------------------------------------------------------------------------------
-
-
-class ParamInfo(NamedTuple):
-    name: str
-    unit: str
-    doc: str
-    type: str          # "f" or "i"
-    offset: int
-    min: float
-    max: float
-    defaults: dict     # preset name -> default
-
-
-class _ParamInfoC(ctypes.Structure):
-    _fields_ = [("name", c_char_p), ("unit", c_char_p), ("doc", c_char_p), ("type", c_int32),
-                ("offset", c_int32), ("min", c_double), ("max", c_double), ("preset_default", c_double * 2)]
-
-
-class TeamDef(ctypes.Structure):
-    _fields_ = [("kind", c_int32), ("goalie", c_int32), ("n_targets", c_int32), ("view_mode", c_int32),
-                ("switch_interval_cycles", c_int32), ("record_outcomes", c_int32), ("perfect_vision", c_int32),
-                ("active", c_int32), ("t_lim_cycles", c_int32), ("sample_cycles", c_int32),
-                ("formation", (c_float * 2) * TEAM_SIZE),
-                ("targets", (c_float * 2) * MAX_TARGETS)]
-
-
-class State(ctypes.Structure):
-    _fields_ = [("player_pos", (c_float * 2) * NUM_PLAYERS), ("player_vel", (c_float * 2) * NUM_PLAYERS),
-                ("player_body", c_float * NUM_PLAYERS), ("player_neck", c_float * NUM_PLAYERS),
-                ("player_stamina", c_float * NUM_PLAYERS), ("player_effort", c_float * NUM_PLAYERS),
-                ("player_recovery", c_float * NUM_PLAYERS), ("ball_pos", c_float * 2), ("ball_vel", c_float * 2),
-                ("player_active", c_int32 * NUM_PLAYERS), ("player_kicked", c_int32 * NUM_PLAYERS),
-                ("cycle", c_int32), ("half", c_int32), ("play_mode", c_int32), ("mode_team", c_int32),
-                ("mode_cycles", c_int32), ("score", c_int32 * 2), ("attack_sign", c_int32 * 2),
-                ("last_touch", c_int32), ("game_over", c_int32), ("substeps", c_int32)]
-
-
-class Command(ctypes.Structure):
-    _fields_ = [("kind", c_int32), ("a", c_float), ("b", c_float), ("neck", c_float)]
-
-
-class Event(ctypes.Structure):
-    _fields_ = [("cycle", c_int32), ("kind", c_int32), ("team", c_int32), ("player", c_int32), ("mode", c_int32),
-                ("x", c_float), ("y", c_float)]
-
-
-class RunInfo(ctypes.Structure):
-    _fields_ = [("reason", c_int32), ("cycles_run", c_int32), ("n_decisions", c_int32), ("n_outcomes", c_int32)]
-
-
-class Decision(ctypes.Structure):
-    _fields_ = [("player", c_int32), ("team", c_int32), ("position", c_int32), ("cycle", c_int32),
-                ("mode", c_int32), ("n_targets", c_int32), ("self_pos", c_float * 2), ("self_body", c_float),
-                ("self_stamina", c_float), ("ball_pos", c_float * 2), ("ball_vel", c_float * 2),
-                ("ball_conf", c_float), ("mate_pos", (c_float * 2) * TEAM_SIZE), ("mate_conf", c_float * TEAM_SIZE),
-                ("opp_pos", (c_float * 2) * TEAM_SIZE), ("opp_conf", c_float * TEAM_SIZE),
-                ("target_pos", (c_float * 2) * MAX_TARGETS), ("heur", c_float * MAX_TARGETS),
-                ("dt_success", c_float * MAX_TARGETS)]
-
-
-class Outcome(ctypes.Structure):
-    _fields_ = [("player", c_int32), ("team", c_int32), ("position", c_int32), ("action", c_int32),
-                ("feature_value", c_int32), ("outcome_case", c_int32), ("t", c_int32), ("duration", c_int32),
-                ("restart_mode", c_int32), ("restart_ours", c_int32), ("n_samples", c_int32), ("x_t", c_float),
-                ("x_avg", c_float), ("out_x", c_float), ("out_y", c_float)]
-
-
-class PassModelNode(ctypes.Structure):
-    _fields_ = [("feature", c_int32), ("left", c_int32), ("right", c_int32), ("threshold", c_float),
-                ("p_success", c_float)]
-
-
-class WorldModel(ctypes.Structure):
-    _fields_ = [("self_pos", c_float * 2), ("self_body", c_float), ("self_neck", c_float),
-                ("ball_pos", c_float * 2), ("ball_vel", c_float * 2), ("ball_conf", c_float),
-                ("ball_seen_cycle", c_int32), ("player_pos", (c_float * 2) * NUM_PLAYERS),
-                ("player_conf", c_float * NUM_PLAYERS), ("player_seen_cycle", c_int32 * NUM_PLAYERS),
-                ("sights", c_int32)]
-
-
-class Frame(ctypes.Structure):
-    _fields_ = [("cycle", c_int32), ("play_mode", c_int16), ("mode_team", c_int16), ("score", c_int16 * 2),
-                ("ball", c_int16 * 2), ("pos", (c_int16 * 2) * NUM_PLAYERS), ("body", c_int16 * NUM_PLAYERS),
-                ("neck", c_int16 * NUM_PLAYERS), ("stamina", c_int16 * NUM_PLAYERS), ("flags", c_int16),
-                ("reserved", c_int16)]
-
-
-COMMAND_DTYPE = np.dtype(Command)
-WORLD_MODEL_DTYPE = np.dtype(WorldModel)
-EVENT_DTYPE = np.dtype(Event)
-OUTCOME_DTYPE = np.dtype(Outcome)
-FRAME_DTYPE = np.dtype(Frame)
-DECISION_DTYPE = np.dtype(Decision)
-PASS_NODE_DTYPE = np.dtype(PassModelNode)
 
 
 # ---- loading ------------------------------------------------------------------------------------
@@ -197,59 +80,298 @@ def _load() -> ctypes.CDLL:
 
 lib = _load()
 
-_h = c_void_p  # opaque tp_match *
+
+# ---- the tables the library describes itself with ----------------------------------------------
+
+class _EnumItemC(ctypes.Structure):
+    _fields_ = [("type", c_char_p), ("constant", c_char_p), ("name", c_char_p), ("value", c_int32),
+                ("reserved", c_int32)]
+
+
+class _StructInfoC(ctypes.Structure):
+    _fields_ = [("name", c_char_p), ("size", c_int32), ("align", c_int32), ("first_field", c_int32),
+                ("n_fields", c_int32)]
+
+
+class _FieldInfoC(ctypes.Structure):
+    _fields_ = [("owner", c_char_p), ("name", c_char_p), ("type", c_char_p), ("unit", c_char_p),
+                ("offset", c_int32), ("size", c_int32), ("shape", c_int32 * 2)]
+
+
+class _ParamInfoC(ctypes.Structure):
+    _fields_ = [("name", c_char_p), ("unit", c_char_p), ("doc", c_char_p), ("type", c_int32),
+                ("offset", c_int32), ("min", c_double), ("max", c_double), ("preset_default", c_double * 2)]
+
+
+_BOOTSTRAP = {"tp_enum_item": _EnumItemC, "tp_struct_info": _StructInfoC, "tp_field_info": _FieldInfoC,
+              "tp_param_info": _ParamInfoC}
+
+
+def _mismatch(what: str) -> ImportError:
+    return ImportError(f"tpot: {what}: the binding and the core library do not match; rebuild (pip install .)")
+
+
+for _name, _res, _args in [
+        ("tp_abi_version", c_int32, []), ("tp_version_string", c_char_p, []),
+        ("tp_enum_item_count", c_int32, []), ("tp_enum_item_get", c_int32, [c_int32, POINTER(_EnumItemC)]),
+        ("tp_struct_count", c_int32, []), ("tp_struct_info_get", c_int32, [c_int32, POINTER(_StructInfoC)]),
+        ("tp_field_count", c_int32, []), ("tp_field_info_get", c_int32, [c_int32, POINTER(_FieldInfoC)])]:
+    try:
+        _f = getattr(lib, _name)
+    except AttributeError:
+        raise _mismatch(f"the core library lacks {_name}") from None
+    _f.restype, _f.argtypes = _res, _args
+
+if lib.tp_abi_version() != ABI_VERSION:
+    raise ImportError(f"tpot: the core library has ABI version {lib.tp_abi_version()}, this binding needs "
+                      f"{ABI_VERSION}: rebuild the package (pip install .)")
+
+
+class EnumItem(NamedTuple):
+    type: str          # "tp_mode"
+    constant: str      # "TP_MODE_KICK_IN"
+    name: str          # "kick_in" (tp_status: its message)
+    value: int
+
+
+class FieldInfo(NamedTuple):
+    owner: str         # "tp_state"
+    name: str
+    type: str          # "f32", "f64", "i16", "i32", "u64", "str" or a struct's name
+    unit: str
+    offset: int        # bytes
+    size: int          # bytes
+    shape: tuple       # () for a scalar, (16,), (22, 2)
+
+
+class StructInfo(NamedTuple):
+    name: str
+    size: int
+    align: int
+    fields: tuple      # FieldInfo, in declaration order
+
+
+def _read_enums() -> list[EnumItem]:
+    out, item = [], _EnumItemC()
+    for i in range(lib.tp_enum_item_count()):
+        lib.tp_enum_item_get(i, ctypes.byref(item))
+        out.append(EnumItem(item.type.decode(), item.constant.decode(), item.name.decode(), item.value))
+    return out
+
+
+def _read_structs() -> dict[str, StructInfo]:
+    fields, f = [], _FieldInfoC()
+    for i in range(lib.tp_field_count()):
+        lib.tp_field_info_get(i, ctypes.byref(f))
+        fields.append(FieldInfo(f.owner.decode(), f.name.decode(), f.type.decode(), f.unit.decode(), f.offset,
+                                f.size, tuple(d for d in f.shape if d)))
+    out, s = {}, _StructInfoC()
+    for i in range(lib.tp_struct_count()):
+        lib.tp_struct_info_get(i, ctypes.byref(s))
+        name = s.name.decode()
+        out[name] = StructInfo(name, s.size, s.align, tuple(fields[s.first_field:s.first_field + s.n_fields]))
+    return out
+
+
+ENUM_ITEMS: list[EnumItem] = _read_enums()
+STRUCTS: dict[str, StructInfo] = _read_structs()   # by C name, in the order of tp_sizeof_kind
+CONSTANTS: dict[str, int] = {e.constant: e.value for e in ENUM_ITEMS}
+
+
+def enum(type_name: str) -> dict[str, int]:
+    """One enum of the ABI as name -> value (e.g. ``enum("tp_mode")["kick_in"] == 3``)."""
+    items = {e.name: e.value for e in ENUM_ITEMS if e.type == type_name}
+    if not items:
+        raise _mismatch(f"the core library has no enum {type_name}")
+    return items
+
+
+def _constant(name: str) -> int:
+    if name not in CONSTANTS:
+        raise _mismatch(f"the core library has no constant {name}")
+    return CONSTANTS[name]
+
+
+def _names(type_name: str) -> tuple[str, ...]:
+    """An enum whose values are 0..n-1, as its names by value."""
+    items = enum(type_name)
+    names = tuple(sorted(items, key=items.get))
+    if [items[n] for n in names] != list(range(len(names))):
+        raise _mismatch(f"enum {type_name} is not numbered 0..{len(names) - 1}")
+    return names
+
+
+# ---- constants and enums (all from the library) -------------------------------------------------
+
+TEAM_SIZE = _constant("TP_TEAM_SIZE")
+NUM_PLAYERS = _constant("TP_NUM_PLAYERS")
+MAX_TARGETS = _constant("TP_MAX_TARGETS")
+NUM_PASS_ATTRS = _constant("TP_NUM_PASS_ATTRS")
+ERROR_LEN = _constant("TP_ERROR_LEN")
+
+TP_OK = _constant("TP_OK")
+STATUS_NAMES = {e.value: e.constant for e in ENUM_ITEMS if e.type == "tp_status"}      # 3 -> "TP_ERR_RANGE"
+STATUS_MESSAGES = {e.value: e.name for e in ENUM_ITEMS if e.type == "tp_status"}       # 3 -> "value out of range"
+PRESETS = enum("tp_preset")                   # "rcss-1998" -> 0
+TEAM_KINDS = enum("tp_team_kind")             # "random" -> 2
+CALLER_DRIVEN_KINDS = ("commands", "external")   # the kinds the caller plays; the core plays all others
+SCRIPTED_KINDS = tuple(k for k in TEAM_KINDS if k not in CALLER_DRIVEN_KINDS)
+VIEW_MODES = enum("tp_view_mode")
+MODE_NAMES = _names("tp_mode")
+MODE = enum("tp_mode")
+COMMAND_KINDS = enum("tp_command_kind")
+CMD_NONE, CMD_DASH, CMD_TURN, CMD_KICK, CMD_CATCH, CMD_MOVE = (COMMAND_KINDS[k] for k in
+                                                               ("none", "dash", "turn", "kick", "catch", "move"))
+EVENT_NAMES = _names("tp_event_kind")
+EVENT = enum("tp_event_kind")
+RUN_REASONS = _names("tp_run_reason")
+RUN_CYCLES, RUN_DECISION, RUN_GAME_OVER = (RUN_REASONS.index(k) for k in ("cycles", "decision", "game_over"))
+OUTCOME_CASES = enum("tp_outcome_case")      # "out" -> 1
+OUTCOME_CASE_NAMES = {v: k for k, v in OUTCOME_CASES.items()}
+OUTCOME_OUT, OUTCOME_RETURN, OUTCOME_TLIM, OUTCOME_CUT = (OUTCOME_CASES[k] for k in ("out", "return", "t_lim", "cut"))
+DRILL_LABELS = enum("tp_drill_label")
+if any(k not in TEAM_KINDS for k in CALLER_DRIVEN_KINDS):
+    raise _mismatch("the core library's team kinds lack commands or external")
+
+
+# ---- structs (laid out from the library's field table) ------------------------------------------
+
+_ELEMENT = {"f32": c_float, "f64": c_double, "i16": c_int16, "i32": c_int32, "u64": c_uint64, "str": c_char_p}
+
+
+def _class_name(c_name: str) -> str:
+    return "".join(w.capitalize() for w in c_name[len("tp_"):].split("_"))   # tp_team_def -> TeamDef
+
+
+def _check_layout(cls, info: StructInfo) -> None:
+    if [f[0] for f in cls._fields_] != [f.name for f in info.fields]:
+        raise _mismatch(f"struct {info.name} has fields {[f.name for f in info.fields]} in the library")
+    for f in info.fields:
+        mine = getattr(cls, f.name)
+        if (mine.offset, mine.size) != (f.offset, f.size):
+            raise _mismatch(f"field {info.name}.{f.name} is at {mine.offset} ({mine.size} bytes) here but at "
+                            f"{f.offset} ({f.size} bytes) in the core library")
+    if (ctypes.sizeof(cls), ctypes.alignment(cls)) != (info.size, info.align):
+        raise _mismatch(f"struct {info.name} is {ctypes.sizeof(cls)} bytes here but {info.size} in the core library")
+
+
+def _build_structs() -> dict[str, type]:
+    built: dict[str, type] = {}
+    for info in STRUCTS.values():
+        if info.name in _BOOTSTRAP:
+            cls = _BOOTSTRAP[info.name]
+        else:
+            fields = []
+            for f in info.fields:
+                tp = _ELEMENT.get(f.type) or built.get(f.type)
+                if tp is None:
+                    raise _mismatch(f"field {info.name}.{f.name} has an unknown type {f.type}")
+                for dim in reversed(f.shape):
+                    tp = tp * dim
+                fields.append((f.name, tp))
+            units = {f.name: f.unit for f in info.fields if f.unit}
+            cls = type(_class_name(info.name), (ctypes.Structure,),
+                       {"_fields_": fields, "__module__": __name__, "UNITS": units,
+                        "__doc__": f"{info.name}, laid out from the core library's field table (units: UNITS)."})
+        _check_layout(cls, info)
+        built[info.name] = cls
+    missing = [n for n in _CLASS_OF if n not in built]
+    if missing:
+        raise _mismatch(f"the core library does not describe {', '.join(missing)}")
+    return built
+
+
+_CLASS_OF = ("tp_params", "tp_team_def", "tp_match_def", "tp_state", "tp_command", "tp_event", "tp_run_info",
+             "tp_decision", "tp_outcome", "tp_frame", "tp_world_model", "tp_drill_def", "tp_pass_model_node")
+STRUCT_CLASSES = _build_structs()
+Params = STRUCT_CLASSES["tp_params"]
+TeamDef = STRUCT_CLASSES["tp_team_def"]
+MatchDef = STRUCT_CLASSES["tp_match_def"]
+State = STRUCT_CLASSES["tp_state"]
+Command = STRUCT_CLASSES["tp_command"]
+Event = STRUCT_CLASSES["tp_event"]
+RunInfo = STRUCT_CLASSES["tp_run_info"]
+Decision = STRUCT_CLASSES["tp_decision"]
+Outcome = STRUCT_CLASSES["tp_outcome"]
+Frame = STRUCT_CLASSES["tp_frame"]
+WorldModel = STRUCT_CLASSES["tp_world_model"]
+DrillDef = STRUCT_CLASSES["tp_drill_def"]
+PassModelNode = STRUCT_CLASSES["tp_pass_model_node"]
+
+COMMAND_DTYPE = np.dtype(Command)
+WORLD_MODEL_DTYPE = np.dtype(WorldModel)
+EVENT_DTYPE = np.dtype(Event)
+OUTCOME_DTYPE = np.dtype(Outcome)
+FRAME_DTYPE = np.dtype(Frame)
+DECISION_DTYPE = np.dtype(Decision)
+PASS_NODE_DTYPE = np.dtype(PassModelNode)
+
+
+# ---- the functions ------------------------------------------------------------------------------
+
+class tp_match(ctypes.Structure):
+    """The opaque match (only ever handled by pointer)."""
+
+
+MatchPtr = POINTER(tp_match)
+
+
+def _status_name(status: int) -> str:
+    return STATUS_NAMES.get(status, str(status))
 
 
 def _check_match(result, func, args):
     if result != TP_OK:
         msg = lib.tp_match_last_error(args[0]).decode()
-        raise CoreError(STATUS_NAMES.get(result, str(result)), msg or STATUS_NAMES.get(result, "error"))
+        raise CoreError(_status_name(result), msg or STATUS_MESSAGES.get(result, "error"))
     return result
 
 
 def _check_plain(result, func, args):
     if result != TP_OK:
-        raise CoreError(STATUS_NAMES.get(result, str(result)), f"{func.__name__} failed: {STATUS_NAMES.get(result)}")
+        raise CoreError(_status_name(result), f"{func.__name__} failed: {STATUS_MESSAGES.get(result, result)}")
     return result
 
 
 _status = c_int32
+_buf = c_void_p     # a numpy array's data (arr.ctypes.data) or None
 # name, restype, argtypes, errcheck
 _FUNCTIONS = [
-    ("tp_abi_version", c_int32, [], None),
-    ("tp_version_string", c_char_p, [], None),
     ("tp_status_name", c_char_p, [c_int32], None),
+    ("tp_status_message", c_char_p, [c_int32], None),
     ("tp_sizeof", c_size_t, [c_int32], None),
     ("tp_param_count", c_int32, [], None),
     ("tp_param_info_get", _status, [c_int32, POINTER(_ParamInfoC)], _check_plain),
-    ("tp_params_default", _status, [c_void_p, c_int32], _check_plain),
-    ("tp_params_validate", _status, [c_void_p, ctypes.c_char_p, c_size_t], None),
-    ("tp_match_def_default", _status, [c_void_p, c_int32], _check_plain),
-    ("tp_match_create", _status, [c_void_p, POINTER(c_void_p), ctypes.c_char_p, c_size_t], None),
-    ("tp_match_destroy", None, [_h], None),
-    ("tp_match_last_error", c_char_p, [_h], None),
+    ("tp_params_default", _status, [POINTER(Params), c_int32], _check_plain),
+    ("tp_params_validate", _status, [POINTER(Params), c_char_p, c_size_t], None),
+    ("tp_match_def_default", _status, [POINTER(MatchDef), c_int32], _check_plain),
+    ("tp_match_create", _status, [POINTER(MatchDef), POINTER(MatchPtr), c_char_p, c_size_t], None),
+    ("tp_match_destroy", None, [MatchPtr], None),
+    ("tp_match_last_error", c_char_p, [MatchPtr], None),
     ("tp_mode_name", c_char_p, [c_int32], None),
-    ("tp_match_state", POINTER(State), [_h], None),
-    ("tp_match_hash", c_uint64, [_h], None),
-    ("tp_match_step", _status, [_h, c_void_p, c_int32], _check_match),
-    ("tp_match_events", _status, [_h, c_void_p, c_int32, POINTER(c_int32)], _check_match),
-    ("tp_match_run", _status, [_h, c_int32, POINTER(RunInfo)], _check_match),
-    ("tp_match_decisions", POINTER(Decision * NUM_PLAYERS), [_h], None),
-    ("tp_match_decide", _status, [_h, c_int32, c_void_p, c_void_p], _check_match),
-    ("tp_match_pass_attrs", _status, [_h, c_int32, c_void_p, c_int32], _check_match),
-    ("tp_match_outcomes", _status, [_h, c_void_p, c_int32, POINTER(c_int32)], _check_match),
-    ("tp_match_set_pass_model", _status, [_h, c_int32, c_void_p, c_int32], _check_match),
-    ("tp_match_trainer_ball", _status, [_h, c_float, c_float, c_float, c_float], _check_match),
-    ("tp_match_trainer_player", _status, [_h, c_int32, c_float, c_float, c_float, c_float, c_float], _check_match),
-    ("tp_match_trainer_mode", _status, [_h, c_int32, c_int32], _check_match),
-    ("tp_match_world_model", _status, [_h, c_int32, POINTER(WorldModel)], _check_match),
-    ("tp_match_world_models", _status, [_h, c_void_p, c_int32, c_void_p], _check_match),
-    ("tp_match_recording", _status, [_h, c_int32, c_void_p, c_int32, POINTER(c_int32), POINTER(c_int32)],
+    ("tp_match_state", POINTER(State), [MatchPtr], None),
+    ("tp_match_hash", c_uint64, [MatchPtr], None),
+    ("tp_match_step", _status, [MatchPtr, _buf, c_int32], _check_match),
+    ("tp_match_events", _status, [MatchPtr, _buf, c_int32, POINTER(c_int32)], _check_match),
+    ("tp_match_run", _status, [MatchPtr, c_int32, POINTER(RunInfo)], _check_match),
+    ("tp_match_decisions", POINTER(Decision * NUM_PLAYERS), [MatchPtr], None),
+    ("tp_match_decide", _status, [MatchPtr, c_int32, _buf, _buf], _check_match),
+    ("tp_match_pass_attrs", _status, [MatchPtr, c_int32, _buf, c_int32], _check_match),
+    ("tp_match_outcomes", _status, [MatchPtr, _buf, c_int32, POINTER(c_int32)], _check_match),
+    ("tp_match_set_pass_model", _status, [MatchPtr, c_int32, _buf, c_int32], _check_match),
+    ("tp_match_trainer_ball", _status, [MatchPtr, c_float, c_float, c_float, c_float], _check_match),
+    ("tp_match_trainer_player", _status, [MatchPtr, c_int32, c_float, c_float, c_float, c_float, c_float],
      _check_match),
-    ("tp_drill_def_default", _status, [c_void_p, c_int32], _check_plain),
-    ("tp_drills_run", _status, [c_void_p, c_int64, c_int32, c_void_p, c_void_p, c_void_p, c_void_p, ctypes.c_char_p,
-                                c_size_t], None),
-    ("tp_bench_floor", _status, [c_void_p, c_int32, c_uint64, POINTER(c_double), POINTER(c_uint64)], _check_plain),
+    ("tp_match_trainer_mode", _status, [MatchPtr, c_int32, c_int32], _check_match),
+    ("tp_match_world_model", _status, [MatchPtr, c_int32, POINTER(WorldModel)], _check_match),
+    ("tp_match_world_models", _status, [MatchPtr, _buf, c_int32, _buf], _check_match),
+    ("tp_match_recording", _status, [MatchPtr, c_int32, _buf, c_int32, POINTER(c_int32), POINTER(c_int32)],
+     _check_match),
+    ("tp_drill_def_default", _status, [POINTER(DrillDef), c_int32], _check_plain),
+    ("tp_drills_run", _status, [POINTER(DrillDef), c_int64, c_int32, _buf, _buf, _buf, _buf, c_char_p, c_size_t],
+     None),
+    ("tp_bench_floor", _status, [POINTER(Params), c_int32, c_uint64, POINTER(c_double), POINTER(c_uint64)],
+     _check_plain),
     ("tp_clock_seconds", c_double, [], None),
 ]
 
@@ -260,76 +382,106 @@ for _name, _res, _args, _errcheck in _FUNCTIONS:
     if _errcheck is not None:
         _f.errcheck = _errcheck
 
-if lib.tp_abi_version() != ABI_VERSION:
-    raise ImportError(f"tpot: the core library has ABI version {lib.tp_abi_version()}, this binding needs "
-                      f"{ABI_VERSION}: rebuild the package (pip install .)")
+for _i, _info in enumerate(STRUCTS.values()):
+    if lib.tp_sizeof(_i) != _info.size:
+        raise _mismatch(f"tp_sizeof({_i}) is not the size of {_info.name}")
+
+
+# ---- parameters ---------------------------------------------------------------------------------
+
+class ParamInfo(NamedTuple):
+    name: str
+    unit: str
+    doc: str
+    type: str          # "f" or "i"
+    offset: int
+    min: float
+    max: float
+    defaults: dict     # preset name -> default
 
 
 def _read_params() -> list[ParamInfo]:
     out = []
     info = _ParamInfoC()
+    by_value = {v: k for k, v in PRESETS.items()}
     for i in range(lib.tp_param_count()):
         lib.tp_param_info_get(i, ctypes.byref(info))
         kind = chr(info.type)
         out.append(ParamInfo(info.name.decode(), info.unit.decode(), info.doc.decode(), kind, info.offset,
-                             info.min, info.max, {"rcss-1998": info.preset_default[0],
-                                                  "rcss-19": info.preset_default[1]}))
+                             info.min, info.max, {by_value[k]: info.preset_default[k] for k in sorted(by_value)}))
     return out
 
 
 PARAMS: list[ParamInfo] = _read_params()
 PARAM_BY_NAME = {p.name: p for p in PARAMS}
+for _p in PARAMS:
+    _field = getattr(Params, _p.name, None)
+    if _field is None or _field.offset != _p.offset:
+        raise _mismatch(f"parameter {_p.name} is misplaced in the Params layout")
 
 
-class Params(ctypes.Structure):
-    """tp_params, laid out from the library's own table (params.inc), so the two cannot disagree."""
+# ---- integers at the boundary -------------------------------------------------------------------
 
-    _fields_ = [(p.name, c_float if p.type == "f" else c_int32) for p in sorted(PARAMS, key=lambda p: p.offset)]
-
-
-class MatchDef(ctypes.Structure):
-    _fields_ = [("params", Params), ("team", TeamDef * 2), ("seed", c_uint64), ("record", c_int32),
-                ("start_before_kick_off", c_int32)]
-
-
-class DrillDef(ctypes.Structure):
-    _fields_ = [("params", Params), ("seed", c_uint64), ("n_mates_min", c_int32), ("n_mates_max", c_int32),
-                ("n_opps_min", c_int32), ("n_opps_max", c_int32), ("region_min", c_float * 2),
-                ("region_max", c_float * 2), ("radius", c_float), ("n_targets", c_int32),
-                ("targets", (c_float * 2) * MAX_TARGETS), ("target_mode", c_int32), ("warmup_cycles", c_int32),
-                ("reach_radius_x100", c_int32), ("pressure_percent", c_int32)]
+def check_int(value, name: str, lo: int = INT32_MIN, hi: int = INT32_MAX) -> int:
+    """`value` as a Python int within [lo, hi], else ValueError naming `name`. The default range is a C
+    int32's: what the core's argument can hold (ctypes would wrap a larger value silently); the core itself
+    then checks the value's meaning (a player index within 0..21) and says so with its own status."""
+    try:
+        v = operator.index(value)
+    except TypeError:
+        raise ValueError(f"{name} must be an integer, got {value!r}") from None
+    if not lo <= v <= hi:
+        raise ValueError(f"{name} must be within [{lo}, {hi}], got {v}")
+    return v
 
 
-def _check_sizes() -> None:
-    for which, cls in enumerate([Params, TeamDef, MatchDef, State, Command, Event, RunInfo, Decision, Outcome,
-                                 Frame, WorldModel, DrillDef, PassModelNode]):
-        expected = lib.tp_sizeof(which)
-        if expected != ctypes.sizeof(cls):
-            raise ImportError(f"tpot: struct {cls.__name__} is {ctypes.sizeof(cls)} bytes here but {expected} in the "
-                              "core library: the binding and the library do not match; rebuild (pip install .)")
-    for p in PARAMS:
-        if getattr(Params, p.name).offset != p.offset:
-            raise ImportError(f"tpot: parameter {p.name} is misplaced in the Params layout")
+def check_float(value, name: str) -> float:
+    """`value` as a Python float, else ValueError naming `name` (the core checks finiteness and ranges)."""
+    try:
+        return float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
 
 
-_check_sizes()
+def int32_array(values, name: str, buf: np.ndarray, n: int) -> None:
+    """buf[:n] = values, refusing what an int32 cannot hold (numpy would wrap integers of other dtypes)."""
+    if isinstance(values, np.ndarray) and values.dtype != np.int32:
+        if values.dtype.kind not in "iub" and not (values.dtype.kind == "f" and np.isfinite(values).all()):
+            raise ValueError(f"{name} must be integers, got an array of {values.dtype}")
+        if values.size and (values.min() < INT32_MIN or values.max() > INT32_MAX):
+            raise ValueError(f"{name} must be within [{INT32_MIN}, {INT32_MAX}]")
+    try:
+        buf[:n] = values
+    except (OverflowError, TypeError, ValueError) as e:
+        raise ValueError(f"{name} must be {n} integers within [{INT32_MIN}, {INT32_MAX}]: "
+                         f"{' '.join(str(e).split())}") from None
 
 
 # ---- the match handle ---------------------------------------------------------------------------
 
+_get_ident = threading.get_ident
+_run = lib.tp_match_run
+_decide = lib.tp_match_decide
+_outcomes = lib.tp_match_outcomes
+_events = lib.tp_match_events
+
 
 class MatchHandle:
-    """Owns one tp_match *; destroys it when the last reference goes. Views keep this object alive."""
+    """Owns one tp_match * and makes every call into it. The match belongs to the thread that created
+    it: a call from another thread raises CoreError (a match is one Box2D world, not safe to share).
+    The match is destroyed when the handle goes (structs and views taken from it keep it alive)."""
 
-    __slots__ = ("ptr", "__weakref__")
+    __slots__ = ("ptr", "owner", "_info_ref", "_n", "_total", "__weakref__")
 
-    def __init__(self, match_def: MatchDef):
-        ptr = c_void_p()
+    def __init__(self, match_def):
+        ptr = MatchPtr()
         err = ctypes.create_string_buffer(ERROR_LEN)
         status = lib.tp_match_create(ctypes.byref(match_def), ctypes.byref(ptr), err, ERROR_LEN)
         if status != TP_OK:
-            raise CoreError(STATUS_NAMES.get(status, str(status)), err.value.decode())
+            raise CoreError(_status_name(status), err.value.decode())
         self.ptr = ptr
+        self.owner = _get_ident()
+        self._n, self._total = c_int32(), c_int32()
 
     def __del__(self):
         ptr = getattr(self, "ptr", None)
@@ -337,12 +489,137 @@ class MatchHandle:
             lib.tp_match_destroy(ptr)
             self.ptr = None
 
+    def _foreign(self):
+        raise CoreError("TP_ERR_STATE", f"this match belongs to thread {self.owner} and was called from thread "
+                                        f"{_get_ident()}: a match may be used by one thread only (make one "
+                                        "match per thread)")
 
-def state_struct(handle: MatchHandle) -> State:
-    """The match's tp_state, in place. The returned struct (and every array made from it) keeps handle alive."""
-    st = lib.tp_match_state(handle.ptr).contents
-    st._owner = handle
-    return st
+    # ---- views ----
+    def state(self):
+        """The match's tp_state, in place; the struct (and every array made from it) keeps the handle alive."""
+        st = lib.tp_match_state(self.ptr).contents
+        st._owner = self
+        return st
+
+    def decisions(self) -> np.ndarray:
+        """The 22 decision slots as a read-only structured view (keeps the handle alive)."""
+        arr = lib.tp_match_decisions(self.ptr).contents
+        arr._owner = self
+        out = np.ctypeslib.as_array(arr).view(DECISION_DTYPE)
+        out.flags.writeable = False
+        return out
+
+    # ---- calls ----
+    def hash(self) -> int:
+        if _get_ident() != self.owner:
+            self._foreign()
+        return int(lib.tp_match_hash(self.ptr))
+
+    def step(self, commands: np.ndarray | None, n_cycles) -> None:
+        if _get_ident() != self.owner:
+            self._foreign()
+        n = check_int(n_cycles, "cycles")
+        lib.tp_match_step(self.ptr, None if commands is None else commands.ctypes.data, n)
+
+    def run(self, max_cycles, info) -> None:
+        """Runs into `info` (a RunInfo)."""
+        if _get_ident() != self.owner:
+            self._foreign()
+        if max_cycles.__class__ is not int or not INT32_MIN <= max_cycles <= INT32_MAX:
+            max_cycles = check_int(max_cycles, "max_cycles")
+        _run(self.ptr, max_cycles, ctypes.byref(info))
+
+    def decide(self, n: int, actions: np.ndarray, features: np.ndarray) -> None:
+        """Answers n decisions from int32 buffers."""
+        if _get_ident() != self.owner:
+            self._foreign()
+        _decide(self.ptr, n, actions.ctypes.data, features.ctypes.data)
+
+    def pass_attrs(self, k, out: np.ndarray) -> None:
+        if _get_ident() != self.owner:
+            self._foreign()
+        lib.tp_match_pass_attrs(self.ptr, check_int(k, "k"), out.ctypes.data, out.size)
+
+    def _drain(self, call, dtype, capacity) -> np.ndarray:
+        if _get_ident() != self.owner:
+            self._foreign()
+        capacity = check_int(capacity, "capacity", 1, 1 << 24)
+        chunks = []
+        n = self._n
+        while True:
+            buf = np.zeros(capacity, dtype)
+            call(self.ptr, buf.ctypes.data, capacity, ctypes.byref(n))
+            chunks.append(buf[:n.value])
+            if n.value < capacity:
+                break
+        return chunks[0] if len(chunks) == 1 else np.concatenate(chunks)
+
+    def events(self, capacity) -> np.ndarray:
+        return self._drain(_events, EVENT_DTYPE, capacity)
+
+    def outcomes(self, capacity) -> np.ndarray:
+        return self._drain(_outcomes, OUTCOME_DTYPE, capacity)
+
+    def recording(self) -> np.ndarray:
+        if _get_ident() != self.owner:
+            self._foreign()
+        n, total = self._n, self._total
+        lib.tp_match_recording(self.ptr, 0, None, 0, ctypes.byref(n), ctypes.byref(total))
+        buf = np.zeros(total.value, FRAME_DTYPE)
+        if total.value:
+            lib.tp_match_recording(self.ptr, 0, buf.ctypes.data, total.value, ctypes.byref(n), ctypes.byref(total))
+        return buf
+
+    def world_model(self, player):
+        if _get_ident() != self.owner:
+            self._foreign()
+        wm = WorldModel()
+        lib.tp_match_world_model(self.ptr, check_int(player, "player"), ctypes.byref(wm))
+        return wm
+
+    def world_models(self, players: np.ndarray, out: np.ndarray) -> None:
+        if _get_ident() != self.owner:
+            self._foreign()
+        lib.tp_match_world_models(self.ptr, players.ctypes.data, len(players), out.ctypes.data)
+
+    def set_pass_model(self, team, nodes: np.ndarray | None) -> None:
+        if _get_ident() != self.owner:
+            self._foreign()
+        team = check_int(team, "team")
+        if nodes is None:
+            lib.tp_match_set_pass_model(self.ptr, team, None, 0)
+        else:
+            lib.tp_match_set_pass_model(self.ptr, team, nodes.ctypes.data, check_int(len(nodes), "nodes", 0))
+
+    def trainer_ball(self, x, y, vx, vy) -> None:
+        if _get_ident() != self.owner:
+            self._foreign()
+        lib.tp_match_trainer_ball(self.ptr, check_float(x, "x"), check_float(y, "y"), check_float(vx, "vx"),
+                                  check_float(vy, "vy"))
+
+    def trainer_player(self, player, x, y, vx, vy, body) -> None:
+        if _get_ident() != self.owner:
+            self._foreign()
+        lib.tp_match_trainer_player(self.ptr, check_int(player, "player"), check_float(x, "x"),
+                                    check_float(y, "y"), check_float(vx, "vx"), check_float(vy, "vy"),
+                                    check_float(body, "body"))
+
+    def trainer_mode(self, mode: int, team) -> None:
+        if _get_ident() != self.owner:
+            self._foreign()
+        lib.tp_match_trainer_mode(self.ptr, mode, check_int(team, "team"))
+
+
+class _Closed:
+    """Stands in for the handle of a closed match: every call raises."""
+
+    __slots__ = ()
+
+    def __getattr__(self, name):
+        raise CoreError("TP_ERR_STATE", "the match is closed")
+
+
+CLOSED = _Closed()
 
 
 def view(ctypes_array, dtype=None) -> np.ndarray:
@@ -354,16 +631,17 @@ def view(ctypes_array, dtype=None) -> np.ndarray:
     return arr
 
 
-def decisions_struct(handle: MatchHandle):
-    arr = lib.tp_match_decisions(handle.ptr).contents
-    arr._owner = handle
-    return arr
-
+# ---- defs, parameters, drills, the floor --------------------------------------------------------
 
 def new_match_def(preset: str = "rcss-1998") -> MatchDef:
     d = MatchDef()
     lib.tp_match_def_default(ctypes.byref(d), PRESETS[preset])
     return d
+
+
+def set_params(match_def: MatchDef, params: Params) -> None:
+    """Copies `params` into the def."""
+    ctypes.memmove(ctypes.byref(match_def.params), ctypes.byref(params), ctypes.sizeof(Params))
 
 
 def new_drill_def(preset: str = "rcss-1998") -> DrillDef:
@@ -376,11 +654,16 @@ def validate_params(params: Params) -> None:
     err = ctypes.create_string_buffer(ERROR_LEN)
     status = lib.tp_params_validate(ctypes.byref(params), err, ERROR_LEN)
     if status != TP_OK:
-        raise CoreError(STATUS_NAMES.get(status, str(status)), err.value.decode())
+        raise CoreError(_status_name(status), err.value.decode())
+
+
+MAX_DRILLS_PER_CALL = 1 << 22     # 3.4 GB of attributes; callers split larger runs (tpot.passdt.run_drills)
 
 
 def run_drills(drill_def: DrillDef, first: int, n: int):
     """Runs drills first..first+n-1; returns (attrs [n, 200] float32, labels [n] int32, heur [n], cycles [n])."""
+    first = check_int(first, "first", 0, 2 ** 63 - 1)
+    n = check_int(n, "n", 0, MAX_DRILLS_PER_CALL)
     attrs = np.zeros((n, NUM_PASS_ATTRS), np.float32)
     labels = np.zeros(n, np.int32)
     heur = np.zeros(n, np.float32)
@@ -389,15 +672,20 @@ def run_drills(drill_def: DrillDef, first: int, n: int):
     status = lib.tp_drills_run(ctypes.byref(drill_def), first, n, attrs.ctypes.data, labels.ctypes.data,
                                heur.ctypes.data, cycles.ctypes.data, err, ERROR_LEN)
     if status != TP_OK:
-        raise CoreError(STATUS_NAMES.get(status, str(status)), err.value.decode())
+        raise CoreError(_status_name(status), err.value.decode())
     return attrs, labels, heur, cycles
 
 
 def bench_floor(params: Params, cycles: int, seed: int) -> tuple[float, int]:
     seconds = c_double()
     h = c_uint64()
-    lib.tp_bench_floor(ctypes.byref(params), cycles, seed, ctypes.byref(seconds), ctypes.byref(h))
+    lib.tp_bench_floor(ctypes.byref(params), check_int(cycles, "cycles", 0), check_int(seed, "seed", 0, UINT64_MAX),
+                       ctypes.byref(seconds), ctypes.byref(h))
     return seconds.value, h.value
+
+
+def clock_seconds() -> float:
+    return lib.tp_clock_seconds()
 
 
 def version() -> str:

@@ -65,8 +65,7 @@ from .teams import SCRIPTED_KINDS, ScriptedSpec, spec_team
 __all__ = ["parallel_env", "gym_env", "SoccerParallelEnv", "SoccerGymEnv", "observation_layout", "SIDES"]
 
 SIDES = ("left", "right")
-CASE_NAMES = {_core.OUTCOME_OUT: "out", _core.OUTCOME_RETURN: "return", _core.OUTCOME_TLIM: "t_lim",
-              _core.OUTCOME_CUT: "cut"}
+CASE_NAMES = _core.OUTCOME_CASE_NAMES   # outcome_case -> "out", "return", "t_lim", "cut"
 POS_LIMIT = 1.5          # normalised positions are clipped to [-1.5, 1.5] (the pitch is [-1, 1])
 BALL_SPEED_SCALE = 3.0   # m/cycle; ball velocity components are divided by this and clipped to [-1, 1]
 

@@ -9,11 +9,15 @@
 Everything the core owns is reached through views: ``m.state`` is the live ``tp_state`` (its arrays are
 read-only numpy views, rewritten in place each cycle). Coordinates are metres in the field frame
 (team 0 attacks +x in the first half); decisions and outcomes are in the acting team's frame.
+
+A match belongs to the thread that made it (another thread's call raises CoreError). ``m.close()``
+(or ``with Match(...) as m:``) releases it; afterwards its methods and ``m.state`` raise. A numpy view
+taken from ``m.state`` before the close keeps the core's memory alive (showing the last state) until
+the view goes, so nothing ever reads freed memory.
 """
 
 from __future__ import annotations
 
-import ctypes
 import difflib
 from dataclasses import dataclass, field
 from typing import Mapping, Sequence
@@ -73,8 +77,9 @@ DEFAULT_TARGETS = np.array([list(p) for p in _DEFAULT_TEAM.targets][:_DEFAULT_TE
 class Team:
     """How one side is played.
 
-    kind: ``commands`` (raw commands from :meth:`Match.step`), ``idle``, ``random``, ``switching``,
-    ``forward`` or ``external`` (decisions answered from Python). formation: 11 home positions, team frame
+    kind: one of the core's team kinds (``_core.TEAM_KINDS``): ``commands`` (raw commands from
+    :meth:`Match.step`), ``external`` (decisions answered from Python), or a scripted kind played by the
+    core (``_core.SCRIPTED_KINDS``: ``idle``, ``random``, ``switching``, ``forward``, ...). formation: 11 home positions, team frame
     (default 4-3-3); targets: the kick targets = the actions (default the 8 markers of Fig. 1(a)).
     """
 
@@ -97,20 +102,19 @@ class Team:
         if self.view not in _core.VIEW_MODES:
             raise ValueError(f"unknown view {self.view!r}{_suggest(self.view, _core.VIEW_MODES)}")
         td.kind = _core.TEAM_KINDS[self.kind]
-        td.goalie = int(self.goalie)
+        td.goalie = _core.check_int(self.goalie, "goalie")
         td.view_mode = _core.VIEW_MODES[self.view]
-        td.switch_interval_cycles = int(self.switch_interval_cycles)
+        td.switch_interval_cycles = _core.check_int(self.switch_interval_cycles, "switch_interval_cycles")
         rec = self.kind == "external" if self.record_outcomes is None else bool(self.record_outcomes)
         td.record_outcomes = int(rec)
         td.perfect_vision = int(bool(self.perfect_vision))
-        td.t_lim_cycles = int(self.t_lim_cycles)
-        td.sample_cycles = int(self.sample_cycles)
+        td.t_lim_cycles = _core.check_int(self.t_lim_cycles, "t_lim_cycles")
+        td.sample_cycles = _core.check_int(self.sample_cycles, "sample_cycles")
         if self.active is not None:
             mask = 0
             for f in self.active:
-                if not 0 <= int(f) < _core.TEAM_SIZE:
-                    raise ValueError(f"active position {f} outside 0..10")
-                mask |= 1 << int(f)
+                f = _core.check_int(f, "active position", 0, _core.TEAM_SIZE - 1)
+                mask |= 1 << f
             if mask == 0:
                 raise ValueError("a team needs at least one active position")
             td.active = mask
@@ -139,42 +143,57 @@ class RunResult:
     decisions: np.ndarray = field(repr=False, default=None)  # structured array view, len n_decisions
 
 
-_REASONS = ("cycles", "decision", "game_over")
-
-
 class Match:
-    """One game between two teams in the core."""
+    """One game between two teams in the core (a context manager: ``with Match(...) as m:`` closes it)."""
 
     def __init__(self, home: Team | str = "random", away: Team | str = "random", *, preset: str = "rcss-1998",
                  params: Mapping[str, float] | _core.Params | None = None, seed: int = 0, record: bool = False,
                  start_before_kick_off: bool = False):
         home = Team(home) if isinstance(home, str) else home
         away = Team(away) if isinstance(away, str) else away
+        if preset not in _core.PRESETS:
+            raise ValueError(f"unknown preset {preset!r}; choose one of {', '.join(_core.PRESETS)}"
+                             f"{_suggest(preset, _core.PRESETS)}")
         d = _core.new_match_def(preset)
-        if isinstance(params, _core.Params):
-            ctypes.memmove(ctypes.byref(d.params), ctypes.byref(params), ctypes.sizeof(params))
-        else:
-            p = make_params(preset, params)
-            ctypes.memmove(ctypes.byref(d.params), ctypes.byref(p), ctypes.sizeof(p))
+        _core.set_params(d, params if isinstance(params, _core.Params) else make_params(preset, params))
         # Default formations and targets follow the pitch's size.
         scale = (d.params.pitch_length / 105.0, d.params.pitch_width / 68.0)
         for k, team in enumerate((home, away)):
             team.fill(d.team[k], scale)
-        d.seed = int(seed) & 0xFFFFFFFFFFFFFFFF
+        d.seed = _core.check_int(seed, "seed", 0, _core.UINT64_MAX)
         d.record = int(bool(record))
         d.start_before_kick_off = int(bool(start_before_kick_off))
         self.teams = (home, away)
         self.preset = preset
         self._def = d
         self._handle = _core.MatchHandle(d)
-        self._state = _core.state_struct(self._handle)
-        self._decisions = np.ctypeslib.as_array(_core.decisions_struct(self._handle)).view(_core.DECISION_DTYPE)
-        self._decisions.flags.writeable = False
+        self._state = self._handle.state()
+        self._decisions = self._handle.decisions()
         self._run_info = _core.RunInfo()
         self._actions = np.zeros(_core.NUM_PLAYERS, np.int32)
         self._features = np.zeros(_core.NUM_PLAYERS, np.int32)
         self._cmd_buf = None
         self.state = MatchState(self._state)
+
+    # ---- closing ----
+    def close(self) -> None:
+        """Releases the match in the core (idempotent); afterwards its methods and ``state`` raise."""
+        if self._handle is _core.CLOSED:
+            return
+        self._handle = _core.CLOSED
+        self._state = _core.CLOSED
+        self._decisions = None
+        self.state._close()
+
+    @property
+    def closed(self) -> bool:
+        return self._handle is _core.CLOSED
+
+    def __enter__(self) -> "Match":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
     # ---- basic facts ----
     @property
@@ -199,7 +218,7 @@ class Match:
 
     @property
     def hash(self) -> int:
-        return int(_core.lib.tp_match_hash(self._handle.ptr))
+        return self._handle.hash()
 
     # ---- running ----
     @staticmethod
@@ -210,54 +229,57 @@ class Match:
     def step(self, commands: np.ndarray | None = None, cycles: int | None = None) -> None:
         """Runs cycles with a command buffer [n, 22] (or, for native teams only, ``commands=None``)."""
         if commands is None:
-            n = 1 if cycles is None else int(cycles)
-            _core.lib.tp_match_step(self._handle.ptr, None, n)
+            self._handle.step(None, 1 if cycles is None else cycles)
             return
         buf = np.ascontiguousarray(commands, _core.COMMAND_DTYPE)
         if buf.ndim == 1:
             buf = buf.reshape(1, -1)
         if buf.ndim != 2 or buf.shape[1] != _core.NUM_PLAYERS:
             raise ValueError(f"commands must have shape (n_cycles, 22), got {buf.shape}")
-        n = buf.shape[0] if cycles is None else int(cycles)
-        if n > buf.shape[0]:
-            raise ValueError(f"cycles={n} but the buffer holds {buf.shape[0]}")
-        _core.lib.tp_match_step(self._handle.ptr, buf.ctypes.data, n)
+        n = buf.shape[0] if cycles is None else _core.check_int(cycles, "cycles", 0, buf.shape[0])
+        self._handle.step(buf, n)
 
     def run(self, max_cycles: int = 1 << 30) -> RunResult:
         """Runs with the teams' brains until a decision is pending, max_cycles have run, or the game ends."""
         info = self._run_info
-        _core.lib.tp_match_run(self._handle.ptr, int(max_cycles), ctypes.byref(info))
-        return RunResult(_REASONS[info.reason], info.cycles_run, info.n_decisions, info.n_outcomes,
+        self._handle.run(max_cycles, info)
+        return RunResult(_core.RUN_REASONS[info.reason], info.cycles_run, info.n_decisions, info.n_outcomes,
                          self._decisions[:info.n_decisions])
 
     def run_raw(self, max_cycles: int = 1 << 30) -> _core.RunInfo:
         """:meth:`run` without building a result object (the decision loop's fast path)."""
-        _core.lib.tp_match_run(self._handle.ptr, max_cycles, ctypes.byref(self._run_info))
+        self._handle.run(max_cycles, self._run_info)
         return self._run_info
 
     @property
     def decisions(self) -> np.ndarray:
         """All 22 decision slots (structured, read-only); the first ``n_decisions`` of the last run are live."""
+        if self._decisions is None:
+            raise CoreError("TP_ERR_STATE", "the match is closed")
         return self._decisions
 
     def decide(self, actions: Sequence[int], features: Sequence[int] | None = None) -> None:
         """Answers the pending decisions in order (actions index the team's targets)."""
         n = len(actions)
         if n > _core.NUM_PLAYERS:
-            raise ValueError("more answers than players")
-        self._actions[:n] = actions
-        if features is not None:
-            self._features[:n] = features
+            raise ValueError(f"more answers ({n}) than players ({_core.NUM_PLAYERS})")
+        if isinstance(actions, np.ndarray) or isinstance(features, np.ndarray):
+            _core.int32_array(actions, "actions", self._actions, n)     # numpy would wrap other integer dtypes
+            _core.int32_array(0 if features is None else features, "features", self._features, n)
         else:
-            self._features[:n] = 0
-        _core.lib.tp_match_decide(self._handle.ptr, n, self._actions.ctypes.data, self._features.ctypes.data)
+            try:
+                self._actions[:n] = actions
+                self._features[:n] = 0 if features is None else features
+            except (OverflowError, TypeError, ValueError) as e:
+                raise ValueError(f"actions and features must be integers within [{_core.INT32_MIN}, "
+                                 f"{_core.INT32_MAX}]: {' '.join(str(e).split())}") from None
+        self._handle.decide(n, self._actions, self._features)
 
     def pass_attributes(self, k: int) -> np.ndarray:
         """The [n_targets, 200] pass attributes of pending decision k."""
-        n_targets = int(self._decisions[k]["n_targets"])
-        out = np.zeros((n_targets, _core.NUM_PASS_ATTRS), np.float32)
-        _core.lib.tp_match_pass_attrs(self._handle.ptr, k, out.ctypes.data, out.size)
-        return out
+        out = np.zeros((_core.MAX_TARGETS, _core.NUM_PASS_ATTRS), np.float32)
+        self._handle.pass_attrs(k, out)            # the core checks that decision k is pending
+        return out[:int(self.decisions[k]["n_targets"])]
 
     def play(self, decide=None) -> tuple[int, int]:
         """Plays the game to its end. ``decide(match, decisions) -> actions`` answers external teams."""
@@ -273,88 +295,64 @@ class Match:
     # ---- what happened ----
     def events(self, capacity: int = 4096) -> np.ndarray:
         """Takes the queued events (structured array: cycle, kind, team, player, mode, x, y)."""
-        chunks = []
-        n = ctypes.c_int32()
-        while True:
-            buf = np.zeros(capacity, _core.EVENT_DTYPE)
-            _core.lib.tp_match_events(self._handle.ptr, buf.ctypes.data, capacity, ctypes.byref(n))
-            chunks.append(buf[:n.value])
-            if n.value < capacity:
-                break
-        return np.concatenate(chunks)
+        return self._handle.events(capacity)
 
     def outcomes(self, capacity: int = 256) -> np.ndarray:
         """Takes the closed action-outcome records (structured array, see tp_outcome)."""
-        chunks = []
-        n = ctypes.c_int32()
-        while True:
-            buf = np.zeros(capacity, _core.OUTCOME_DTYPE)
-            _core.lib.tp_match_outcomes(self._handle.ptr, buf.ctypes.data, capacity, ctypes.byref(n))
-            chunks.append(buf[:n.value])
-            if n.value < capacity:
-                break
-        return np.concatenate(chunks)
+        return self._handle.outcomes(capacity)
 
     def recording(self) -> np.ndarray:
         """Every recorded frame so far (needs ``record=True``)."""
-        n, total = ctypes.c_int32(), ctypes.c_int32()
-        _core.lib.tp_match_recording(self._handle.ptr, 0, None, 0, ctypes.byref(n), ctypes.byref(total))
-        buf = np.zeros(total.value, _core.FRAME_DTYPE)
-        if total.value:
-            _core.lib.tp_match_recording(self._handle.ptr, 0, buf.ctypes.data, total.value, ctypes.byref(n),
-                                         ctypes.byref(total))
-        return buf
+        return self._handle.recording()
 
     def world_model(self, player: int) -> dict:
         """A copy of one player's world model (field frame)."""
-        wm = _core.WorldModel()
-        _core.lib.tp_match_world_model(self._handle.ptr, int(player), ctypes.byref(wm))
+        wm = self._handle.world_model(player)
         return {
             "self_pos": np.array(wm.self_pos), "self_body": wm.self_body, "self_neck": wm.self_neck,
             "ball_pos": np.array(wm.ball_pos), "ball_vel": np.array(wm.ball_vel), "ball_conf": wm.ball_conf,
             "ball_seen_cycle": wm.ball_seen_cycle,
-            "player_pos": np.ctypeslib.as_array(wm.player_pos).copy(),
-            "player_conf": np.ctypeslib.as_array(wm.player_conf).copy(),
-            "player_seen_cycle": np.ctypeslib.as_array(wm.player_seen_cycle).copy(),
+            "player_pos": np.array(wm.player_pos), "player_conf": np.array(wm.player_conf),
+            "player_seen_cycle": np.array(wm.player_seen_cycle),
             "sights": wm.sights,
         }
 
     def world_models(self, players, out: np.ndarray | None = None) -> np.ndarray:
         """The world models of several players in one call (structured array of tp_world_model, field frame);
         pass `out` (a buffer of WORLD_MODEL_DTYPE) to have it refilled in place."""
-        idx = np.ascontiguousarray(players, np.int32)
+        idx = np.zeros(len(players), np.int32)
+        _core.int32_array(players, "players", idx, len(idx))
         if out is None:
             out = np.zeros(len(idx), _core.WORLD_MODEL_DTYPE)
         elif out.dtype != _core.WORLD_MODEL_DTYPE or len(out) < len(idx) or not out.flags.c_contiguous:
             raise ValueError("out must be a contiguous WORLD_MODEL_DTYPE buffer at least as long as players")
-        _core.lib.tp_match_world_models(self._handle.ptr, idx.ctypes.data, len(idx), out.ctypes.data)
+        self._handle.world_models(idx, out)
         return out[:len(idx)]
 
     def targets(self, team: int) -> np.ndarray:
         """A team's kick targets (its actions), team frame, [n_targets, 2]."""
-        td = self._def.team[int(team)]
+        td = self._def.team[_core.check_int(team, "team", 0, 1)]
         return np.array([[td.targets[k][0], td.targets[k][1]] for k in range(td.n_targets)], np.float32)
 
     def set_pass_model(self, team: int, nodes: np.ndarray | None) -> None:
         """Loads a pass-evaluation tree (structured array of tp_pass_model_node) for one team; None removes it."""
         if nodes is None or len(nodes) == 0:
-            _core.lib.tp_match_set_pass_model(self._handle.ptr, int(team), None, 0)
+            self._handle.set_pass_model(team, None)
             return
-        buf = np.ascontiguousarray(nodes, _core.PASS_NODE_DTYPE)
-        _core.lib.tp_match_set_pass_model(self._handle.ptr, int(team), buf.ctypes.data, len(buf))
+        self._handle.set_pass_model(team, np.ascontiguousarray(nodes, _core.PASS_NODE_DTYPE))
 
     # ---- the trainer (constructed scenarios) ----
     def place_ball(self, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> None:
-        _core.lib.tp_match_trainer_ball(self._handle.ptr, x, y, vx, vy)
+        self._handle.trainer_ball(x, y, vx, vy)
 
     def place_player(self, player: int, x: float, y: float, vx: float = 0.0, vy: float = 0.0,
                      body: float = 0.0) -> None:
-        _core.lib.tp_match_trainer_player(self._handle.ptr, int(player), x, y, vx, vy, body)
+        self._handle.trainer_player(player, x, y, vx, vy, body)
 
     def set_play_mode(self, mode: str, team: int = -1) -> None:
-        if mode not in _core.MODE:
-            raise ValueError(f"unknown play mode {mode!r}{_suggest(mode, _core.MODE)}")
-        _core.lib.tp_match_trainer_mode(self._handle.ptr, _core.MODE[mode], int(team))
+        if not isinstance(mode, str) or mode not in _core.MODE:
+            raise ValueError(f"unknown play mode {mode!r}{_suggest(str(mode), _core.MODE)}")
+        self._handle.trainer_mode(_core.MODE[mode], team)
 
 
 class MatchState:
@@ -369,7 +367,12 @@ class MatchState:
         for name in self._ARRAYS:
             setattr(self, name, _core.view(getattr(st, name)))
 
+    def _close(self) -> None:
+        for name in self._ARRAYS:
+            delattr(self, name)
+        self._st = _core.CLOSED
+
     def __getattr__(self, name):
-        if name in MatchState._SCALARS:
-            return getattr(self._st, name)
+        if name in MatchState._SCALARS or name in MatchState._ARRAYS:
+            return getattr(self._st, name)     # after close: the closed handle raises
         raise AttributeError(name)

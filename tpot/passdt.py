@@ -80,17 +80,17 @@ class DrillConfig:
         if self.target_mode not in TARGET_MODES:
             raise ValueError(f"unknown target mode {self.target_mode!r}; choose one of {', '.join(TARGET_MODES)}")
         d = _core.new_drill_def(self.preset)
-        d.seed = int(self.seed) & 0xFFFFFFFFFFFFFFFF
+        d.seed = _core.check_int(self.seed, "seed", 0, _core.UINT64_MAX)
         if self.n_mates is not None:
-            d.n_mates_min, d.n_mates_max = (int(v) for v in self.n_mates)
+            d.n_mates_min, d.n_mates_max = (_core.check_int(v, "n_mates") for v in self.n_mates)
         if self.n_opps is not None:
-            d.n_opps_min, d.n_opps_max = (int(v) for v in self.n_opps)
+            d.n_opps_min, d.n_opps_max = (_core.check_int(v, "n_opps") for v in self.n_opps)
         if self.radius_m is not None:
-            d.radius = float(self.radius_m)
+            d.radius = _core.check_float(self.radius_m, "radius_m")
         if self.warmup_cycles is not None:
-            d.warmup_cycles = int(self.warmup_cycles)
+            d.warmup_cycles = _core.check_int(self.warmup_cycles, "warmup_cycles")
         if self.pressure_percent is not None:
-            d.pressure_percent = int(self.pressure_percent)
+            d.pressure_percent = _core.check_int(self.pressure_percent, "pressure_percent")
         d.target_mode = TARGET_MODES[self.target_mode]
         return d
 
@@ -132,8 +132,8 @@ def run_drills(config: DrillConfig | _core.DrillDef, n: int, *, first: int = 0, 
                chunk: int = DEFAULT_CHUNK, progress=None) -> Drills:
     """Runs n drills, numbered first.., in `workers` processes (1: in this process), `chunk` per call.
     The result does not depend on workers or chunk. progress: a tqdm-like object with update(k), or None."""
-    if n < 0 or first < 0:
-        raise ValueError(f"n = {n} and first = {first} must not be negative")
+    n = _core.check_int(n, "n", 0, 2 ** 63 - 1)
+    first = _core.check_int(first, "first", 0, 2 ** 63 - 1)
     if workers < 1 or chunk < 1:
         raise ValueError(f"workers = {workers} and chunk = {chunk} must be at least 1")
     d = config.drill_def() if isinstance(config, DrillConfig) else config

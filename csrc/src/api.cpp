@@ -1,5 +1,6 @@
 // api.cpp -- the extern "C" boundary: null checks, exceptions caught, statuses returned.
 #include <new>
+#include <type_traits>
 
 #include "match.hpp"
 #include "tpot/tpot.h"
@@ -24,14 +25,17 @@ using tp::Match;
 
 namespace {
 
-// Runs f (returning true on success) on a match; a false result is TP_ERR_ARG with the match's message
-// unless f chose another status; exceptions become statuses, never cross the boundary.
+// Runs f on a match: f returns a status, or true on success and false for TP_ERR_ARG, with the match's
+// message; exceptions become statuses, never cross the boundary.
 template <class F>
-tp_status guarded(tp_match *h, F f, tp_status on_false = TP_ERR_ARG) {
+tp_status guarded(tp_match *h, F f) {
     if (!h) return TP_ERR_NULL;
     try {
         h->m.err[0] = 0;
-        return f(h->m) ? TP_OK : on_false;
+        if constexpr (std::is_same_v<decltype(f(h->m)), bool>)
+            return f(h->m) ? TP_OK : TP_ERR_ARG;
+        else
+            return f(h->m);
     } catch (const std::bad_alloc &) {
         tp::fmt(h->m.err, sizeof h->m.err, "out of memory");
         return TP_ERR_MEMORY;
@@ -43,49 +47,50 @@ tp_status guarded(tp_match *h, F f, tp_status on_false = TP_ERR_ARG) {
 
 bool valid_preset(int32_t p) { return p == TP_PRESET_RCSS1998 || p == TP_PRESET_RCSS19; }
 
+// The calls' preconditions on the match's state (TP_ERR_STATE) and on index arguments (TP_ERR_RANGE),
+// checked here so that each failure gets its own status; the rest of the validation, and the work, is
+// the match's (TP_ERR_ARG).
+template <class... A>
+tp_status refuse(Match &m, tp_status status, const char *f, A... a) {
+    m.fail(f, a...);
+    return status;
+}
+tp_status ok_or_arg(bool ok) { return ok ? TP_OK : TP_ERR_ARG; }
+
+tp_status step_state(Match &m) {
+    if (m.n_pending > 0 || m.n_resume > 0)
+        return refuse(m, TP_ERR_STATE,
+                      "%d decisions are pending: answer them with tp_match_decide and continue with tp_match_run",
+                      m.n_pending > 0 ? m.n_pending : m.n_resume);
+    for (int t = 0; t < 2; ++t)
+        if (m.team[t].def.kind == TP_TEAM_EXTERNAL)
+            return refuse(m, TP_ERR_STATE, "team %d is of kind external: its decisions need tp_match_run", t);
+    if (m.st.game_over) return refuse(m, TP_ERR_STATE, "the game is over (cycle %d)", m.st.cycle);
+    return TP_OK;
+}
+
+tp_status run_state(Match &m) {
+    for (int t = 0; t < 2; ++t)
+        if (m.team[t].def.kind == TP_TEAM_COMMANDS)
+            return refuse(m, TP_ERR_STATE, "team %d is of kind commands: drive it with tp_match_step", t);
+    if (m.n_pending > 0)
+        return refuse(m, TP_ERR_STATE, "%d decisions are pending: answer them with tp_match_decide first",
+                      m.n_pending);
+    return TP_OK;
+}
+
+tp_status player_index(Match &m, int32_t i, const char *what) {
+    if (i < 0 || i >= TP_NUM_PLAYERS)
+        return refuse(m, TP_ERR_RANGE, "%s %d out of range 0..%d", what, i, TP_NUM_PLAYERS - 1);
+    return TP_OK;
+}
+
 }  // namespace
 
 extern "C" {
 
 TP_API int32_t tp_abi_version(void) { return TP_ABI_VERSION; }
 TP_API const char *tp_version_string(void) { return TPOT_VERSION; }
-
-TP_API const char *tp_status_name(tp_status s) {
-    switch (s) {
-#define TP_X_(name, value, summary) case name: return #name;
-        TP_STATUS_LIST(TP_X_)
-#undef TP_X_
-    }
-    return "TP_UNKNOWN";
-}
-
-TP_API const char *tp_mode_name(int32_t mode) {
-    switch (mode) {
-#define TP_X_(name, value, text) case value: return text;
-        TP_MODE_LIST(TP_X_)
-#undef TP_X_
-    }
-    return "unknown";
-}
-
-TP_API size_t tp_sizeof(int32_t which) {
-    switch (which) {
-    case TP_SIZEOF_PARAMS: return sizeof(tp_params);
-    case TP_SIZEOF_TEAM_DEF: return sizeof(tp_team_def);
-    case TP_SIZEOF_MATCH_DEF: return sizeof(tp_match_def);
-    case TP_SIZEOF_STATE: return sizeof(tp_state);
-    case TP_SIZEOF_COMMAND: return sizeof(tp_command);
-    case TP_SIZEOF_EVENT: return sizeof(tp_event);
-    case TP_SIZEOF_RUN_INFO: return sizeof(tp_run_info);
-    case TP_SIZEOF_DECISION: return sizeof(tp_decision);
-    case TP_SIZEOF_OUTCOME: return sizeof(tp_outcome);
-    case TP_SIZEOF_FRAME: return sizeof(tp_frame);
-    case TP_SIZEOF_WORLD_MODEL: return sizeof(tp_world_model);
-    case TP_SIZEOF_DRILL_DEF: return sizeof(tp_drill_def);
-    case TP_SIZEOF_PASS_MODEL_NODE: return sizeof(tp_pass_model_node);
-    default: return 0;
-    }
-}
 
 TP_API int32_t tp_param_count(void) { return tp::param_count(); }
 
@@ -147,21 +152,43 @@ TP_API const tp_state *tp_match_state(const tp_match *h) { return h ? &h->m.st :
 TP_API uint64_t tp_match_hash(const tp_match *h) { return h ? h->m.hash() : 0; }
 
 TP_API tp_status tp_match_step(tp_match *h, const tp_command *cmds, int32_t n_cycles) {
-    return guarded(h, [&](Match &m) { return m.step(cmds, n_cycles); });
+    return guarded(h, [&](Match &m) {
+        tp_status s = step_state(m);
+        return s != TP_OK ? s : ok_or_arg(m.step(cmds, n_cycles));
+    });
 }
 
 TP_API tp_status tp_match_run(tp_match *h, int32_t max_cycles, tp_run_info *info) {
-    return guarded(h, [&](Match &m) { return m.run(max_cycles, info); });
+    return guarded(h, [&](Match &m) {
+        tp_status s = run_state(m);
+        return s != TP_OK ? s : ok_or_arg(m.run(max_cycles, info));
+    });
 }
 
 TP_API const tp_decision *tp_match_decisions(const tp_match *h) { return h ? h->m.decisions : nullptr; }
 
 TP_API tp_status tp_match_decide(tp_match *h, int32_t n, const int32_t *actions, const int32_t *features) {
-    return guarded(h, [&](Match &m) { return m.decide(n, actions, features); });
+    return guarded(h, [&](Match &m) {
+        if (m.n_pending == 0 && n != 0)
+            return refuse(m, TP_ERR_STATE, "%d decisions are pending, but %d answers were given", 0, n);
+        if (n == m.n_pending && actions)
+            for (int k = 0; k < n; ++k) {
+                const tp_decision &d = m.decisions[k];
+                if (actions[k] < 0 || actions[k] >= d.n_targets)
+                    return refuse(m, TP_ERR_RANGE, "decision %d (player %d): action %d outside 0..%d", k, d.player,
+                                  actions[k], d.n_targets - 1);
+            }
+        return ok_or_arg(m.decide(n, actions, features));
+    });
 }
 
 TP_API tp_status tp_match_pass_attrs(tp_match *h, int32_t k, float *out, int32_t capacity) {
-    return guarded(h, [&](Match &m) { return m.pass_attrs(k, out, capacity); });
+    return guarded(h, [&](Match &m) {
+        if (m.n_pending <= 0) return refuse(m, TP_ERR_STATE, "decision %d is not pending (0 pending)", k);
+        if (k < 0 || k >= m.n_pending)
+            return refuse(m, TP_ERR_RANGE, "decision %d is not pending (%d pending)", k, m.n_pending);
+        return ok_or_arg(m.pass_attrs(k, out, capacity));
+    });
 }
 
 TP_API tp_status tp_match_events(tp_match *h, tp_event *buf, int32_t cap, int32_t *n_out) {
@@ -197,7 +224,10 @@ TP_API tp_status tp_match_outcomes(tp_match *h, tp_outcome *buf, int32_t cap, in
 }
 
 TP_API tp_status tp_match_set_pass_model(tp_match *h, int32_t team, const tp_pass_model_node *nodes, int32_t n) {
-    return guarded(h, [&](Match &m) { return m.set_pass_model(team, nodes, n); });
+    return guarded(h, [&](Match &m) {
+        if (team < 0 || team > 1) return refuse(m, TP_ERR_RANGE, "team %d outside 0..1", team);
+        return ok_or_arg(m.set_pass_model(team, nodes, n));
+    });
 }
 
 TP_API tp_status tp_match_trainer_ball(tp_match *h, float x, float y, float vx, float vy) {
@@ -205,34 +235,45 @@ TP_API tp_status tp_match_trainer_ball(tp_match *h, float x, float y, float vx, 
 }
 
 TP_API tp_status tp_match_trainer_player(tp_match *h, int32_t i, float x, float y, float vx, float vy, float body) {
-    return guarded(h, [&](Match &m) { return m.trainer_player(i, x, y, vx, vy, body); });
+    return guarded(h, [&](Match &m) {
+        tp_status s = player_index(m, i, "player index");
+        if (s != TP_OK) return s;
+        if (!m.st.player_active[i]) return refuse(m, TP_ERR_STATE, "player %d is not on the pitch", i);
+        return ok_or_arg(m.trainer_player(i, x, y, vx, vy, body));
+    });
 }
 
 TP_API tp_status tp_match_trainer_mode(tp_match *h, int32_t mode, int32_t team) {
-    return guarded(h, [&](Match &m) { return m.trainer_mode(mode, team); });
+    return guarded(h, [&](Match &m) {
+        if (mode < 0 || mode >= TP_MODE_COUNT)
+            return refuse(m, TP_ERR_RANGE, "play mode %d is not a tp_mode (0..%d)", mode, TP_MODE_COUNT - 1);
+        if (m.st.game_over) return refuse(m, TP_ERR_STATE, "the game is over");
+        return ok_or_arg(m.trainer_mode(mode, team));
+    });
 }
 
 TP_API tp_status tp_match_world_model(const tp_match *h, int32_t player, tp_world_model *out) {
     auto *mh = const_cast<tp_match *>(h);
     return guarded(mh, [&](Match &m) {
-        if (!out) return m.fail("out is null");
-        if (player < 0 || player >= TP_NUM_PLAYERS)
-            return m.fail("player index %d out of range 0..%d", player, TP_NUM_PLAYERS - 1);
+        if (!out) return refuse(m, TP_ERR_NULL, "out is null");
+        tp_status s = player_index(m, player, "player index");
+        if (s != TP_OK) return s;
         m.world_model_copy(player, out);
-        return true;
+        return TP_OK;
     });
 }
 
 TP_API tp_status tp_match_world_models(const tp_match *h, const int32_t *players, int32_t n, tp_world_model *out) {
     auto *mh = const_cast<tp_match *>(h);
     return guarded(mh, [&](Match &m) {
-        if (n < 0 || n > 1 << 20) return m.fail("n %d outside 0..%d", n, 1 << 20);
-        if (n > 0 && (!players || !out)) return m.fail("players and out must not be null");
+        if (n < 0 || n > 1 << 20) return refuse(m, TP_ERR_RANGE, "n %d outside 0..%d", n, 1 << 20);
+        if (n > 0 && (!players || !out)) return refuse(m, TP_ERR_NULL, "players and out must not be null");
         for (int k = 0; k < n; ++k)
             if (players[k] < 0 || players[k] >= TP_NUM_PLAYERS)
-                return m.fail("players[%d] = %d out of range 0..%d", k, players[k], TP_NUM_PLAYERS - 1);
+                return refuse(m, TP_ERR_RANGE, "players[%d] = %d out of range 0..%d", k, players[k],
+                              TP_NUM_PLAYERS - 1);
         for (int k = 0; k < n; ++k) m.world_model_copy(players[k], out + k);
-        return true;
+        return TP_OK;
     });
 }
 

@@ -7,8 +7,12 @@ namespace tp {
 
 namespace {
 const char *kind_name(int k) {
-    static const char *names[] = {"commands", "idle", "random", "switching", "forward", "external"};
-    return k >= 0 && k <= 5 ? names[k] : "?";
+    switch (k) {
+#define TP_X_(name, value, text) case value: return text;
+        TP_TEAM_KIND_LIST(TP_X_)
+#undef TP_X_
+    }
+    return "?";
 }
 bool in_range(float v, float lo, float hi) { return v >= lo && v <= hi; }
 }  // namespace

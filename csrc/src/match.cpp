@@ -34,8 +34,8 @@ void default_team(tp_team_def &t, const tp_params &p) {
 }
 
 bool validate_team(const tp_team_def &t, int k, const tp_params &p, char *err, size_t n) {
-    if (t.kind < TP_TEAM_COMMANDS || t.kind > TP_TEAM_EXTERNAL) {
-        fmt(err, n, "team %d: kind %d is not a tp_team_kind (0..5)", k, t.kind); return false;
+    if (t.kind < 0 || t.kind >= TP_TEAM_KIND_COUNT) {
+        fmt(err, n, "team %d: kind %d is not a tp_team_kind (0..%d)", k, t.kind, TP_TEAM_KIND_COUNT - 1); return false;
     }
     if (t.goalie < -1 || t.goalie >= TP_TEAM_SIZE) {
         fmt(err, n, "team %d: goalie %d outside -1..10", k, t.goalie); return false;

@@ -35,6 +35,14 @@ extern "C" {
 #define TP_MAX_TARGETS 16       /* most kick targets (actions) a team may have */
 #define TP_NUM_PASS_ATTRS 200   /* attributes of one pass evaluation (see tp_match_pass_attrs) */
 #define TP_ERROR_LEN 256        /* bytes of a last-error message, terminator included */
+/* The numbers above, for the enum table (as enum "tp_limit"): X(constant, value, name). */
+#define TP_LIMIT_LIST(X)                               \
+    X(TP_ABI_VERSION, TP_ABI_VERSION, "abi_version")   \
+    X(TP_TEAM_SIZE, TP_TEAM_SIZE, "team_size")         \
+    X(TP_NUM_PLAYERS, TP_NUM_PLAYERS, "num_players")   \
+    X(TP_MAX_TARGETS, TP_MAX_TARGETS, "max_targets")   \
+    X(TP_NUM_PASS_ATTRS, TP_NUM_PASS_ATTRS, "num_pass_attrs") \
+    X(TP_ERROR_LEN, TP_ERROR_LEN, "error_len")
 
 /* ------------------------------------------------------------------------------------------------ */
 /* Status codes: X(name, value, summary). */
@@ -53,16 +61,73 @@ typedef enum tp_status {
 #undef TP_X_
 } tp_status;
 
-TP_API int32_t tp_abi_version(void);                 /* TP_ABI_VERSION the library was built with */
-TP_API const char *tp_version_string(void);          /* e.g. "0.1.0" */
-TP_API const char *tp_status_name(tp_status status); /* "TP_ERR_RANGE"; "TP_UNKNOWN" for other values */
-TP_API size_t tp_sizeof(int32_t which);              /* size of a public struct (tp_sizeof_kind); 0 if unknown */
+TP_API int32_t tp_abi_version(void);                    /* TP_ABI_VERSION the library was built with */
+TP_API const char *tp_version_string(void);             /* e.g. "0.1.0" */
+TP_API const char *tp_status_name(tp_status status);    /* "TP_ERR_RANGE"; "TP_UNKNOWN" for other values */
+TP_API const char *tp_status_message(tp_status status); /* "value out of range"; "unknown status" otherwise */
+TP_API size_t tp_sizeof(int32_t which);                 /* size of a public struct (tp_sizeof_kind); 0 if unknown */
+
+/* The structs that cross the ABI, for tp_sizeof and the field tables: X(kind, value, struct name). */
+#define TP_STRUCT_LIST(X)                                        \
+    X(TP_SIZEOF_PARAMS, 0, tp_params)                            \
+    X(TP_SIZEOF_TEAM_DEF, 1, tp_team_def)                        \
+    X(TP_SIZEOF_MATCH_DEF, 2, tp_match_def)                      \
+    X(TP_SIZEOF_STATE, 3, tp_state)                              \
+    X(TP_SIZEOF_COMMAND, 4, tp_command)                          \
+    X(TP_SIZEOF_EVENT, 5, tp_event)                              \
+    X(TP_SIZEOF_RUN_INFO, 6, tp_run_info)                        \
+    X(TP_SIZEOF_DECISION, 7, tp_decision)                        \
+    X(TP_SIZEOF_OUTCOME, 8, tp_outcome)                          \
+    X(TP_SIZEOF_FRAME, 9, tp_frame)                              \
+    X(TP_SIZEOF_WORLD_MODEL, 10, tp_world_model)                 \
+    X(TP_SIZEOF_DRILL_DEF, 11, tp_drill_def)                     \
+    X(TP_SIZEOF_PASS_MODEL_NODE, 12, tp_pass_model_node)         \
+    X(TP_SIZEOF_PARAM_INFO, 13, tp_param_info)                   \
+    X(TP_SIZEOF_ENUM_ITEM, 14, tp_enum_item)                     \
+    X(TP_SIZEOF_FIELD_INFO, 15, tp_field_info)                   \
+    X(TP_SIZEOF_STRUCT_INFO, 16, tp_struct_info)
 
 typedef enum tp_sizeof_kind {
-    TP_SIZEOF_PARAMS = 0, TP_SIZEOF_TEAM_DEF, TP_SIZEOF_MATCH_DEF, TP_SIZEOF_STATE, TP_SIZEOF_COMMAND,
-    TP_SIZEOF_EVENT, TP_SIZEOF_RUN_INFO, TP_SIZEOF_DECISION, TP_SIZEOF_OUTCOME, TP_SIZEOF_FRAME,
-    TP_SIZEOF_WORLD_MODEL, TP_SIZEOF_DRILL_DEF, TP_SIZEOF_PASS_MODEL_NODE
+#define TP_X_(name, value, type) name = value,
+    TP_STRUCT_LIST(TP_X_)
+#undef TP_X_
 } tp_sizeof_kind;
+
+/* ------------------------------------------------------------------------------------------------ */
+/* The ABI describes itself: every enum below is one X-macro list (X(constant, value, name)), and the
+ * library exports each item, each struct and each struct field, so that a binding lays out its
+ * structures and names its constants from the library it loaded and cannot disagree with it. */
+typedef struct tp_enum_item {
+    const char *type;      /* the enum: "tp_mode" */
+    const char *constant;  /* the C constant: "TP_MODE_KICK_IN" */
+    const char *name;      /* its name in Python and YAML: "kick_in" (tp_status: the message) */
+    int32_t value;
+    int32_t reserved;      /* 0 */
+} tp_enum_item;
+TP_API int32_t tp_enum_item_count(void);
+TP_API tp_status tp_enum_item_get(int32_t index, tp_enum_item *out); /* TP_ERR_RANGE past the end */
+
+typedef struct tp_struct_info {
+    const char *name;      /* "tp_state" */
+    int32_t size;          /* bytes (= tp_sizeof) */
+    int32_t align;         /* bytes */
+    int32_t first_field;   /* index of its first field in the field table */
+    int32_t n_fields;      /* its fields are first_field .. first_field + n_fields - 1, in declaration order */
+} tp_struct_info;
+TP_API int32_t tp_struct_count(void);
+TP_API tp_status tp_struct_info_get(int32_t index, tp_struct_info *out);
+
+typedef struct tp_field_info {
+    const char *owner;     /* the struct: "tp_state" */
+    const char *name;      /* "player_pos" */
+    const char *type;      /* element type: "f32", "f64", "i16", "i32", "u64", "str" or a struct ("tp_params") */
+    const char *unit;      /* "m", "m/cycle", "deg", "cycles", ... or "" */
+    int32_t offset;        /* bytes from the start of the struct */
+    int32_t size;          /* bytes, the whole array */
+    int32_t shape[2];      /* array extents: [22][2] -> {22, 2}, [16] -> {16, 0}, a scalar -> {0, 0} */
+} tp_field_info;
+TP_API int32_t tp_field_count(void);
+TP_API tp_status tp_field_info_get(int32_t index, tp_field_info *out);
 
 /* ------------------------------------------------------------------------------------------------ */
 /* Parameters: the soccer server's and the players'. The list, with units and ranges, is params.inc. */
@@ -74,9 +139,14 @@ typedef struct tp_params {
 #undef TP_PARAM
 } tp_params;
 
+#define TP_PRESET_LIST(X)                                                                          \
+    X(TP_PRESET_RCSS1998, 0, "rcss-1998") /* the server of the paper's era (4.x defaults as CMUnited encoded them) */ \
+    X(TP_PRESET_RCSS19, 1, "rcss-19")     /* rcssserver 19.0.0 defaults */
+
 typedef enum tp_preset {
-    TP_PRESET_RCSS1998 = 0, /* the server of the paper's era (4.x defaults as CMUnited encoded them) */
-    TP_PRESET_RCSS19 = 1    /* rcssserver 19.0.0 defaults */
+#define TP_X_(name, value, text) name = value,
+    TP_PRESET_LIST(TP_X_)
+#undef TP_X_
 } tp_preset;
 
 typedef struct tp_param_info {
@@ -98,16 +168,33 @@ TP_API tp_status tp_params_validate(const tp_params *params, char *err, size_t e
 
 /* ------------------------------------------------------------------------------------------------ */
 /* Teams and matches. */
+/* Team kinds. Every kind but commands and external is scripted: played wholly by the core, and offered
+ * to leagues under its name. */
+#define TP_TEAM_KIND_LIST(X)                                                                                \
+    X(TP_TEAM_COMMANDS, 0, "commands")   /* every player is driven by the command buffer of tp_match_step */ \
+    X(TP_TEAM_IDLE, 1, "idle")           /* players do nothing at all (tests) */                             \
+    X(TP_TEAM_RANDOM, 2, "random")       /* full skills; in possession it kicks to a uniformly random kick target */ \
+    X(TP_TEAM_SWITCHING, 3, "switching") /* all home positions on one side; passes up that side; forwards shoot */ \
+    X(TP_TEAM_FORWARD, 4, "forward")     /* full skills; kicks to the target nearest the opponent goal whose heur passes */ \
+    X(TP_TEAM_EXTERNAL, 5, "external")   /* full skills; each decision (which kick target) comes from the caller */
+
 typedef enum tp_team_kind {
-    TP_TEAM_COMMANDS = 0,  /* every player is driven by the command buffer of tp_match_step */
-    TP_TEAM_IDLE = 1,      /* players do nothing at all (tests) */
-    TP_TEAM_RANDOM = 2,    /* full skills; in possession it kicks to a uniformly random kick target */
-    TP_TEAM_SWITCHING = 3, /* all home positions on one side; passes up that side; forwards shoot */
-    TP_TEAM_FORWARD = 4,   /* full skills; kicks to the target nearest the opponent goal whose heur passes */
-    TP_TEAM_EXTERNAL = 5   /* full skills; each decision (which kick target) comes from the caller */
+#define TP_X_(name, value, text) name = value,
+    TP_TEAM_KIND_LIST(TP_X_)
+#undef TP_X_
+    TP_TEAM_KIND_COUNT
 } tp_team_kind;
 
-typedef enum tp_view_mode { TP_VIEW_NARROW = 0, TP_VIEW_NORMAL = 1, TP_VIEW_WIDE = 2 } tp_view_mode;
+#define TP_VIEW_MODE_LIST(X)           \
+    X(TP_VIEW_NARROW, 0, "narrow")     \
+    X(TP_VIEW_NORMAL, 1, "normal")     \
+    X(TP_VIEW_WIDE, 2, "wide")
+
+typedef enum tp_view_mode {
+#define TP_X_(name, value, text) name = value,
+    TP_VIEW_MODE_LIST(TP_X_)
+#undef TP_X_
+} tp_view_mode;
 
 typedef struct tp_team_def {
     int32_t kind;                   /* tp_team_kind */
@@ -195,13 +282,18 @@ TP_API uint64_t tp_match_hash(const tp_match *match);
 
 /* ------------------------------------------------------------------------------------------------ */
 /* Commands: one per player per cycle, as the soccer server takes them (one body command, plus a neck turn). */
+#define TP_COMMAND_KIND_LIST(X)                                                                          \
+    X(TP_CMD_NONE, 0, "none")   /* nothing (neck may still turn) */                                         \
+    X(TP_CMD_DASH, 1, "dash")   /* a = power in [power_min, power_max] */                                   \
+    X(TP_CMD_TURN, 2, "turn")   /* a = moment in [moment_min, moment_max] deg */                            \
+    X(TP_CMD_KICK, 3, "kick")   /* a = power in [0, power_max], b = direction relative to the body in [-180, 180] deg */ \
+    X(TP_CMD_CATCH, 4, "catch") /* goalie only: b = direction relative to the body in [-180, 180] deg */    \
+    X(TP_CMD_MOVE, 5, "move")   /* before kick-off and after a goal only: a, b = target x, y in the team frame, m */
+
 typedef enum tp_command_kind {
-    TP_CMD_NONE = 0,  /* nothing (neck may still turn) */
-    TP_CMD_DASH = 1,  /* a = power in [power_min, power_max] */
-    TP_CMD_TURN = 2,  /* a = moment in [moment_min, moment_max] deg */
-    TP_CMD_KICK = 3,  /* a = power in [0, power_max], b = direction relative to the body in [-180, 180] deg */
-    TP_CMD_CATCH = 4, /* goalie only: b = direction relative to the body in [-180, 180] deg */
-    TP_CMD_MOVE = 5   /* before kick-off and after a goal only: a, b = target x, y in the team frame, m */
+#define TP_X_(name, value, text) name = value,
+    TP_COMMAND_KIND_LIST(TP_X_)
+#undef TP_X_
 } tp_command_kind;
 
 typedef struct tp_command {
@@ -218,16 +310,21 @@ TP_API tp_status tp_match_step(tp_match *match, const tp_command *commands, int3
 
 /* ------------------------------------------------------------------------------------------------ */
 /* Events, queued as they happen and taken with tp_match_events. */
+#define TP_EVENT_KIND_LIST(X)                                                                            \
+    X(TP_EV_MODE, 0, "mode")         /* play mode changed: mode, team; x, y = ball */                       \
+    X(TP_EV_GOAL, 1, "goal")         /* team scored; player = last touch; x, y = where the ball crossed the line */ \
+    X(TP_EV_RESTART, 2, "restart")   /* a restart was awarded: mode = its kind, team = taker; x, y = ball placement */ \
+    X(TP_EV_TOUCH, 3, "touch")       /* the last touch changed: player, team */                             \
+    X(TP_EV_CATCH, 4, "catch")       /* a goalie caught the ball: player, team */                           \
+    X(TP_EV_OFFSIDE, 5, "offside")   /* player (of team) was offside; the free kick goes to the other team */ \
+    X(TP_EV_HALF, 6, "half")         /* a half ended: mode = the half that ended */                         \
+    X(TP_EV_KICK, 7, "kick")         /* a kick reached the ball: player, team */                            \
+    X(TP_EV_DECISION, 8, "decision") /* a decision was made: player, team; mode = the action */
+
 typedef enum tp_event_kind {
-    TP_EV_MODE = 0,    /* play mode changed: mode, team; x, y = ball */
-    TP_EV_GOAL = 1,    /* team scored; player = last touch; x, y = where the ball crossed the line */
-    TP_EV_RESTART = 2, /* a restart was awarded: mode = its kind, team = taker; x, y = ball placement */
-    TP_EV_TOUCH = 3,   /* the last touch changed: player, team */
-    TP_EV_CATCH = 4,   /* a goalie caught the ball: player, team */
-    TP_EV_OFFSIDE = 5, /* player (of team) was offside; the free kick goes to the other team */
-    TP_EV_HALF = 6,    /* a half ended: mode = the half that ended */
-    TP_EV_KICK = 7,    /* a kick reached the ball: player, team */
-    TP_EV_DECISION = 8 /* a decision was made: player, team; mode = the action */
+#define TP_X_(name, value, text) name = value,
+    TP_EVENT_KIND_LIST(TP_X_)
+#undef TP_X_
 } tp_event_kind;
 
 typedef struct tp_event {
@@ -240,10 +337,15 @@ TP_API tp_status tp_match_events(tp_match *match, tp_event *buf, int32_t capacit
 
 /* ------------------------------------------------------------------------------------------------ */
 /* Running with players' brains, decision points and action outcomes. */
+#define TP_RUN_REASON_LIST(X)                                                                \
+    X(TP_RUN_CYCLES, 0, "cycles")       /* max_cycles cycles ran */                             \
+    X(TP_RUN_DECISION, 1, "decision")   /* decisions are pending: answer them with tp_match_decide */ \
+    X(TP_RUN_GAME_OVER, 2, "game_over") /* the last half has ended */
+
 typedef enum tp_run_reason {
-    TP_RUN_CYCLES = 0,   /* max_cycles cycles ran */
-    TP_RUN_DECISION = 1, /* decisions are pending: answer them with tp_match_decide */
-    TP_RUN_GAME_OVER = 2 /* the last half has ended */
+#define TP_X_(name, value, text) name = value,
+    TP_RUN_REASON_LIST(TP_X_)
+#undef TP_X_
 } tp_run_reason;
 
 typedef struct tp_run_info {
@@ -289,11 +391,16 @@ TP_API tp_status tp_match_decide(tp_match *match, int32_t n, const int32_t *acti
 /* The pass attributes of pending decision k for each of its targets: out[n_targets][TP_NUM_PASS_ATTRS]. */
 TP_API tp_status tp_match_pass_attrs(tp_match *match, int32_t k, float *out, int32_t capacity);
 
+#define TP_OUTCOME_CASE_LIST(X)                                                                         \
+    X(TP_OUTCOME_OUT, 1, "out")       /* case 1: ball out of bounds (a goal included) at t + t_o */         \
+    X(TP_OUTCOME_RETURN, 2, "return") /* case 2: the ball came back to the player at t + t_r */             \
+    X(TP_OUTCOME_TLIM, 3, "t_lim")    /* case 3: still in play at t + t_lim */                              \
+    X(TP_OUTCOME_CUT, 4, "cut")       /* the half or the game ended first (treat as case 3 over the shorter window) */
+
 typedef enum tp_outcome_case {
-    TP_OUTCOME_OUT = 1,    /* case 1: ball out of bounds (a goal included) at t + t_o */
-    TP_OUTCOME_RETURN = 2, /* case 2: the ball came back to the player at t + t_r */
-    TP_OUTCOME_TLIM = 3,   /* case 3: still in play at t + t_lim */
-    TP_OUTCOME_CUT = 4     /* the half or the game ended first (treat as case 3 over the shorter window) */
+#define TP_X_(name, value, text) name = value,
+    TP_OUTCOME_CASE_LIST(TP_X_)
+#undef TP_X_
 } tp_outcome_case;
 
 /* One action and what the acting player observed after it, in its team frame at the time of the action. */
@@ -393,11 +500,32 @@ typedef struct tp_drill_def {
                                            1.5..4.5 m away, facing it, as possession starts in a game (20) */
 } tp_drill_def;
 
+/* failure: an opponent got it first, it came back to the passer, it went out (or was caught), or nothing
+ * happened within drill_max_cycles; success: a teammate got it first, or it reached the target. */
+#define TP_DRILL_LABEL_LIST(X)             \
+    X(TP_DRILL_FAILURE, 0, "failure")      \
+    X(TP_DRILL_SUCCESS, 1, "success")
+
 typedef enum tp_drill_label {
-    TP_DRILL_FAILURE = 0, /* an opponent got it first, it came back to the passer, it went out (or was
-                             caught), or nothing happened within drill_max_cycles */
-    TP_DRILL_SUCCESS = 1  /* a teammate got it first, or it reached the target */
+#define TP_X_(name, value, text) name = value,
+    TP_DRILL_LABEL_LIST(TP_X_)
+#undef TP_X_
 } tp_drill_label;
+
+/* Every enum of the ABI, for the enum table: X(enum type, its list). tp_sizeof_kind is the struct table's
+ * order (tp_struct_info_get(TP_SIZEOF_STATE) describes tp_state). */
+#define TP_ENUM_LIST(X)                        \
+    X(tp_limit, TP_LIMIT_LIST)                 \
+    X(tp_status, TP_STATUS_LIST)               \
+    X(tp_preset, TP_PRESET_LIST)               \
+    X(tp_team_kind, TP_TEAM_KIND_LIST)         \
+    X(tp_view_mode, TP_VIEW_MODE_LIST)         \
+    X(tp_mode, TP_MODE_LIST)                   \
+    X(tp_command_kind, TP_COMMAND_KIND_LIST)   \
+    X(tp_event_kind, TP_EVENT_KIND_LIST)       \
+    X(tp_run_reason, TP_RUN_REASON_LIST)       \
+    X(tp_outcome_case, TP_OUTCOME_CASE_LIST)   \
+    X(tp_drill_label, TP_DRILL_LABEL_LIST)
 
 TP_API tp_status tp_drill_def_default(tp_drill_def *def, int32_t preset);
 /* Runs n drills numbered first..first+n-1 (drill k's randomness depends only on seed and k).
