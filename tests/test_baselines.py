@@ -11,15 +11,16 @@ from tpot import _core
 from tpot.baselines import FORMAT, IQLConfig, IQLLearner, IQLSpec, forward_choice, grid_state, load_frozen_spec
 from tpot.game import play_game
 from tpot.match import Match, Team
-from tpot.teams import TEAM_KINDS, ScriptedSpec
+from tpot.league.kinds import TEAM_KINDS
+from tpot.teams import ScriptedSpec
 
 SHORT = {"half_cycles": 300}
 
 
 def kind_spec(kind, name, **fields):
-    """A spec as a league would build it from the registry."""
-    cls, fixed = TEAM_KINDS[kind]
-    return cls(name=name, **fixed, **fields)
+    """A spec as a league would build it from the table of team kinds."""
+    k = TEAM_KINDS[kind]
+    return k.spec(name=name, **k.fixed, **fields)
 
 
 # ---- the update rule -------------------------------------------------------------------------------
@@ -189,8 +190,13 @@ def test_a_frozen_table_plays_greedily_and_does_not_learn(tmp_path):
 
 # ---- the registry and the forward team -------------------------------------------------------------
 
-def test_the_kinds_are_registered_for_leagues():
-    assert TEAM_KINDS["iql"] == (IQLSpec, {})
+def test_the_kinds_are_in_the_leagues_table():
+    assert TEAM_KINDS["iql"].spec is IQLSpec and TEAM_KINDS["iql"].fixed == {}
+    assert TEAM_KINDS["iql"].table_format == FORMAT and TEAM_KINDS["iql"].load_frozen is load_frozen_spec
+    # every scripted kind of the core (its tp_team_kind enum) is a league kind, with nothing listed by hand
+    for kind in _core.SCRIPTED_KINDS:
+        assert TEAM_KINDS[kind].spec is ScriptedSpec and TEAM_KINDS[kind].fixed == {"kind": kind}
+    assert set(TEAM_KINDS) == {*_core.SCRIPTED_KINDS, "tpot-rl", "iql", "frozen"}
     fwd = kind_spec("forward", "fwd")
     assert isinstance(fwd, ScriptedSpec) and fwd.kind == "forward"
     res = play_game((kind_spec("iql", "iql", alpha=0.2).runtime(seed=0), fwd.runtime(seed=0)), params=SHORT,

@@ -546,3 +546,17 @@ def test_dry_run_prints_the_schedule_and_writes_nothing(league_dir):
         "  r002  pairing 0   repeat 1   learner vs random",
         "  r003  pairing 1   repeat 1    random vs learner"]
     assert sorted(p.name for p in league_dir.iterdir()) == ["league.yaml", "teams"]
+
+
+def test_validating_a_league_builds_no_runtime(monkeypatch):
+    from tpot.baselines import IQLRuntime
+    from tpot.teams import ScriptedRuntime, TPOTRuntime
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("validation built a runtime")
+
+    for cls in (ScriptedRuntime, TPOTRuntime, IQLRuntime):
+        monkeypatch.setattr(cls, "__init__", refuse)
+    for name in ("quickstart.yaml", "baselines.yaml", "paper-fig2b.yaml"):
+        league = load_league(ROOT / "tournaments" / name)
+        assert league.teams

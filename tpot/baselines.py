@@ -16,8 +16,8 @@ order; at the end of a game a transition with a reward but no s' is updated with
 
 Exploration is epsilon-greedy over all kick targets (no action filter, no action-dependent feature) on
 the same piecewise-linear schedule as TPOT-RL's. Tables are saved as versioned JSON (no pickle),
-written atomically. ``register_team_kind("iql", IQLSpec)`` makes the kind available to leagues; the
-team that always passes toward the opponent goal when it can is the core's native kind ``forward``;
+written atomically. Leagues know the kind as ``iql`` (:data:`tpot.league.kinds.TEAM_KINDS`); the team that
+always passes toward the opponent goal when it can is the core's native kind ``forward``;
 :func:`forward_choice` is its rule in Python (for teammates in :mod:`tpot.env`, and to test the core's).
 """
 
@@ -26,16 +26,15 @@ from __future__ import annotations
 import json
 import os
 import random
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 from typing import Sequence
 
 import numpy as np
 
 from . import _core
 from .learner import PAPER_SCHEDULE, Schedule, Stats, check_format, save_table
-from .match import DEFAULT_TARGETS, Team
-from .reward import RewardConfig
-from .teams import frozen_meta, register_team_kind
+from .match import Team
+from .teams import LearningSpec, frozen_meta
 
 __all__ = ["forward_choice", "IQLConfig", "IQLLearner", "IQLSpec", "IQLRuntime", "grid_state", "load_frozen_spec",
            "FORMAT", "FORMAT_VERSION"]
@@ -189,7 +188,7 @@ def grid_state(self_pos: Sequence[float], ball_pos: Sequence[float], grid: tuple
 
 
 @dataclass(frozen=True)
-class IQLSpec:
+class IQLSpec(LearningSpec):
     """An independent Q-learning team (the paper's "typical RL"): the grid, alpha, gamma, the exploration
     schedule, the reward's t_lim, phi and r_o, and the team's formation and kick targets (the actions)."""
 
@@ -208,14 +207,13 @@ class IQLSpec:
     view: str = "normal"
     frozen_from: str | None = None     # a saved table: the team plays it greedily and does not learn
 
+    TYPE = "iql"
+
     def __post_init__(self):
         g = tuple(int(v) for v in self.grid)
         if len(g) != 2 or min(g) < 1:
             raise ValueError(f"grid must be (nx, ny) with both at least 1, got {self.grid}")
         object.__setattr__(self, "grid", g)
-
-    def n_actions(self) -> int:
-        return len(self.targets) if self.targets is not None else len(DEFAULT_TARGETS)
 
     def n_states(self) -> int:
         return (self.grid[0] * self.grid[1]) ** 2
@@ -224,16 +222,23 @@ class IQLSpec:
         return IQLConfig(n_states=self.n_states(), n_actions=self.n_actions(), alpha=self.alpha, gamma=self.gamma,
                          schedule=Schedule(tuple(self.schedule)))
 
-    def reward_config(self, half_length: float = 52.5) -> RewardConfig:
-        return RewardConfig(t_lim=self.t_lim, phi=self.phi, half_length=half_length, **dict(self.r_o))
+    def check(self) -> None:
+        _iql_learner(self, 0, None)
 
     def runtime(self, seed: int = 0) -> "IQLRuntime":
         return IQLRuntime(self, seed=seed)
 
-    def to_dict(self) -> dict:
-        d = asdict(self)
-        d["type"] = "iql"
-        return d
+
+def _iql_learner(spec: IQLSpec, seed: int, learner: "IQLLearner | None") -> "IQLLearner":
+    """An IQL team's learner (new, given, or its frozen table), checked against the team."""
+    if learner is None and spec.frozen_from:
+        learner = IQLLearner.load(spec.frozen_from, seed=seed)
+    learner = learner or IQLLearner(spec.learner_config(), seed=seed)
+    c = learner.config
+    if (c.n_states, c.n_actions) != (spec.n_states(), spec.n_actions()):
+        raise ValueError(f"team {spec.name}: the table has {c.n_states} states x {c.n_actions} actions, the team "
+                         f"{spec.n_states()} x {spec.n_actions()}")
+    return learner
 
 
 class _Transition:
@@ -252,13 +257,7 @@ class IQLRuntime:
 
     def __init__(self, spec: IQLSpec, seed: int = 0, learner: IQLLearner | None = None):
         self.spec = spec
-        if learner is None and spec.frozen_from:
-            learner = IQLLearner.load(spec.frozen_from, seed=seed)
-        self.learner = learner or IQLLearner(spec.learner_config(), seed=seed)
-        c = self.learner.config
-        if (c.n_states, c.n_actions) != (spec.n_states(), spec.n_actions()):
-            raise ValueError(f"team {spec.name}: the table has {c.n_states} states x {c.n_actions} actions, the team "
-                             f"{spec.n_states()} x {spec.n_actions()}")
+        self.learner = _iql_learner(spec, seed, learner)
         self.learning = spec.frozen_from is None
         self.learner.learning = self.learning
         self.reward = spec.reward_config()
@@ -269,9 +268,7 @@ class IQLRuntime:
         self._half = (52.5, 34.0)
 
     def team(self) -> Team:
-        s = self.spec
-        return Team("external", formation=s.formation, targets=s.targets, goalie=s.goalie, view=s.view,
-                    record_outcomes=True, t_lim_cycles=s.t_lim, sample_cycles=s.sample_cycles, name=s.name)
+        return self.spec.team()
 
     def set_learning(self, on: bool) -> None:
         self.learning = on and self.spec.frozen_from is None
@@ -340,9 +337,6 @@ class IQLRuntime:
         """The tables with the team's spec in the metadata (between games: open transitions are not kept)."""
         self.learner.save(path, extra={"spec": self.spec.to_dict()})
 
-    def summary(self) -> dict:
-        return {}
-
 
 def load_frozen_spec(path: str | os.PathLike, name: str | None = None) -> IQLSpec:
     """A frozen IQL team from a saved table: its spec comes from the table's metadata."""
@@ -356,6 +350,3 @@ def load_frozen_spec(path: str | os.PathLike, name: str | None = None) -> IQLSpe
         if meta.get(k) is not None:
             meta[k] = tuple(tuple(x) for x in meta[k])
     return IQLSpec(**meta)
-
-
-register_team_kind("iql", IQLSpec)

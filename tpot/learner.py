@@ -25,7 +25,7 @@ import math
 import os
 import random
 import tempfile
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Sequence
 
@@ -101,8 +101,6 @@ class LearnerConfig:
 
 class Stats:
     """Per-partition counters: the paper's learning statistics."""
-
-    FIELDS = ("decisions", "reinforcements", "all_filtered")
 
     def __init__(self, m: int, n: int):
         self.decisions = np.zeros(m, np.int64)       # actions chosen
@@ -300,10 +298,3 @@ def empty_filter_fraction(n_actions: int, n_values: int, W: Sequence[int]) -> tu
     w = set(W)
     empty = sum(1 for v in itertools.product(range(n_values), repeat=n_actions) if not any(u in w for u in v))
     return empty, n_values ** n_actions
-
-
-def config_dict(config: LearnerConfig) -> dict:
-    d = asdict(config)
-    d["schedule"] = [list(p) for p in config.schedule.points]
-    d["W"] = list(config.W)
-    return d

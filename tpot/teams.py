@@ -1,19 +1,17 @@
 """Teams that play in a match: the scripted ones of the core, and TPOT-RL learners driven from Python.
 
-A *spec* says what a team is (plain data, what a league's YAML becomes and what a worker receives); a
-*runtime* (:func:`make_runtime`) is the live object with its learner, which plays game after game so
-that learning carries over. The TPOT-RL runtime answers the core's decision points: for each, the
+A *spec* says what a team is (plain data, what a league's YAML becomes and what a worker receives); its
+*runtime* (``spec.runtime(seed)``) is the live object with its learner, which plays game after game so
+that learning carries over; ``spec.check()`` raises what the runtime would refuse, without building it. The TPOT-RL runtime answers the core's decision points: for each, the
 feature e(s, a) of every action, the partition P(s) = the player's formation position, the learner's
 choice; and it turns the core's action-outcome records into rewards R and updates eq. (1).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+import json
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
-from typing import Sequence
-
-import numpy as np
 
 from . import _core
 from .features import make_feature
@@ -21,12 +19,12 @@ from .learner import PAPER_SCHEDULE, LearnerConfig, Schedule, TPOTLearner
 from .match import DEFAULT_TARGETS, Team
 from .reward import RewardConfig
 
-SCRIPTED_KINDS = ("random", "switching", "forward", "idle")
+SCRIPTED_KINDS = _core.SCRIPTED_KINDS      # the core's own teams (tp_team_kind): idle, random, switching, ...
 
 
 @dataclass(frozen=True)
 class ScriptedSpec:
-    """A team played entirely in the core: random, switching, forward or idle."""
+    """A team played entirely in the core: one of SCRIPTED_KINDS (random, switching, forward, idle, ...)."""
 
     name: str
     kind: str = "random"
@@ -36,9 +34,42 @@ class ScriptedSpec:
     goalie: int = 0
     view: str = "normal"
 
+    def check(self) -> None:
+        if self.kind not in SCRIPTED_KINDS:
+            raise ValueError(f"kind {self.kind!r} is not a scripted team kind ({', '.join(SCRIPTED_KINDS)})")
+
+    def runtime(self, seed: int = 0) -> "ScriptedRuntime":
+        return ScriptedRuntime(self)
+
+    def to_dict(self) -> dict:
+        return {**asdict(self), "type": "scripted"}
+
+
+class LearningSpec:
+    """What the learning teams' specs (TPOTSpec, IQLSpec) share: each is a frozen dataclass with the fields
+    name, t_lim, sample_cycles, phi, r_o, formation, targets, goalie, view and frozen_from, and a
+    learner_config(); it plays as an external team whose decisions its runtime answers, rewarded by
+    TPOT-RL's R (t_lim, phi, r_o)."""
+
+    TYPE = ""            # the spec's type in saved tables' metadata
+
+    def n_actions(self) -> int:
+        return len(self.targets) if self.targets is not None else len(DEFAULT_TARGETS)
+
+    def reward_config(self, half_length: float = 52.5) -> RewardConfig:
+        return RewardConfig(t_lim=self.t_lim, phi=self.phi, half_length=half_length, **dict(self.r_o))
+
+    def team(self) -> Team:
+        """The core's view of the team (tpot.match.Team)."""
+        return Team("external", formation=self.formation, targets=self.targets, goalie=self.goalie, view=self.view,
+                    record_outcomes=True, t_lim_cycles=self.t_lim, sample_cycles=self.sample_cycles, name=self.name)
+
+    def to_dict(self) -> dict:
+        return {**asdict(self), "type": self.TYPE}
+
 
 @dataclass(frozen=True)
-class TPOTSpec:
+class TPOTSpec(LearningSpec):
     """A TPOT-RL team: the feature e and |U|, the filter W, eq. 1's alpha, exploration, the empty-B(s)
     policy, the reward's t_lim, phi and r_o, and the team's formation and kick targets (the actions)."""
 
@@ -62,6 +93,8 @@ class TPOTSpec:
     view: str = "normal"
     frozen_from: str | None = None     # a saved table: the team plays it greedily and does not learn
 
+    TYPE = "tpot-rl"
+
     def resolved_n_values(self) -> int:
         if self.n_values is not None:
             return int(self.n_values)
@@ -72,25 +105,39 @@ class TPOTSpec:
             return tuple(self.W)
         return (self.resolved_n_values() - 1,)   # keep the likely successes
 
-    def n_actions(self) -> int:
-        return len(self.targets) if self.targets is not None else len(DEFAULT_TARGETS)
-
     def learner_config(self) -> LearnerConfig:
         return LearnerConfig(n_actions=self.n_actions(), n_values=self.resolved_n_values(),
                              n_partitions=_core.TEAM_SIZE, W=self.resolved_W(), alpha=self.alpha,
                              exploration=self.exploration, schedule=Schedule(tuple(self.schedule)), empty=self.empty)
 
-    def reward_config(self, half_length: float = 52.5) -> RewardConfig:
-        return RewardConfig(t_lim=self.t_lim, phi=self.phi, half_length=half_length, **dict(self.r_o))
+    def check(self) -> None:
+        _tpot_parts(self, 0, None)
+
+    def runtime(self, seed: int = 0) -> "TPOTRuntime":
+        return TPOTRuntime(self, seed=seed)
 
 
-def spec_team(spec, pitch_scale=(1.0, 1.0)) -> Team:
+def _tpot_parts(spec: TPOTSpec, seed: int, learner: TPOTLearner | None):
+    """A TPOT-RL team's learner (new, given, or its frozen table) and feature e, checked against each other."""
+    if learner is None and spec.frozen_from:
+        learner = TPOTLearner.load(spec.frozen_from, seed=seed)
+    learner = learner or TPOTLearner(spec.learner_config(), seed=seed)
+    if learner.config.n_actions != spec.n_actions():
+        raise ValueError(f"team {spec.name}: the table has {learner.config.n_actions} actions, the team "
+                         f"{spec.n_actions()} targets")
+    feature = make_feature(spec.feature, spec.resolved_n_values(), seed=seed, heur_threshold=spec.heur_threshold)
+    if feature.n_values != learner.config.n_values:
+        raise ValueError(f"team {spec.name}: feature {spec.feature} has {feature.n_values} values, the "
+                         f"table {learner.config.n_values}")
+    return learner, feature
+
+
+def spec_team(spec) -> Team:
     """The core's view of a spec (tpot.match.Team)."""
     if isinstance(spec, ScriptedSpec):
         return Team(spec.kind, formation=spec.formation, targets=spec.targets, goalie=spec.goalie, view=spec.view,
                     switch_interval_cycles=spec.switch_interval_cycles, name=spec.name)
-    return Team("external", formation=spec.formation, targets=spec.targets, goalie=spec.goalie, view=spec.view,
-                record_outcomes=True, t_lim_cycles=spec.t_lim, sample_cycles=spec.sample_cycles, name=spec.name)
+    return spec.team()
 
 
 class ScriptedRuntime:
@@ -106,26 +153,13 @@ class ScriptedRuntime:
     def begin_game(self, match, side: int, game: float, seed: int) -> None:
         pass
 
-    def summary(self) -> dict:
-        return {}
-
 
 class TPOTRuntime:
     """A TPOT-RL team across games: its learner, feature and reward."""
 
     def __init__(self, spec: TPOTSpec, seed: int = 0, learner: TPOTLearner | None = None):
         self.spec = spec
-        if learner is None and spec.frozen_from:
-            learner = TPOTLearner.load(spec.frozen_from, seed=seed)
-        self.learner = learner or TPOTLearner(spec.learner_config(), seed=seed)
-        if self.learner.config.n_actions != spec.n_actions():
-            raise ValueError(f"team {spec.name}: the table has {self.learner.config.n_actions} actions, the team "
-                             f"{spec.n_actions()} targets")
-        self.feature = make_feature(spec.feature, spec.resolved_n_values(), seed=seed,
-                                    heur_threshold=spec.heur_threshold)
-        if self.feature.n_values != self.learner.config.n_values:
-            raise ValueError(f"team {spec.name}: feature {spec.feature} has {self.feature.n_values} values, the "
-                             f"table {self.learner.config.n_values}")
+        self.learner, self.feature = _tpot_parts(spec, seed, learner)
         self.reward = spec.reward_config()
         self.learning = spec.frozen_from is None
         self.learner.learning = self.learning
@@ -169,39 +203,9 @@ class TPOTRuntime:
             self.rewards_this_game.append(r)
             self.learner.update(int(rec["position"]), int(rec["action"]), int(rec["feature_value"]), r)
 
-    def summary(self) -> dict:
-        return {}
-
-
-def make_runtime(spec, seed: int = 0):
-    """The live team for a spec (each spec class knows its runtime)."""
-    return spec.runtime(seed)
-
-
-ScriptedSpec.runtime = lambda self, seed=0: ScriptedRuntime(self)
-TPOTSpec.runtime = lambda self, seed=0: TPOTRuntime(self, seed=seed)
-
-# The team kinds a league can name: kind -> (spec class, fixed fields). Other modules add theirs with
-# register_team_kind (the baselines do).
-TEAM_KINDS: dict[str, tuple[type, dict]] = {
-    "random": (ScriptedSpec, {"kind": "random"}),
-    "switching": (ScriptedSpec, {"kind": "switching"}),
-    "forward": (ScriptedSpec, {"kind": "forward"}),
-    "idle": (ScriptedSpec, {"kind": "idle"}),
-    "tpot-rl": (TPOTSpec, {}),
-}
-
-
-def register_team_kind(kind: str, spec_class: type, **fixed) -> None:
-    """Makes `kind` available to leagues: a dataclass spec with a `name` field and a `runtime(seed)` method."""
-    if kind in TEAM_KINDS:
-        raise ValueError(f"team kind {kind!r} is registered already")
-    TEAM_KINDS[kind] = (spec_class, dict(fixed))
-
 
 def frozen_meta(path: str | Path, name: str | None = None) -> dict:
     """The team spec a saved table carries in its metadata, named and pointing at the table (frozen_from)."""
-    import json
     with open(path, encoding="utf-8") as f:
         doc = json.load(f)
     meta = doc.get("meta", {}).get("spec")
@@ -223,12 +227,3 @@ def load_frozen_spec(path: str | Path, name: str | None = None) -> TPOTSpec:
     meta["schedule"] = tuple(tuple(p) for p in meta.get("schedule", PAPER_SCHEDULE))
     meta["r_o"] = tuple(tuple(p) for p in meta.get("r_o", ()))
     return TPOTSpec(**meta)
-
-
-def spec_to_dict(spec) -> dict:
-    if hasattr(spec, "to_dict"):        # a kind registered elsewhere knows its own type
-        return spec.to_dict()
-    from dataclasses import asdict
-    d = asdict(spec)
-    d["type"] = "scripted" if isinstance(spec, ScriptedSpec) else "tpot-rl"
-    return d

@@ -6,9 +6,9 @@
     >>> league = load_league("tournaments/quickstart.yaml", sets=["phases.training.games=4"])
     >>> games = load_results("out/quickstart")           # results.jsonl as dicts (tpot.league.results)
 
-Modules, each using only those before it: yamlio (YAML with lines) -> fields, kinds -> config (a
-League) -> schedule, seeds -> runner (one run, in a worker) -> executors -> results, standings ->
-tournament (the results folder, resume) -> cli. docs/league.md is the user's guide.
+Modules, each using only those before it: yamlio (YAML with lines) -> fields -> kinds (the table of team
+kinds), schedule (pairings and runs) -> config (a League) -> seeds -> runner (one run, in a worker) ->
+executors -> results, standings -> tournament (the results folder, resume) -> cli. docs/league.md is the user's guide.
 """
 
 from .config import League, load_league

@@ -17,7 +17,7 @@
     repeats: 1                        # runs per pairing
     replays: {training: [0, -1], evaluation: [0]}   # games to record (tools/replay.py); runs: [...] to choose
 
-Team files hold ``kind`` and the fields of that kind's spec dataclass (:data:`tpot.teams.TEAM_KINDS`),
+Team files hold ``kind`` and the fields of that kind's spec dataclass (:data:`tpot.league.kinds.TEAM_KINDS`),
 and may ``include`` another team file whose keys they override. Errors are one line,
 ``FILE:LINE: where: what is wrong``, raised as :class:`~tpot.league.yamlio.ConfigError`; nothing is
 written while loading.
@@ -36,9 +36,9 @@ from typing import Any, Sequence
 
 from .. import _core
 from ..match import make_params
-from ..teams import TEAM_KINDS
-from . import kinds as _kinds  # noqa: F401 - registers the frozen kind and the built-in kinds' rules
-from .fields import RULES, Context, KindRules, coerce, got, required, settable_fields, to_plain
+from .fields import Context, coerce, got, required, settable_fields, to_plain
+from .kinds import TEAM_KINDS
+from .schedule import Pairings, pairings as pairing_records
 from .yamlio import ConfigError, Loc, YDict, YList, display_path, parse_yaml, read_yaml, suggest
 
 LEAGUE_KEYS = ("name", "description", "seed", "preset", "game_cycles", "physics", "teams", "phases", "pairings",
@@ -74,14 +74,6 @@ class Phase:
     games: int                # games each run plays in this phase
     learning: bool            # learners update their tables (training) or play greedily (evaluation)
     clock_offset: int         # the exploration clock of the phase's first game (the training games before it)
-
-
-@dataclass(frozen=True)
-class Pairings:
-    mode: str                                  # "round_robin" or "pairs"
-    teams: tuple[str, ...] = ()                # round_robin: the teams, in order
-    pairs: tuple[tuple[str, str], ...] = ()    # pairs: (home, away)
-    sides: str = "both"                        # "both": each pairing also with sides swapped; "one"
 
 
 @dataclass(frozen=True)
@@ -327,17 +319,6 @@ def _team_file(ref: str, where: str, loc: Loc, base_dir: Path, chain: list) -> t
     return body, shown
 
 
-def _rules(cls: type) -> KindRules:
-    merged = KindRules()
-    for c in reversed(cls.__mro__):
-        r = RULES.get(c)
-        if r:
-            merged.fields.update(r.fields)
-            merged.checks.extend(r.checks)
-            merged.hidden.update(r.hidden)
-    return merged
-
-
 def _build_team(name: str, body: YDict, source, where: str, ctx: Context, inputs: dict) -> TeamEntry:
     for k in body:
         if not isinstance(k, str):
@@ -352,9 +333,9 @@ def _build_team(name: str, body: YDict, source, where: str, ctx: Context, inputs
     if "description" in body and not isinstance(body["description"], str):
         raise ConfigError(body.value_loc("description"), f"{where}.description",
                           f"must be a string, got {got(body['description'])}")
-    cls, fixed = TEAM_KINDS[kind]
-    rules = _rules(cls)
-    settable = settable_fields(cls, fixed)
+    team_kind = TEAM_KINDS[kind]
+    cls, fixed, rules = team_kind.spec, team_kind.fixed, team_kind.rules
+    settable = settable_fields(cls, fixed, rules.hidden)
     hints = typing.get_type_hints(cls)
     values = {}
     for key, raw in body.items():
@@ -385,7 +366,7 @@ def _build_team(name: str, body: YDict, source, where: str, ctx: Context, inputs
     for check in rules.checks:
         check(spec, body, where, ctx)
     try:
-        spec.runtime(0)           # whatever the kind itself refuses, refused now
+        spec.check()              # whatever the kind's runtime would refuse, refused now
     except ConfigError:
         raise
     except Exception as e:  # noqa: BLE001 - any kind's refusal becomes one line
@@ -485,7 +466,6 @@ def _int_list(d: YDict, key: str, where: str) -> list[int]:
 
 
 def _count_runs(pairings: Pairings, repeats: int) -> int:
-    from .schedule import pairings as pairing_records   # schedule imports this module
     return sum(1 for _ in pairing_records(pairings)) * repeats
 
 

@@ -1,10 +1,10 @@
 """A team spec's fields from YAML: types read from the spec dataclass, ranges and choices from rules.
 
-A team kind is a dataclass (see :data:`tpot.teams.TEAM_KINDS`); its fields' annotations say what YAML
-value each takes, so a kind registered later is read without changes here. Ranges, choices and checks
-that span fields are *rules*, registered per spec class with :func:`register_rules`; a kind without rules
-still gets its types checked, and its runtime is built once at validation so that whatever it refuses is
-reported as a config error (see :mod:`tpot.league.config`).
+A team kind's spec is a dataclass (see :data:`tpot.league.kinds.TEAM_KINDS`); its fields' annotations say
+what YAML value each takes, so a new kind is read without changes here. Ranges, choices and checks that
+span fields are *rules* (:class:`KindRules`, a column of that table); a kind without rules still gets its
+types checked, and its spec's ``check()`` reports at validation whatever its runtime would refuse (see
+:mod:`tpot.league.config`).
 """
 
 from __future__ import annotations
@@ -40,20 +40,8 @@ class KindRules:
     hidden: set[str] = field(default_factory=set)          # fields a YAML file may not set
 
 
-RULES: dict[type, KindRules] = {}
-
-
-def register_rules(spec_class: type, fields: dict[str, Rule] | None = None, checks=(), hidden=()) -> None:
-    """Adds ranges/choices (`fields`), whole-spec `checks` and `hidden` fields for one spec class."""
-    r = RULES.setdefault(spec_class, KindRules())
-    r.fields.update(fields or {})
-    r.checks.extend(checks)
-    r.hidden.update(hidden)
-
-
-def settable_fields(spec_class: type, fixed: dict) -> dict[str, dataclasses.Field]:
+def settable_fields(spec_class: type, fixed: dict, hidden=frozenset()) -> dict[str, dataclasses.Field]:
     """The fields a YAML team may set: all but `name`, the kind's fixed ones and the hidden ones."""
-    hidden = RULES.get(spec_class, KindRules()).hidden
     return {f.name: f for f in dataclasses.fields(spec_class)
             if f.name != "name" and f.name not in fixed and f.name not in hidden and f.init}
 

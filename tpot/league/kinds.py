@@ -1,20 +1,25 @@
-"""The team kinds a league knows beyond tpot.teams: ``frozen``, and the rules of the built-in kinds.
+"""The team kinds a league can name: one table, :data:`TEAM_KINDS` (at the end of this module).
 
-``frozen`` plays a saved TPOT-RL table (a file a league wrote under ``tables/``, or
-``TPOTLearner.save``) greedily, without learning. The rules give the built-in kinds' fields their ranges
-and choices (the types come from the dataclasses themselves, see :mod:`tpot.league.fields`).
+Each kind has its spec dataclass (the YAML fields, by their annotations; ``spec.runtime(seed)`` is the
+live team, ``spec.check()`` what the runtime would refuse), the fields it fixes, its rules (ranges,
+choices and whole-spec checks, see :mod:`tpot.league.fields`), and for a learning kind the format of the
+tables it saves and their loader. The scripted kinds are the core's own (``tpot._core.SCRIPTED_KINDS``,
+from the library's tp_team_kind). ``frozen`` plays a saved table (a file a league wrote under
+``tables/``, ``TPOTLearner.save`` or ``IQLRuntime.save``) greedily, without learning.
 """
 
 from __future__ import annotations
 
 import functools
 import importlib.util
+import json
 from dataclasses import dataclass, field
+from typing import Callable
 
-from .. import _core, baselines  # noqa: F401 - importing the baselines registers their kinds (iql)
+from .. import _core, baselines, learner
 from ..features import FEATURES
-from ..teams import TEAM_KINDS, ScriptedSpec, TPOTSpec, load_frozen_spec, register_team_kind
-from .fields import Context, in_range, non_empty, one_of, points_on_pitch, register_rules
+from ..teams import SCRIPTED_KINDS, ScriptedSpec, TPOTSpec, load_frozen_spec
+from .fields import Context, KindRules, in_range, non_empty, one_of, points_on_pitch
 from .yamlio import ConfigError, YDict, suggest
 
 
@@ -27,21 +32,19 @@ class FrozenSpec:
     table: str = field(metadata={"path": True})
 
     def tpot_spec(self):
-        """The team the table was learned by, frozen (its spec's frozen_from = the table): a TPOT-RL table, or
-        an IQL baseline's."""
-        import json
+        """The team the table was learned by, frozen (its spec's frozen_from = the table): the loader of the
+        kind whose tables have the file's format (a TPOT-RL table when none has)."""
         with open(self.table, encoding="utf-8") as f:
             fmt = json.load(f).get("format")
-        if fmt == baselines.FORMAT:
-            return baselines.load_frozen_spec(self.table, name=self.name)
-        return load_frozen_spec(self.table, name=self.name)
+        kind = next((k for k in TEAM_KINDS.values() if k.table_format is not None and k.table_format == fmt),
+                    TEAM_KINDS["tpot-rl"])
+        return kind.load_frozen(self.table, name=self.name)
+
+    def check(self) -> None:
+        self.tpot_spec().check()
 
     def runtime(self, seed: int = 0):
         return self.tpot_spec().runtime(seed)
-
-
-if "frozen" not in TEAM_KINDS:
-    register_team_kind("frozen", FrozenSpec)
 
 
 # ---- the pass model that e = dt needs ------------------------------------------------------------
@@ -121,7 +124,7 @@ _PLACES = {
     "view": one_of(_core.VIEW_MODES),
 }
 
-register_rules(TPOTSpec, fields={
+TPOT_RULES = KindRules(fields={
     "feature": one_of(FEATURES),
     "n_values": in_range(1, 16),
     "alpha": in_range(0.0, 1.0, lo_open=True),
@@ -134,9 +137,9 @@ register_rules(TPOTSpec, fields={
     "heur_threshold": in_range(0.0, 1.0),
     "pass_model": non_empty,
     **_PLACES,
-}, checks=[_tpot_check], hidden=["frozen_from"])
+}, checks=[_tpot_check], hidden={"frozen_from"})
 
-register_rules(ScriptedSpec, fields={"switch_interval_cycles": in_range(0, 10_000_000, "cycles"), **_PLACES})
+SCRIPTED_RULES = KindRules(fields={"switch_interval_cycles": in_range(0, 10_000_000, "cycles"), **_PLACES})
 
 
 # ---- frozen ---------------------------------------------------------------------------------------
@@ -154,4 +157,25 @@ def _frozen_check(spec: FrozenSpec, body: YDict, where: str, ctx: Context) -> No
             raise ConfigError(at, w, f"the table was learned with e = dt: {problem}")
 
 
-register_rules(FrozenSpec, checks=[_frozen_check])
+FROZEN_RULES = KindRules(checks=[_frozen_check])
+
+
+# ---- the table ------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class TeamKind:
+    """One kind of team a league can name."""
+
+    spec: type                                  # the spec dataclass (fields, check(), runtime(seed))
+    fixed: dict = field(default_factory=dict)   # fields the kind fixes (a scripted kind: the core's kind)
+    rules: KindRules = field(default_factory=KindRules)
+    table_format: str | None = None             # the "format" of the tables its runtime saves
+    load_frozen: Callable | None = None         # (table, name=...) -> the spec that plays the table frozen
+
+
+TEAM_KINDS: dict[str, TeamKind] = {
+    **{kind: TeamKind(ScriptedSpec, {"kind": kind}, SCRIPTED_RULES) for kind in SCRIPTED_KINDS},
+    "tpot-rl": TeamKind(TPOTSpec, rules=TPOT_RULES, table_format=learner.FORMAT, load_frozen=load_frozen_spec),
+    "iql": TeamKind(baselines.IQLSpec, table_format=baselines.FORMAT, load_frozen=baselines.load_frozen_spec),
+    "frozen": TeamKind(FrozenSpec, rules=FROZEN_RULES),
+}

@@ -21,9 +21,10 @@ from dataclasses import fields as dc_fields
 from typing import Iterator
 
 from ..game import play_game
-from ..teams import TEAM_KINDS, ScriptedRuntime, spec_to_dict
+from ..teams import ScriptedRuntime
 from .config import League
 from .fields import to_plain
+from .kinds import TEAM_KINDS
 from .schedule import Run
 from .seeds import game_seed, runtime_seed
 
@@ -33,9 +34,10 @@ def make_task(league: League, run: Run, start: dict | None = None) -> dict:
     teams = []
     for name in (run.home, run.away):
         entry = league.teams[name]
-        cls, fixed = TEAM_KINDS[entry.kind]
+        kind = TEAM_KINDS[entry.kind]
+        cls = kind.spec
         teams.append({"name": name, "kind": entry.kind, "spec_class": f"{cls.__module__}:{cls.__qualname__}",
-                      "fixed": dict(fixed), "fields": dict(entry.fields)})
+                      "fixed": dict(kind.fixed), "fields": dict(entry.fields)})
     return {
         "league": league.name, "league_seed": league.seed, "run": run.index, "pairing": run.pairing,
         "repeat": run.repeat, "slug": run.slug, "preset": league.preset, "physics": league.params_overrides(),
@@ -98,7 +100,7 @@ def table_meta(rt) -> dict | None:
     spec = getattr(rt, "spec", None)
     if spec is None or not _has_table(rt):
         return None
-    return {"spec": to_plain(spec_to_dict(spec))}
+    return {"spec": to_plain(spec.to_dict())}
 
 
 # ---- the run -------------------------------------------------------------------------------------

@@ -14,7 +14,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterator, Sequence
 
-from .config import League, Pairings
+
+
+@dataclass(frozen=True)
+class Pairings:
+    """A league's pairings, as its file gives them (tpot.league.config validates them)."""
+
+    mode: str                                  # "round_robin" or "pairs"
+    teams: tuple[str, ...] = ()                # round_robin: the teams, in order
+    pairs: tuple[tuple[str, str], ...] = ()    # pairs: (home, away)
+    sides: str = "both"                        # "both": each pairing also with sides swapped; "one"
 
 
 @dataclass(frozen=True)
@@ -78,8 +87,8 @@ def pairings(spec: Pairings) -> Iterator[Pairing]:
             k += 1
 
 
-def runs(league: League) -> Iterator[Run]:
-    """The runs of a league: every pairing, repeat after repeat."""
+def runs(league) -> Iterator[Run]:
+    """The runs of a league (a tpot.league.config.League): every pairing, repeat after repeat."""
     plist = list(pairings(league.pairings))
     for rep in range(league.repeats):
         for p in plist:
