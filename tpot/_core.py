@@ -471,7 +471,8 @@ class MatchHandle:
     it: a call from another thread raises CoreError (a match is one Box2D world, not safe to share).
     The match is destroyed when the handle goes (structs and views taken from it keep it alive)."""
 
-    __slots__ = ("ptr", "owner", "_info_ref", "_n", "_total", "__weakref__")
+    __slots__ = ("ptr", "owner", "info", "actions", "features", "_info_ref", "_answers", "_n", "_n_ref", "_total",
+                 "_buffers", "__weakref__")
 
     def __init__(self, match_def):
         ptr = MatchPtr()
@@ -481,7 +482,15 @@ class MatchHandle:
             raise CoreError(_status_name(status), err.value.decode())
         self.ptr = ptr
         self.owner = _get_ident()
+        # Buffers of the per-decision calls, made once with their addresses (a.ctypes.data costs microseconds).
+        self.info = RunInfo()                                   # the last run's tp_run_info
+        self._info_ref = ctypes.byref(self.info)
+        self.actions = np.zeros(NUM_PLAYERS, np.int32)          # decide's answers, filled by the caller
+        self.features = np.zeros(NUM_PLAYERS, np.int32)
+        self._answers = (self.actions.ctypes.data, self.features.ctypes.data)
         self._n, self._total = c_int32(), c_int32()
+        self._n_ref = ctypes.byref(self._n)
+        self._buffers = {}                                      # (dtype, capacity) -> (buffer, its address)
 
     def __del__(self):
         ptr = getattr(self, "ptr", None)
@@ -521,19 +530,20 @@ class MatchHandle:
         n = check_int(n_cycles, "cycles")
         lib.tp_match_step(self.ptr, None if commands is None else commands.ctypes.data, n)
 
-    def run(self, max_cycles, info) -> None:
-        """Runs into `info` (a RunInfo)."""
+    def run(self, max_cycles):
+        """Runs; returns `info` (the RunInfo, rewritten by every run)."""
         if _get_ident() != self.owner:
             self._foreign()
         if max_cycles.__class__ is not int or not INT32_MIN <= max_cycles <= INT32_MAX:
             max_cycles = check_int(max_cycles, "max_cycles")
-        _run(self.ptr, max_cycles, ctypes.byref(info))
+        _run(self.ptr, max_cycles, self._info_ref)
+        return self.info
 
-    def decide(self, n: int, actions: np.ndarray, features: np.ndarray) -> None:
-        """Answers n decisions from int32 buffers."""
+    def decide(self, n: int) -> None:
+        """Answers the n pending decisions with actions[:n] and features[:n]."""
         if _get_ident() != self.owner:
             self._foreign()
-        _decide(self.ptr, n, actions.ctypes.data, features.ctypes.data)
+        _decide(self.ptr, n, *self._answers)
 
     def pass_attrs(self, k, out: np.ndarray) -> None:
         if _get_ident() != self.owner:
@@ -541,18 +551,25 @@ class MatchHandle:
         lib.tp_match_pass_attrs(self.ptr, check_int(k, "k"), out.ctypes.data, out.size)
 
     def _drain(self, call, dtype, capacity) -> np.ndarray:
+        """Everything queued, in chunks of capacity, as one new array."""
         if _get_ident() != self.owner:
             self._foreign()
-        capacity = check_int(capacity, "capacity", 1, 1 << 24)
-        chunks = []
-        n = self._n
-        while True:
+        if capacity.__class__ is not int or not 1 <= capacity <= 1 << 20:
+            capacity = check_int(capacity, "capacity", 1, 1 << 20)
+        key = (dtype, capacity)
+        if key not in self._buffers:
             buf = np.zeros(capacity, dtype)
-            call(self.ptr, buf.ctypes.data, capacity, ctypes.byref(n))
-            chunks.append(buf[:n.value])
-            if n.value < capacity:
-                break
-        return chunks[0] if len(chunks) == 1 else np.concatenate(chunks)
+            self._buffers[key] = (buf, buf.ctypes.data)
+        buf, addr = self._buffers[key]
+        n = self._n
+        call(self.ptr, addr, capacity, self._n_ref)
+        if n.value < capacity:
+            return buf[:n.value].copy()
+        chunks = [buf.copy()]
+        while n.value == capacity:
+            call(self.ptr, addr, capacity, self._n_ref)
+            chunks.append(buf[:n.value].copy())
+        return np.concatenate(chunks)
 
     def events(self, capacity) -> np.ndarray:
         return self._drain(_events, EVENT_DTYPE, capacity)

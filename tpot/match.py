@@ -79,8 +79,9 @@ class Team:
 
     kind: one of the core's team kinds (``_core.TEAM_KINDS``): ``commands`` (raw commands from
     :meth:`Match.step`), ``external`` (decisions answered from Python), or a scripted kind played by the
-    core (``_core.SCRIPTED_KINDS``: ``idle``, ``random``, ``switching``, ``forward``, ...). formation: 11 home positions, team frame
-    (default 4-3-3); targets: the kick targets = the actions (default the 8 markers of Fig. 1(a)).
+    core (``_core.SCRIPTED_KINDS``: ``idle``, ``random``, ``switching``, ``forward``, ...).
+    formation: 11 home positions, team frame (default 4-3-3); targets: the kick targets = the actions
+    (default the 8 markers of Fig. 1(a)).
     """
 
     kind: str = "random"
@@ -169,10 +170,9 @@ class Match:
         self._handle = _core.MatchHandle(d)
         self._state = self._handle.state()
         self._decisions = self._handle.decisions()
-        self._run_info = _core.RunInfo()
-        self._actions = np.zeros(_core.NUM_PLAYERS, np.int32)
-        self._features = np.zeros(_core.NUM_PLAYERS, np.int32)
-        self._cmd_buf = None
+        self._run_info = self._handle.info
+        self._actions = self._handle.actions
+        self._features = self._handle.features
         self.state = MatchState(self._state)
 
     # ---- closing ----
@@ -241,15 +241,13 @@ class Match:
 
     def run(self, max_cycles: int = 1 << 30) -> RunResult:
         """Runs with the teams' brains until a decision is pending, max_cycles have run, or the game ends."""
-        info = self._run_info
-        self._handle.run(max_cycles, info)
+        info = self._handle.run(max_cycles)
         return RunResult(_core.RUN_REASONS[info.reason], info.cycles_run, info.n_decisions, info.n_outcomes,
                          self._decisions[:info.n_decisions])
 
     def run_raw(self, max_cycles: int = 1 << 30) -> _core.RunInfo:
         """:meth:`run` without building a result object (the decision loop's fast path)."""
-        self._handle.run(max_cycles, self._run_info)
-        return self._run_info
+        return self._handle.run(max_cycles)
 
     @property
     def decisions(self) -> np.ndarray:
@@ -273,7 +271,7 @@ class Match:
             except (OverflowError, TypeError, ValueError) as e:
                 raise ValueError(f"actions and features must be integers within [{_core.INT32_MIN}, "
                                  f"{_core.INT32_MAX}]: {' '.join(str(e).split())}") from None
-        self._handle.decide(n, self._actions, self._features)
+        self._handle.decide(n)
 
     def pass_attributes(self, k: int) -> np.ndarray:
         """The [n_targets, 200] pass attributes of pending decision k."""

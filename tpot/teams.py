@@ -2,9 +2,10 @@
 
 A *spec* says what a team is (plain data, what a league's YAML becomes and what a worker receives); its
 *runtime* (``spec.runtime(seed)``) is the live object with its learner, which plays game after game so
-that learning carries over; ``spec.check()`` raises what the runtime would refuse, without building it. The TPOT-RL runtime answers the core's decision points: for each, the
-feature e(s, a) of every action, the partition P(s) = the player's formation position, the learner's
-choice; and it turns the core's action-outcome records into rewards R and updates eq. (1).
+that learning carries over; ``spec.check()`` raises what the runtime would refuse, without building it.
+The TPOT-RL runtime answers the core's decision points: for each, the feature e(s, a) of every action,
+the partition P(s) = the player's formation position, the learner's choice; and it turns the core's
+action-outcome records into rewards R and updates eq. (1).
 """
 
 from __future__ import annotations
