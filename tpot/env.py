@@ -246,6 +246,8 @@ class SoccerParallelEnv(ParallelEnv):
         return obs, rewards, terminations, truncations, infos
 
     def close(self) -> None:
+        if self.match is not None:
+            self.match.close()
         self.match = None
 
     # ---- inside ----
