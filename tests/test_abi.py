@@ -294,7 +294,7 @@ def _entry_points(m: Match, ext: Match):
     ]
 
 
-@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(ARGS, min_size=6, max_size=6))
 def test_random_arguments_end_in_a_return_or_a_clear_error(args):
     m = Match("commands", "commands", seed=1, params=SHORT)
