@@ -25,7 +25,7 @@ from tpot.league.cli import main
 from tpot.league.fields import to_plain
 from tpot.league.results import ResultsError
 from tpot.replay import Replay, ReplayError
-from tpot.teams import TPOTSpec, spec_to_dict
+from tpot.teams import TPOTSpec
 
 ROOT = Path(__file__).resolve().parents[1]
 TOURNAMENTS = ROOT / "tournaments"
@@ -240,7 +240,7 @@ def test_a_damaged_results_folder(finished, tmp_path_factory, data):
 def _table() -> dict:
     spec = TPOTSpec(name="old")
     doc = spec.runtime(0).learner.to_json()
-    doc["meta"] = {"spec": to_plain(spec_to_dict(spec))}
+    doc["meta"] = {"spec": to_plain(spec.to_dict())}
     return doc
 
 

@@ -21,7 +21,7 @@ import pytest
 from tpot import passmodel
 from tpot.league import load_league, load_results, play_league
 from tpot.league.fields import to_plain
-from tpot.teams import TPOTSpec, spec_to_dict
+from tpot.teams import TPOTSpec
 
 ray = pytest.importorskip("ray")
 RAY = Path(sys.executable).with_name("ray")
@@ -60,7 +60,7 @@ def test_a_two_node_ray_cluster_plays_what_serial_plays(tmp_path, monkeypatch):
     (tmp_path / "files").mkdir()
     spec = TPOTSpec(name="old")
     table = spec.runtime(0).learner.to_json()
-    table["meta"] = {"spec": to_plain(spec_to_dict(spec))}
+    table["meta"] = {"spec": to_plain(spec.to_dict())}
     (tmp_path / "files" / "old.json").write_text(json.dumps(table))
     passmodel.save_model(tmp_path / "files" / "model.json", passmodel.load_nodes())
     (tmp_path / "league.yaml").write_text(LEAGUE)

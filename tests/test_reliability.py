@@ -28,7 +28,7 @@ from tpot.league.fields import to_plain
 from tpot.league.lock import FolderLock
 from tpot.league.results import RESULTS_FILE, ResultsError, load_manifest
 from tpot.replay import Replay, ReplayError
-from tpot.teams import TPOTSpec, spec_to_dict
+from tpot.teams import TPOTSpec
 
 ROOT = Path(__file__).resolve().parents[1]
 PROG = "tpot-tournament"
@@ -75,7 +75,7 @@ def snapshot(folder: Path) -> dict:
 def table_doc(**spec_fields) -> dict:
     spec = TPOTSpec(name="old", **spec_fields)
     doc = spec.runtime(0).learner.to_json()
-    doc["meta"] = {"spec": to_plain(spec_to_dict(spec))}
+    doc["meta"] = {"spec": to_plain(spec.to_dict())}
     return doc
 
 

@@ -25,7 +25,7 @@ import math
 import os
 import random
 import tempfile
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Sequence
 
@@ -104,7 +104,7 @@ class LearnerConfig:
 class Stats:
     """Per-partition counters: the paper's learning statistics."""
 
-    FIELDS = ("decisions", "reinforcements", "all_filtered")
+    COUNTERS = ("decisions", "reinforcements", "all_filtered", "available", "chosen", "filtered")
 
     def __init__(self, m: int, n: int):
         self.decisions = np.zeros(m, np.int64)       # actions chosen
@@ -115,8 +115,7 @@ class Stats:
         self.filtered = np.zeros((m, n), np.int64)   # times a was filtered out (e(s, a) not in W)
 
     def to_json(self) -> dict:
-        return {k: getattr(self, k).tolist() for k in
-                ("decisions", "reinforcements", "all_filtered", "available", "chosen", "filtered")}
+        return {k: getattr(self, k).tolist() for k in self.COUNTERS}
 
     @classmethod
     def from_json(cls, d: dict, m: int, n: int) -> "Stats":
@@ -124,7 +123,7 @@ class Stats:
         if not isinstance(d, dict):
             raise ValueError("stats must be an object of counters")
         for k, v in d.items():
-            if k not in cls.FIELDS + ("available", "chosen", "filtered"):
+            if k not in cls.COUNTERS:
                 raise ValueError(f"stats: unknown counter {str(k)[:40]!r}")
             setattr(s, k, json_array(v, getattr(s, k).shape, f"stats.{k}", counts=True))
         return s
@@ -406,10 +405,3 @@ def empty_filter_fraction(n_actions: int, n_values: int, W: Sequence[int]) -> tu
     w = set(W)
     empty = sum(1 for v in itertools.product(range(n_values), repeat=n_actions) if not any(u in w for u in v))
     return empty, n_values ** n_actions
-
-
-def config_dict(config: LearnerConfig) -> dict:
-    d = asdict(config)
-    d["schedule"] = [list(p) for p in config.schedule.points]
-    d["W"] = list(config.W)
-    return d

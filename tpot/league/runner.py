@@ -23,9 +23,10 @@ from typing import Iterator
 
 from ..game import play_game
 from ..inputs import provide, read_text
-from ..teams import TEAM_KINDS, ScriptedRuntime, spec_to_dict
+from ..teams import ScriptedRuntime
 from .config import League
 from .fields import to_plain
+from .kinds import TEAM_KINDS
 from .schedule import Run
 from .seeds import game_seed, runtime_seed
 
@@ -37,9 +38,10 @@ def make_task(league: League, run: Run, start: dict | None = None) -> dict:
     teams, files = [], {}
     for name in (run.home, run.away):
         entry = league.teams[name]
-        cls, fixed = TEAM_KINDS[entry.kind]
+        kind = TEAM_KINDS[entry.kind]
+        cls = kind.spec
         teams.append({"name": name, "kind": entry.kind, "spec_class": f"{cls.__module__}:{cls.__qualname__}",
-                      "fixed": dict(fixed), "fields": dict(entry.fields)})
+                      "fixed": dict(kind.fixed), "fields": dict(entry.fields)})
         for path in input_files(entry.spec):
             files[path] = read_text(path)
     return {
@@ -124,7 +126,7 @@ def table_meta(rt) -> dict | None:
     spec = getattr(rt, "spec", None)
     if spec is None or not _has_table(rt):
         return None
-    return {"spec": to_plain(spec_to_dict(spec))}
+    return {"spec": to_plain(spec.to_dict())}
 
 
 # ---- the run -------------------------------------------------------------------------------------
