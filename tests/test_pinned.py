@@ -1,0 +1,54 @@
+"""Pinned results: the shipped quickstart league must give the same results.jsonl, byte for byte (timing
+fields aside), whatever is restructured in the core. The default run plays a shortened quickstart: the
+same league file, teams, pairings, seed and phases, with 3 training games and 1 evaluation game of 600
+cycles per run (learning with heur and with |U| = 1, the random and the switching teams, frozen
+evaluation, every decision and outcome record path); `pytest -m slow` plays the full one. The hashes were
+recorded with the core of commit 7e3152f, before the core was split into server, senses and players."""
+
+import hashlib
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+import yaml
+
+from tpot.league.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+QUICKSTART = ROOT / "tournaments" / "quickstart.yaml"
+TIMING_KEYS = {"seconds", "wall_s", "elapsed_s", "started", "finished", "time"}
+
+SHORT_SHA256 = "25d5cad67866197ed9ef4217d2ec5d274c8a470cd0ffb392315c0dfec22c7220"
+FULL_SHA256 = "069f790f4472d51a5ceab466e17e33d8d3bf826daf2f32a1b7e49955a13d2b86"
+
+
+def results_sha256(path: Path) -> str:
+    """sha256 of results.jsonl with timing fields removed (each line re-serialised as written)."""
+    h = hashlib.sha256()
+    for line in path.read_text().splitlines():
+        rec = {k: v for k, v in json.loads(line).items() if k not in TIMING_KEYS}
+        h.update(json.dumps(rec, separators=(",", ":")).encode() + b"\n")
+    return h.hexdigest()
+
+
+def play(tmp_path: Path, short: bool) -> Path:
+    league_dir = tmp_path / "league"
+    shutil.copytree(QUICKSTART.parent / "teams", league_dir / "teams")
+    cfg = yaml.safe_load(QUICKSTART.read_text())
+    if short:
+        cfg["game_cycles"] = 600
+        cfg["phases"] = {"training": {"games": 3}, "evaluation": {"games": 1}}
+    (league_dir / "league.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    out = tmp_path / "out"
+    assert main([str(league_dir / "league.yaml"), "--out", str(out), "--no-progress", "--jobs", "1"]) == 0
+    return out / "results.jsonl"
+
+
+def test_short_quickstart_results_are_pinned(tmp_path):
+    assert results_sha256(play(tmp_path, short=True)) == SHORT_SHA256
+
+
+@pytest.mark.slow
+def test_quickstart_results_are_pinned(tmp_path):
+    assert results_sha256(play(tmp_path, short=False)) == FULL_SHA256
