@@ -18,17 +18,19 @@ find_package(box2d 2.4 REQUIRED)
 
 add_library(tpot_core SHARED
   csrc/src/api.cpp
-  csrc/src/brain.cpp
   csrc/src/control.cpp
   csrc/src/drills.cpp
-  csrc/src/features.cpp
-  csrc/src/floor.cpp
   csrc/src/match.cpp
-  csrc/src/params.cpp
-  csrc/src/perception.cpp
-  csrc/src/physics.cpp
-  csrc/src/referee.cpp)
+  csrc/src/common/params.cpp
+  csrc/src/players/features.cpp
+  csrc/src/players/think.cpp
+  csrc/src/senses/perception.cpp
+  csrc/src/server/floor.cpp
+  csrc/src/server/physics.cpp
+  csrc/src/server/referee.cpp)
 target_include_directories(tpot_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/csrc/include)
+target_include_directories(tpot_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/csrc/src
+                           ${CMAKE_CURRENT_SOURCE_DIR}/csrc/src/common ${CMAKE_CURRENT_SOURCE_DIR}/csrc/src/players)
 target_link_libraries(tpot_core PRIVATE box2d::box2d)
 target_compile_definitions(tpot_core PRIVATE TPOT_VERSION="${PROJECT_VERSION}")
 # -ffp-contract=off: no fused multiply-adds, so the golden hashes do not depend on the compiler's choice;
