@@ -16,30 +16,62 @@ set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 
 find_package(box2d 2.4 REQUIRED)
 
+# The core is four units, each an object library with only the include directories it may use:
+#   common   the rules everyone knows (maths, parameters, pitch, kick model, team sheets)
+#   server   the true state: physics, referee, trainer (server/), and the senses that read it (senses/)
+#   players  world models, skills, team policies, decisions, outcome records, kick features: built from
+#            sensations only -- the server's headers are not on its include path (tests/test_structure.py)
+#   the shared library: the match that joins them, the drills (trainer clients) and the C ABI
+set(TPOT_SRC ${CMAKE_CURRENT_SOURCE_DIR}/csrc/src)
+set(TPOT_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/csrc/include)
+set(TPOT_PLAYERS_INCLUDES ${TPOT_INCLUDE} ${TPOT_SRC}/common ${TPOT_SRC}/senses ${TPOT_SRC}/players)
+set(TPOT_SERVER_INCLUDES ${TPOT_INCLUDE} ${TPOT_SRC}/common ${TPOT_SRC}/senses ${TPOT_SRC}/server)
+# -ffp-contract=off: no fused multiply-adds, so the golden hashes do not depend on the compiler's choice;
+# -fno-math-errno lets sqrt compile to one instruction (results are unchanged).
+set(TPOT_CXX_OPTIONS -Wall -Wextra -Wno-unused-parameter -ffp-contract=off -fno-math-errno)
+if(TPOT_SANITIZE)
+  list(APPEND TPOT_CXX_OPTIONS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+endif()
+
+add_library(tpot_common OBJECT csrc/src/common/params.cpp csrc/src/common/team_def.cpp)
+target_include_directories(tpot_common PRIVATE ${TPOT_INCLUDE} ${TPOT_SRC}/common)
+
+add_library(tpot_server OBJECT
+  csrc/src/server/floor.cpp
+  csrc/src/server/physics.cpp
+  csrc/src/server/referee.cpp
+  csrc/src/server/trainer.cpp
+  csrc/src/senses/perception.cpp)
+target_include_directories(tpot_server PRIVATE ${TPOT_SERVER_INCLUDES})
+target_link_libraries(tpot_server PRIVATE box2d::box2d)
+
+add_library(tpot_players OBJECT
+  csrc/src/players/features.cpp
+  csrc/src/players/outcomes.cpp
+  csrc/src/players/skills.cpp
+  csrc/src/players/teams.cpp
+  csrc/src/players/think.cpp
+  csrc/src/players/world_model.cpp)
+target_include_directories(tpot_players PRIVATE ${TPOT_PLAYERS_INCLUDES})
+
 add_library(tpot_core SHARED
   csrc/src/api.cpp
   csrc/src/control.cpp
   csrc/src/drills.cpp
   csrc/src/match.cpp
-  csrc/src/common/params.cpp
-  csrc/src/players/features.cpp
-  csrc/src/players/think.cpp
-  csrc/src/senses/perception.cpp
-  csrc/src/server/floor.cpp
-  csrc/src/server/physics.cpp
-  csrc/src/server/referee.cpp)
-target_include_directories(tpot_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/csrc/include)
-target_include_directories(tpot_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/csrc/src
-                           ${CMAKE_CURRENT_SOURCE_DIR}/csrc/src/common ${CMAKE_CURRENT_SOURCE_DIR}/csrc/src/players)
+  $<TARGET_OBJECTS:tpot_common>
+  $<TARGET_OBJECTS:tpot_server>
+  $<TARGET_OBJECTS:tpot_players>)
+target_include_directories(tpot_core PUBLIC ${TPOT_INCLUDE})
+target_include_directories(tpot_core PRIVATE ${TPOT_SERVER_INCLUDES} ${TPOT_SRC}/players)
 target_link_libraries(tpot_core PRIVATE box2d::box2d)
+foreach(t tpot_common tpot_server tpot_players tpot_core)
+  set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${t} PRIVATE ${TPOT_CXX_OPTIONS})
+endforeach()
 target_compile_definitions(tpot_core PRIVATE TPOT_VERSION="${PROJECT_VERSION}")
-# -ffp-contract=off: no fused multiply-adds, so the golden hashes do not depend on the compiler's choice;
-# -fno-math-errno lets sqrt compile to one instruction (results are unchanged).
-target_compile_options(tpot_core PRIVATE -Wall -Wextra -Wno-unused-parameter -ffp-contract=off -fno-math-errno)
 set_target_properties(tpot_core PROPERTIES OUTPUT_NAME tpot_core)
 if(TPOT_SANITIZE)
-  target_compile_options(tpot_core PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
-                         -fno-sanitize-recover=undefined)
   target_link_options(tpot_core PRIVATE -fsanitize=address,undefined)
 endif()
 

@@ -82,8 +82,8 @@ ERRORS = [
     ("unknown key in a team file", [], LEARNER + "alpah: 0.1\n", {}, [],
      "teams/learner.yaml:4: teams.learner: unknown key 'alpah' for a tpot-rl team (did you mean 'alpha'?)"),
     ("key of another kind", [("{kind: random}", "{kind: random, alpha: 0.1}")], None, {}, [],
-     "league.yaml:6: teams.random: unknown key 'alpha' for a random team (its keys: switch_interval_cycles, "
-     "formation, targets, goalie, view)"),
+     "league.yaml:6: teams.random: unknown key 'alpha' for a random team (its keys: switch_interval_cycles, shoot_range, "
+     "heur_threshold, formation, targets, goalie, view)"),
     ("wrong type", [("{games: 3}", "{games: three}")], None, {}, [],
      "league.yaml:8: phases.training.games: must be an integer, got 'three'"),
     ("wrong type in a team file", [], LEARNER.replace("0.02", "fast"), {}, [],

@@ -65,6 +65,20 @@ def test_a_pass_into_a_wall_of_opponents_fails():
     assert d.attrs[:, NAME["opps_known"]].mean() > 8
 
 
+def test_drills_give_up_after_max_cycles():
+    assert _core.new_drill_def().max_cycles == 120
+    full = passdt.run_drills(passdt.DrillConfig(seed=6), 200)
+    short = passdt.run_drills(passdt.DrillConfig(seed=6, max_cycles=10), 200)
+    late = full.cycles > 10   # the same drills, cut short: those not decided by cycle 10 fail there
+    assert 10 < late.sum() < 190
+    assert np.all(short.labels[late] == 0) and np.all(short.cycles[late] == 10)
+    assert np.array_equal(short.labels[~late], full.labels[~late])
+    assert np.array_equal(short.attrs, full.attrs)
+    bad = passdt.DrillConfig(seed=6, max_cycles=5).drill_def()
+    with pytest.raises(_core.CoreError, match="max_cycles 5 outside 10..10000"):
+        _core.run_drills(bad, 0, 1)
+
+
 def test_labels_agree_with_heur_and_the_race_for_the_ball():
     d = passdt.run_drills(passdt.DrillConfig(seed=5), 1500, workers=2, chunk=250)
     assert 0.3 < d.labels.mean() < 0.7
@@ -75,7 +89,7 @@ def test_labels_agree_with_heur_and_the_race_for_the_ball():
     assert d.labels[margin > 10].mean() > 0.8
     assert d.labels[margin < -3].mean() < 0.15
     assert np.all(np.isfinite(d.attrs))
-    assert np.all((d.cycles >= 1) & (d.cycles <= _core.new_drill_def().params.drill_max_cycles))
+    assert np.all((d.cycles >= 1) & (d.cycles <= _core.new_drill_def().max_cycles))
 
 
 def test_a_bad_drill_def_is_refused_with_the_cores_message():

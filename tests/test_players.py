@@ -364,3 +364,33 @@ def test_a_python_driven_team_replays_the_native_one_exactly():
     driven = Match(Team("external", record_outcomes=False), Team("switching"), seed=2, params={"half_cycles": 1000})
     driven.play(lambda m, decs: [forward_choice(d["heur"][:8], d["target_pos"][:8, 0]) for d in decs])
     assert driven.hash == native.hash and driven.score == native.score
+
+
+def _decision_actions(m: Match, team: int) -> np.ndarray:
+    actions = []
+    while not m.game_over:
+        m.run(500)
+        ev = m.events(1 << 16)
+        actions += list(ev["mode"][(ev["kind"] == 8) & (ev["team"] == team)])
+    return np.array(actions)
+
+
+def test_heur_threshold_is_the_forward_teams_to_set():
+    # At threshold 0 every kick line counts as clear, so the forward team always takes the first of the
+    # targets nearest the opponent goal (action 0, the goal); at the default 0.5 it often cannot.
+    params = {"half_cycles": 600}
+    open_lines = _decision_actions(Match(Team("forward", heur_threshold=0.0), Team("random"), seed=3, params=params), 0)
+    default = _decision_actions(Match(Team("forward"), Team("random"), seed=3, params=params), 0)
+    assert len(open_lines) > 20 and np.all(open_lines == 0)
+    assert len(default) > 20 and np.mean(default != 0) > 0.1
+
+
+def test_shoot_range_is_the_switching_teams_to_set():
+    params = {"half_cycles": 600}
+    default = Match(Team("switching"), Team("random"), seed=3, params=params)
+    explicit = Match(Team("switching", shoot_range=28.0), Team("random"), seed=3, params=params)
+    far = Match(Team("switching", shoot_range=150.0), Team("random"), seed=3, params=params)
+    for m in (default, explicit, far):
+        m.play()
+    assert default.hash == explicit.hash
+    assert far.hash != default.hash

@@ -84,7 +84,7 @@ class TeamDef(ctypes.Structure):
                 ("switch_interval_cycles", c_int32), ("record_outcomes", c_int32), ("perfect_vision", c_int32),
                 ("active", c_int32), ("t_lim_cycles", c_int32), ("sample_cycles", c_int32),
                 ("formation", (c_float * 2) * TEAM_SIZE),
-                ("targets", (c_float * 2) * MAX_TARGETS)]
+                ("targets", (c_float * 2) * MAX_TARGETS), ("shoot_range", c_float), ("heur_threshold", c_float)]
 
 
 class State(ctypes.Structure):
@@ -297,7 +297,7 @@ class DrillDef(ctypes.Structure):
                 ("n_opps_min", c_int32), ("n_opps_max", c_int32), ("region_min", c_float * 2),
                 ("region_max", c_float * 2), ("radius", c_float), ("n_targets", c_int32),
                 ("targets", (c_float * 2) * MAX_TARGETS), ("target_mode", c_int32), ("warmup_cycles", c_int32),
-                ("reach_radius_x100", c_int32), ("pressure_percent", c_int32)]
+                ("reach_radius_x100", c_int32), ("pressure_percent", c_int32), ("max_cycles", c_int32)]
 
 
 def _check_sizes() -> None:

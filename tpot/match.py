@@ -89,6 +89,8 @@ class Team:
     active: Sequence[int] | None = None
     t_lim_cycles: int = 300
     sample_cycles: int = 10
+    shoot_range: float = 28.0
+    heur_threshold: float = 0.5
     name: str = ""
 
     def fill(self, td: _core.TeamDef, pitch_scale: tuple[float, float]) -> None:
@@ -105,6 +107,8 @@ class Team:
         td.perfect_vision = int(bool(self.perfect_vision))
         td.t_lim_cycles = int(self.t_lim_cycles)
         td.sample_cycles = int(self.sample_cycles)
+        td.shoot_range = float(self.shoot_range)
+        td.heur_threshold = float(self.heur_threshold)
         if self.active is not None:
             mask = 0
             for f in self.active:

@@ -73,6 +73,7 @@ class DrillConfig:
     warmup_cycles: int | None = None           # cycles of looking around before the kick (10)
     target_mode: str = "targets"               # "targets": a kick target; "mixed": a teammate half the time
     pressure_percent: int | None = None        # share of drills with an opponent 1.5..4.5 m from the passer (20)
+    max_cycles: int | None = None              # a drill gives up this many cycles after the kick (120)
 
     def drill_def(self) -> _core.DrillDef:
         if self.preset not in _core.PRESETS:
@@ -91,6 +92,8 @@ class DrillConfig:
             d.warmup_cycles = int(self.warmup_cycles)
         if self.pressure_percent is not None:
             d.pressure_percent = int(self.pressure_percent)
+        if self.max_cycles is not None:
+            d.max_cycles = int(self.max_cycles)
         d.target_mode = TARGET_MODES[self.target_mode]
         return d
 
@@ -103,7 +106,7 @@ class DrillConfig:
                 "region_max": [round(float(v), 4) for v in d.region_max],
                 "warmup_cycles": d.warmup_cycles, "target_mode": self.target_mode,
                 "pressure_percent": d.pressure_percent,
-                "reach_radius_m": d.reach_radius_x100 / 100.0, "max_cycles": int(d.params.drill_max_cycles)}
+                "reach_radius_m": d.reach_radius_x100 / 100.0, "max_cycles": int(d.max_cycles)}
 
 
 @dataclass

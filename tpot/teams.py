@@ -31,6 +31,8 @@ class ScriptedSpec:
     name: str
     kind: str = "random"
     switch_interval_cycles: int = 0
+    shoot_range: float = 28.0          # m: switching: forwards shoot from this distance to the goal or closer
+    heur_threshold: float = 0.5        # forward, switching: a kick line is clear when its heur index is at least this
     formation: tuple | None = None
     targets: tuple | None = None
     goalie: int = 0
@@ -88,7 +90,8 @@ def spec_team(spec, pitch_scale=(1.0, 1.0)) -> Team:
     """The core's view of a spec (tpot.match.Team)."""
     if isinstance(spec, ScriptedSpec):
         return Team(spec.kind, formation=spec.formation, targets=spec.targets, goalie=spec.goalie, view=spec.view,
-                    switch_interval_cycles=spec.switch_interval_cycles, name=spec.name)
+                    switch_interval_cycles=spec.switch_interval_cycles, shoot_range=spec.shoot_range,
+                    heur_threshold=spec.heur_threshold, name=spec.name)
     return Team("external", formation=spec.formation, targets=spec.targets, goalie=spec.goalie, view=spec.view,
                 record_outcomes=True, t_lim_cycles=spec.t_lim, sample_cycles=spec.sample_cycles, name=spec.name)
 

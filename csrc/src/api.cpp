@@ -142,7 +142,7 @@ TP_API void tp_match_destroy(tp_match *h) { delete h; }
 
 TP_API const char *tp_match_last_error(const tp_match *h) { return h ? h->m.err : "match is null"; }
 
-TP_API const tp_state *tp_match_state(const tp_match *h) { return h ? &h->m.st : nullptr; }
+TP_API const tp_state *tp_match_state(const tp_match *h) { return h ? &h->m.server.st : nullptr; }
 
 TP_API uint64_t tp_match_hash(const tp_match *h) { return h ? h->m.hash() : 0; }
 
@@ -154,7 +154,7 @@ TP_API tp_status tp_match_run(tp_match *h, int32_t max_cycles, tp_run_info *info
     return guarded(h, [&](Match &m) { return m.run(max_cycles, info); });
 }
 
-TP_API const tp_decision *tp_match_decisions(const tp_match *h) { return h ? h->m.decisions : nullptr; }
+TP_API const tp_decision *tp_match_decisions(const tp_match *h) { return h ? h->m.players.decisions : nullptr; }
 
 TP_API tp_status tp_match_decide(tp_match *h, int32_t n, const int32_t *actions, const int32_t *features) {
     return guarded(h, [&](Match &m) { return m.decide(n, actions, features); });
@@ -170,11 +170,11 @@ TP_API tp_status tp_match_events(tp_match *h, tp_event *buf, int32_t cap, int32_
         *n_out = 0;
         if (cap < 0) return m.fail("capacity %d is negative", cap);
         if (cap > 0 && !buf) return m.fail("buf is null");
-        size_t avail = m.events.size() - m.events_head;
+        size_t avail = m.server.events.size() - m.server.events_head;
         size_t k = std::min(avail, size_t(cap));
-        if (k) std::memcpy(buf, m.events.data() + m.events_head, k * sizeof(tp_event));
-        m.events_head += k;
-        if (m.events_head == m.events.size()) { m.events.clear(); m.events_head = 0; }
+        if (k) std::memcpy(buf, m.server.events.data() + m.server.events_head, k * sizeof(tp_event));
+        m.server.events_head += k;
+        if (m.server.events_head == m.server.events.size()) { m.server.events.clear(); m.server.events_head = 0; }
         *n_out = int32_t(k);
         return true;
     });
@@ -186,11 +186,11 @@ TP_API tp_status tp_match_outcomes(tp_match *h, tp_outcome *buf, int32_t cap, in
         *n_out = 0;
         if (cap < 0) return m.fail("capacity %d is negative", cap);
         if (cap > 0 && !buf) return m.fail("buf is null");
-        size_t avail = m.outcomes.size() - m.outcomes_head;
+        size_t avail = m.players.outcomes.size() - m.players.outcomes_head;
         size_t k = std::min(avail, size_t(cap));
-        if (k) std::memcpy(buf, m.outcomes.data() + m.outcomes_head, k * sizeof(tp_outcome));
-        m.outcomes_head += k;
-        if (m.outcomes_head == m.outcomes.size()) { m.outcomes.clear(); m.outcomes_head = 0; }
+        if (k) std::memcpy(buf, m.players.outcomes.data() + m.players.outcomes_head, k * sizeof(tp_outcome));
+        m.players.outcomes_head += k;
+        if (m.players.outcomes_head == m.players.outcomes.size()) { m.players.outcomes.clear(); m.players.outcomes_head = 0; }
         *n_out = int32_t(k);
         return true;
     });
@@ -242,13 +242,13 @@ TP_API tp_status tp_match_recording(const tp_match *h, int32_t first, tp_frame *
     return guarded(mh, [&](Match &m) {
         if (!n_out) return m.fail("n_out is null");
         *n_out = 0;
-        int32_t size = int32_t(m.recording.size());
+        int32_t size = int32_t(m.server.recording.size());
         if (total) *total = size;
         if (first < 0 || cap < 0) return m.fail("first %d and capacity %d must not be negative", first, cap);
         if (cap > 0 && !buf) return m.fail("buf is null");
         if (first >= size || cap == 0) return true;
         int32_t k = std::min(cap, size - first);
-        std::memcpy(buf, m.recording.data() + first, size_t(k) * sizeof(tp_frame));
+        std::memcpy(buf, m.server.recording.data() + first, size_t(k) * sizeof(tp_frame));
         *n_out = k;
         return true;
     });

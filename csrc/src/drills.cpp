@@ -10,11 +10,14 @@
 // far post), and every player plays on with the game's skills. Success: a teammate gets the ball first
 // (within its kickable area), or the ball comes within reach_radius of the target (a goal, when the
 // target is the opponent goal). Failure: an opponent gets it first, it comes back to the passer, it goes
-// out (or the goalie catches it), or nothing decides within drill_max_cycles.
+// out (or the goalie catches it), or nothing decides within max_cycles.
+//
+// A drill is a client of the match's trainer API (match.hpp): it places the players and the ball, sets
+// the play mode, blanks memories, runs cycles, orders the passer's kick, and judges from the true state.
 #include <algorithm>
 #include <memory>
 
-#include "features.hpp"
+#include "match.hpp"
 
 namespace tp {
 
@@ -36,6 +39,7 @@ void drill_def_default(tp_drill_def &d, int preset) {
     d.warmup_cycles = 10;
     d.reach_radius_x100 = 300;
     d.pressure_percent = 20;
+    d.max_cycles = 120;
 }
 
 static bool validate_drill(const tp_drill_def &d, char *err, size_t n) {
@@ -67,6 +71,7 @@ static bool validate_drill(const tp_drill_def &d, char *err, size_t n) {
     if (d.warmup_cycles < 0 || d.warmup_cycles > 100) { fmt(err, n, "warmup_cycles %d outside 0..100", d.warmup_cycles); return false; }
     if (d.reach_radius_x100 < 10 || d.reach_radius_x100 > 2000) { fmt(err, n, "reach_radius_x100 %d outside 10..2000 cm", d.reach_radius_x100); return false; }
     if (d.pressure_percent < 0 || d.pressure_percent > 100) { fmt(err, n, "pressure_percent %d outside 0..100", d.pressure_percent); return false; }
+    if (d.max_cycles < 10 || d.max_cycles > 10000) { fmt(err, n, "max_cycles %d outside 10..10000", d.max_cycles); return false; }
     return true;
 }
 
@@ -104,37 +109,37 @@ static int run_drill(const tp_drill_def &d, int64_t index, float *attrs, float *
     // A team def's active mask 0 means "all 11": a drill without opponents builds one and removes it.
     md.team[1].active = mask1 != 0 ? mask1 : 1 << 1;
     md.seed = r.next();
-    auto m = std::make_unique<Match>();
+    auto match = std::make_unique<Match>();
+    Match &m = *match;
     char err[TP_ERROR_LEN];
-    if (!m->init(md, err, sizeof err)) return -1;
-    if (mask1 == 0) {  // as Match::build_world removes a player: disabled, far outside the pitch
-        const int j = TP_TEAM_SIZE + 1;
-        m->st.player_active[j] = 0;
-        m->body_player[j]->SetEnabled(false);
-        m->place_player(j, Vec2(0, m->half_wid + m->P.pitch_margin + 10.0f + float(j)), 0);
-    }
-    m->trainer_mode(TP_MODE_PLAY_ON, -1);
+    if (!m.init(md, err, sizeof err)) return -1;
+    if (mask1 == 0) m.trainer_remove(TP_TEAM_SIZE + 1);
+    m.trainer_mode(TP_MODE_PLAY_ON, -1);
+    const tp_state &st = m.state();
+    const tp_params &P = d.params;
+    const float kickable_area = m.server.pitch.kickable_area;
+    auto ppos = [&](int i) { return Vec2(st.player_pos[i][0], st.player_pos[i][1]); };
 
     // The layout: the passer with the ball at its feet, the others around it (not on the ball, not on top
     // of one another), facing the ball give or take 90 degrees as players who follow the play do.
     const int passer = passer_f;
     const Vec2 ps(r.uniform(d.region_min[0], d.region_max[0]), r.uniform(d.region_min[1], d.region_max[1]));
     const float pbody = r.uniform(-180, 180);
-    m->trainer_player(passer, ps.x, ps.y, 0, 0, pbody);
-    const Vec2 bp = ps + polar(m->P.player_size + m->P.ball_size + 0.4f * m->P.kickable_margin,
-                               pbody + r.uniform(-60, 60));
-    m->trainer_ball(bp.x, bp.y, 0, 0);
+    m.trainer_player(passer, ps.x, ps.y, 0, 0, pbody);
+    const Vec2 bp = ps + polar(P.player_size + P.ball_size + 0.4f * P.kickable_margin, pbody + r.uniform(-60, 60));
+    m.trainer_ball(bp.x, bp.y, 0, 0);
     Vec2 placed[TP_NUM_PLAYERS];
     int n_placed = 0;
     placed[n_placed++] = ps;
-    const float clear_ball = m->P.player_size + m->P.ball_size + 0.5f, clear_player = 2.0f * m->P.player_size + 0.2f;
+    const float clear_ball = P.player_size + P.ball_size + 0.5f, clear_player = 2.0f * P.player_size + 0.2f;
     // Possession in a game often starts under pressure: sometimes one opponent stands right at the passer.
     const bool pressed = r.below(100) < d.pressure_percent;
     bool presser_placed = false;
+    const int goalie1 = m.server.team[1].goalie_player;
     for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
-        if (i == passer || !m->st.player_active[i]) continue;
+        if (i == passer || !st.player_active[i]) continue;
         Vec2 p;
-        if (i == m->team[1].goalie_player) {
+        if (i == goalie1) {
             p = Vec2(hl - 1.5f, clampf(ps.y * 0.1f, -3, 3));
         } else if (pressed && !presser_placed && team_of(i) == 1) {
             presser_placed = true;
@@ -154,86 +159,84 @@ static int run_drill(const tp_drill_def &d, int64_t index, float *attrs, float *
             }
         }
         placed[n_placed++] = p;
-        m->trainer_player(i, p.x, p.y, 0, 0, norm_deg(angle_deg(bp - p) + r.uniform(-90, 90)));
+        m.trainer_player(i, p.x, p.y, 0, 0, norm_deg(angle_deg(bp - p) + r.uniform(-90, 90)));
     }
     // Memories start blank (the match's first look was at the kick-off positions): what anyone knows
     // comes from the warm-up's sights.
-    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
-        WorldModel &w = m->brain[i].wm;
-        w.ball = Estimate();
-        for (Estimate &e : w.player) e = Estimate();
-        w.sights = 0;
-    }
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) m.trainer_forget(i);
     // Warm-up: everyone holds still and looks. The passer looks around, one direction per sight: left,
     // ahead and right with its neck, then behind (a half turn of the body), then turns back to face the
     // ball as before and keeps sweeping its neck; the last cycle turns back if it is not facing forward
     // yet. The others turn their necks toward the ball, as players who have been following it would.
-    const int first_sight = m->brain[passer].wm.sights;
+    tp_world_model wm;
+    m.world_model_copy(passer, &wm);
+    const int first_sight = wm.sights;
     bool turned = false;
+    tp_command cmd[TP_NUM_PLAYERS];
     for (int c = 0; c < d.warmup_cycles; ++c) {
-        std::memset(m->cmd, 0, sizeof m->cmd);
+        std::memset(cmd, 0, sizeof cmd);
         for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
-            if (!m->st.player_active[i] || i == passer) continue;
-            float want = clampf(norm_deg(angle_deg(bp - m->ppos(i)) - m->st.player_body[i]), m->P.neck_min, m->P.neck_max);
-            m->cmd[i].neck = clampf(want - m->st.player_neck[i], m->P.neck_moment_min, m->P.neck_moment_max);
+            if (!st.player_active[i] || i == passer) continue;
+            float want = clampf(norm_deg(angle_deg(bp - ppos(i)) - st.player_body[i]), P.neck_min, P.neck_max);
+            cmd[i].neck = clampf(want - st.player_neck[i], P.neck_moment_min, P.neck_moment_max);
         }
-        const int seen = m->brain[passer].wm.sights - first_sight;
+        m.world_model_copy(passer, &wm);
+        const int seen = wm.sights - first_sight;
         const bool last = c == d.warmup_cycles - 1;
-        float neck = float(seen % 3 - 1) * m->P.neck_max;
-        tp_command &pc = m->cmd[passer];
+        float neck = float(seen % 3 - 1) * P.neck_max;
+        tp_command &pc = cmd[passer];
         if ((seen == 3 && !turned && !last) || (turned && (seen >= 4 || last))) {
             pc.kind = TP_CMD_TURN;   // at rest a turn is exact: moment = angle
             pc.a = turned ? -180.0f : 180.0f;
             turned = !turned;
             neck = 0;
         }
-        pc.neck = clampf(neck - m->st.player_neck[passer], m->P.neck_moment_min, m->P.neck_moment_max);
-        m->cycle();
+        pc.neck = clampf(neck - st.player_neck[passer], P.neck_moment_min, P.neck_moment_max);
+        m.trainer_cycle(cmd);
     }
     // The target: a kick target, or (target_mode 1, half the time) a teammate.
     Vec2 target;
     int mates[TP_TEAM_SIZE], nm = 0;
     for (int k = 0; k < TP_TEAM_SIZE; ++k)
-        if (k != passer && m->st.player_active[k]) mates[nm++] = k;
-    if (d.target_mode == 1 && nm > 0 && r.uniform() < 0.5f) target = m->ppos(mates[r.below(nm)]);
+        if (k != passer && st.player_active[k]) mates[nm++] = k;
+    if (d.target_mode == 1 && nm > 0 && r.uniform() < 0.5f) target = ppos(mates[r.below(nm)]);
     else {
         int a = r.below(d.n_targets);
         target = Vec2(d.targets[a][0], d.targets[a][1]);
     }
-    const Vec2 ball_wm = m->brain[passer].wm.ball.pos;
-    m->pass_attributes(passer, target, attrs);
-    if (heur) *heur = m->heur_index(passer, ball_wm, target);
+    // What the passer's features say of this kick (its own world model; team frame = field frame here).
+    m.world_model_copy(passer, &wm);
+    const Vec2 ball_wm(wm.ball_pos[0], wm.ball_pos[1]);
+    m.players.pass_attributes(passer, target, attrs);
+    if (heur) *heur = m.players.heur_index(passer, ball_wm, target);
     // The kick, as a game's kick toward this target (a shot when it is the opponent goal).
-    const KickPlan kick = plan_kick(*m, passer, target);
-    m->start_kick(passer, kick.aim, kick.speed);
-    m->team[0].last_kicker = passer;
-    m->team[0].last_kick_cycle = m->st.cycle;
+    const KickPlan kick = m.trainer_kick(passer, target);
 
     const float reach2 = (d.reach_radius_x100 / 100.0f) * (d.reach_radius_x100 / 100.0f);
-    const float ka2 = m->kickable_area * m->kickable_area;
+    const float ka2 = kickable_area * kickable_area;
     int label = TP_DRILL_FAILURE, c = 0;
     bool left_passer = false;   // the ball has been out of the passer's kickable area since the kick
-    for (c = 1; c <= d.params.drill_max_cycles; ++c) {
-        m->think();
-        m->cycle();
-        if (m->st.play_mode == TP_MODE_GOAL) { label = m->st.mode_team == 0 && kick.shot ? 1 : 0; break; }
-        if (m->st.play_mode != TP_MODE_PLAY_ON) { label = 0; break; }  // out of bounds or a catch
-        Vec2 b = m->bpos();
+    tp_run_info info;
+    for (c = 1; c <= d.max_cycles; ++c) {
+        m.run(1, &info);
+        if (st.play_mode == TP_MODE_GOAL) { label = st.mode_team == 0 && kick.shot ? 1 : 0; break; }
+        if (st.play_mode != TP_MODE_PLAY_ON) { label = 0; break; }  // out of bounds or a catch
+        const Vec2 b(st.ball_pos[0], st.ball_pos[1]);
         if (!kick.shot && dist2(b, target) <= reach2) { label = 1; break; }
         // Who gets the ball first: a teammate (success), an opponent, or the passer once the ball has left it
         // (the pass came back: nobody took it, it did not reach the target).
-        const bool passer_has = dist2(m->ppos(passer), b) <= ka2;
+        const bool passer_has = dist2(ppos(passer), b) <= ka2;
         if (!passer_has) left_passer = true;
         float best = 1e18f;
         int who = -1;
         for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
-            if ((i == passer && !left_passer) || !m->st.player_active[i]) continue;
-            float d2 = dist2(m->ppos(i), b);
+            if ((i == passer && !left_passer) || !st.player_active[i]) continue;
+            float d2 = dist2(ppos(i), b);
             if (d2 <= ka2 && d2 < best) { best = d2; who = i; }
         }
         if (who >= 0) { label = who != passer && team_of(who) == 0 ? 1 : 0; break; }
     }
-    if (cycles_out) *cycles_out = std::min(c, int(d.params.drill_max_cycles));
+    if (cycles_out) *cycles_out = std::min(c, int(d.max_cycles));
     return label;
 }
 

@@ -136,7 +136,9 @@ register_rules(TPOTSpec, fields={
     **_PLACES,
 }, checks=[_tpot_check], hidden=["frozen_from"])
 
-register_rules(ScriptedSpec, fields={"switch_interval_cycles": in_range(0, 10_000_000, "cycles"), **_PLACES})
+register_rules(ScriptedSpec, fields={"switch_interval_cycles": in_range(0, 10_000_000, "cycles"),
+                                     "shoot_range": in_range(0.0, 150.0, "m"),
+                                     "heur_threshold": in_range(0.0, 1.0), **_PLACES})
 
 
 # ---- frozen ---------------------------------------------------------------------------------------

@@ -94,8 +94,6 @@ TP_PARAM(F, formation_shift_x,       0.5f,    0.5f,    0.0f,     1.0f, "", "home
 TP_PARAM(F, formation_shift_y,       0.25f,   0.25f,   0.0f,     1.0f, "", "home positions move this fraction of the ball's y")
 TP_PARAM(F, home_tolerance,          2.0f,    2.0f,    0.1f,    20.0f, "m", "a player this close to its home position stops and watches")
 TP_PARAM(F, pass_end_speed,          0.5f,    0.5f,    0.0f,     3.0f, "m/cycle", "speed a pass to a teammate should still have on arrival")
-TP_PARAM(F, shoot_range,            28.0f,   28.0f,    0.0f,   150.0f, "m", "the switching team's forwards shoot from this distance to the goal or closer")
 TP_PARAM(F, heur_base_width,         1.0f,    1.0f,    0.0f,    20.0f, "m", "heur: an opponent nearer the kick line than this at the kicker obstructs it")
 TP_PARAM(F, heur_width_slope,        0.35f,   0.35f,   0.0f,     5.0f, "m/m", "heur: the obstructing width grows by this per metre along the line")
 TP_PARAM(F, heur_max_length,        40.0f,   40.0f,    1.0f,   200.0f, "m", "heur: only this first stretch of the kick line is examined")
-TP_PARAM(I, drill_max_cycles,      120,     120,      10,    10000,    "cycles", "a passing drill gives up after this many cycles after the kick")

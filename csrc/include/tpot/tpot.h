@@ -122,6 +122,10 @@ typedef struct tp_team_def {
     int32_t sample_cycles;          /* the acting player samples the ball's x this often for x_avg; 0 = 10 */
     float formation[TP_TEAM_SIZE][2];   /* m, team frame: home positions before the shift with the ball */
     float targets[TP_MAX_TARGETS][2];   /* m, team frame: kick targets (action a_i kicks toward targets[i]) */
+    float shoot_range;              /* m: the switching team's forwards shoot from this distance to the goal or
+                                       closer, [0, 150] (default 28) */
+    float heur_threshold;           /* a kick line counts as clear when its heur index is at least this: the
+                                       forward and switching teams' passes, [0, 1] (default 0.5) */
 } tp_team_def;
 
 typedef struct tp_match_def {
@@ -133,7 +137,7 @@ typedef struct tp_match_def {
 } tp_match_def;
 
 /* Fills def with the preset's parameters, two teams of kind TP_TEAM_RANDOM in the default 4-3-3 with
- * goalie 0, the 8 default kick targets and seed 0. */
+ * goalie 0, the 8 default kick targets, shoot_range 28 m, heur_threshold 0.5, and seed 0. */
 TP_API tp_status tp_match_def_default(tp_match_def *def, int32_t preset);
 
 typedef struct tp_match tp_match;
@@ -391,11 +395,12 @@ typedef struct tp_drill_def {
     int32_t reach_radius_x100;          /* success when the ball gets this close to a point target, cm */
     int32_t pressure_percent;           /* in this share of drills one opponent presses the passer: it stands
                                            1.5..4.5 m away, facing it, as possession starts in a game (20) */
+    int32_t max_cycles;                 /* a drill gives up this many cycles after the kick, 10..10000 (120) */
 } tp_drill_def;
 
 typedef enum tp_drill_label {
     TP_DRILL_FAILURE = 0, /* an opponent got it first, it came back to the passer, it went out (or was
-                             caught), or nothing happened within drill_max_cycles */
+                             caught), or nothing happened within max_cycles */
     TP_DRILL_SUCCESS = 1  /* a teammate got it first, or it reached the target */
 } tp_drill_label;
 

@@ -4,7 +4,7 @@
 // All of it is computed from the kicker's own world model, in its team frame.
 #include <algorithm>
 
-#include "features.hpp"
+#include "players.hpp"
 
 namespace tp {
 
@@ -13,7 +13,7 @@ namespace tp {
 // from the kicker, over the first heur_max_length m) multiplies it by (its distance to the line) /
 // (that width), a factor that grows as the opponent is farther from the line and shrinks as it is
 // farther along it. 1 = clear, near 0 = blocked.
-float Match::heur_index(int i, Vec2 from, Vec2 to) const {
+float Players::heur_index(int i, Vec2 from, Vec2 to) const {
     const int t = team_of(i), o = 1 - t;
     const WorldModel &w = brain[i].wm;
     Vec2 d = to - from;
@@ -35,21 +35,23 @@ float Match::heur_index(int i, Vec2 from, Vec2 to) const {
     return index;
 }
 
-KickPlan plan_kick(const Match &m, int i, Vec2 T) {
+// A kick at the opponent goal is a shot at full power at the far post from their goalie (whose shirt
+// tells it apart); any other kick stops the ball at the target (kick_speed_for). think_player and the
+// drills both use it.
+KickPlan Players::plan_kick(int i, Vec2 T) const {
     const int t = team_of(i);
-    const WorldModel &w = m.brain[i].wm;
-    const Vec2 B = m.to_team(t, w.ball.pos);
+    const WorldModel &w = brain[i].wm;
+    const Vec2 B = to_team(t, w.ball.pos);
     KickPlan k;
-    if (T.x >= m.half_len - 0.01f && std::fabs(T.y) < m.P.goal_width / 2) {
-        const int og = m.team[1 - t].goalie_player;
-        float gy = og >= 0 && w.player[og].seen >= 0 ? m.to_team(t, w.player[og].pos).y : -m.to_team(t, w.self_pos).y;
-        k.aim = Vec2(m.half_len, (gy > 0 ? -1.0f : 1.0f) * std::max(0.0f, m.P.goal_width / 2 - 0.7f));
-        k.speed = m.P.power_max * m.P.kick_power_rate;
-        if (m.P.ball_speed_max > 0) k.speed = std::min(k.speed, m.P.ball_speed_max);
+    if (T.x >= pitch.half_len - 0.01f && std::fabs(T.y) < P.goal_width / 2) {
+        const int og = team[1 - t].sheet.goalie_player;
+        float gy = og >= 0 && w.player[og].seen >= 0 ? to_team(t, w.player[og].pos).y : -to_team(t, w.self_pos).y;
+        k.aim = Vec2(pitch.half_len, (gy > 0 ? -1.0f : 1.0f) * std::max(0.0f, P.goal_width / 2 - 0.7f));
+        k.speed = max_kick_speed(P);
         k.shot = true;
     } else {
         k.aim = T;
-        k.speed = m.kick_speed_for(dist(T, B));
+        k.speed = kick_speed_for(dist(T, B));
         k.shot = false;
     }
     return k;
@@ -68,9 +70,9 @@ struct BallRun {
     float t_target;   // cycles until it has travelled the distance to the target, kNever if it stops short
 };
 
-void run_ball(const Match &m, Vec2 B, Vec2 u, float v0, float L, BallRun &r) {
+void run_ball(const Players &m, Vec2 B, Vec2 u, float v0, float L, BallRun &r) {
     // Where the line leaves the pitch, as a distance along it from B.
-    const float hl = m.half_len, hw = m.half_wid, d = m.P.ball_decay;
+    const float hl = m.pitch.half_len, hw = m.pitch.half_wid, d = m.P.ball_decay;
     float s_out = 1e30f;
     if (u.x > 1e-6f) s_out = std::min(s_out, (hl - B.x) / u.x);
     if (u.x < -1e-6f) s_out = std::min(s_out, (-hl - B.x) / u.x);
@@ -100,7 +102,7 @@ void run_ball(const Match &m, Vec2 B, Vec2 u, float v0, float L, BallRun &r) {
 // The first cycle at which a fresh player at along-line position a and offset h from the line (from the
 // ball) can be within `radius` of the running ball, kNever if not while it is on the pitch. reach[k] is
 // the distance a player covers in k cycles (one lost to turning), the same table the brains use.
-float intercept_cycle(const Match &m, const BallRun &r, float a, float h, float radius) {
+float intercept_cycle(const Players &m, const BallRun &r, float a, float h, float radius) {
     const float *reach = m.reach;
     // Two bounds on k cut the search short. Both reach[k] and s[k] + reach[k] grow with k, and a player
     // needs reach[k] + radius >= h (its offset) and s[k] + reach[k] + radius >= a (to meet a ball that has
@@ -147,12 +149,12 @@ float intercept_cycle(const Match &m, const BallRun &r, float a, float h, float 
 // it ran at once at full speed (the brains' own reach table; 100: not while the ball is on the pitch);
 // confidence of the estimate. Unknown players (confidence below wm_min_conf) get 150, 180, 150, 180, 150,
 // -100, 100, 0. Ties of the interception cycle go to the nearer player.
-void Match::pass_attributes(int i, Vec2 T, float *out) const {
+void Players::pass_attributes(int i, Vec2 T, float *out) const {
     const int t = team_of(i);
     const WorldModel &w = brain[i].wm;
     const Vec2 S = to_team(t, w.self_pos), B = to_team(t, w.ball.pos);
-    const KickPlan kick = plan_kick(*this, i, T);
-    const Vec2 goal_o(half_len, 0), goal_l(-half_len, 0);
+    const KickPlan kick = plan_kick(i, T);
+    const Vec2 goal_o(pitch.half_len, 0), goal_l(-pitch.half_len, 0);
     const Vec2 d = T - B;
     const float L = d.len();
     const float dir = L > 1e-3f ? angle_deg(d) : 0.0f;
@@ -160,7 +162,7 @@ void Match::pass_attributes(int i, Vec2 T, float *out) const {
     const Vec2 da = kick.aim - B;
     const float La = da.len();
     const Vec2 ua = La > 1e-3f ? da * (1.0f / La) : u;   // the ball's actual line (differs for a shot)
-    const float body_team = w.self_body + (st.attack_sign[t] > 0 ? 0.0f : 180.0f);
+    const float body_team = w.self_body + (now.attack_sign[t] > 0 ? 0.0f : 180.0f);
 
     BallRun run;
     run_ball(*this, B, ua, kick.speed, La, run);
@@ -184,8 +186,8 @@ void Match::pass_attributes(int i, Vec2 T, float *out) const {
         o.ang_k = fast_atan2_deg(o.off, o.s);   // [0, 180]: the angle at B between the line and the player
         o.ang_t = fast_atan2_deg(o.off, to_t);  // the same at T, from the line's back toward B
         o.seg = o.s < 0 ? o.dk : (o.s > L ? o.dt : o.off);
-        o.icpt = kick.shot ? intercept_cycle(*this, run, r.dot(ua), std::fabs(r.cross(ua)), kickable_area)
-                           : intercept_cycle(*this, run, o.s, o.off, kickable_area);
+        o.icpt = kick.shot ? intercept_cycle(*this, run, r.dot(ua), std::fabs(r.cross(ua)), pitch.kickable_area)
+                           : intercept_cycle(*this, run, o.s, o.off, pitch.kickable_area);
         o.c = c;
         if (team_of(k) == t) mates[nm++] = o; else opps[no++] = o;
     }
@@ -207,9 +209,9 @@ void Match::pass_attributes(int i, Vec2 T, float *out) const {
     g[6] = std::fabs(norm_deg(dir - body_team));
     g[7] = dist(T, goal_o); g[8] = dist(T, goal_l); g[9] = dist(S, goal_o);
     g[10] = conf(w.ball.seen);
-    g[11] = st.player_stamina[i] / P.stamina_max;
+    g[11] = brain[i].body.stamina / P.stamina_max;
     g[12] = float(no); g[13] = float(nm);
-    g[14] = half_wid - std::fabs(T.y); g[15] = half_len - std::fabs(T.x);
+    g[14] = pitch.half_wid - std::fabs(T.y); g[15] = pitch.half_len - std::fabs(T.x);
 
     const float tan_cone[3] = {0.17632698f, 0.36397022f, 0.57735026f};   // tan 10, 20, 30 deg
     float cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}}, min_seg_opp = 150.0f;
@@ -237,14 +239,8 @@ void Match::pass_attributes(int i, Vec2 T, float *out) const {
 
     // The kick skill's cost: the power factor of the ball's place relative to the body (the server's kick
     // model), and one extra kick when the line from the ball runs through the kicker.
-    const Vec2 rel = B - S, sb = S - B;
-    const float rd = rel.len();
-    const float gap = std::max(0.0f, rd - P.player_size - P.ball_size);
-    const float dir_diff = rd > 0 ? std::fabs(norm_deg(angle_deg(rel) - body_team)) : 0.0f;
-    const float factor = std::max(0.0f, 1.0f - 0.25f * dir_diff / 180.0f - 0.25f * gap / P.kickable_margin);
-    const float eff = P.power_max * P.kick_power_rate * factor;
-    const float along = sb.dot(ua), body_r = P.player_size + P.ball_size + 0.05f;
-    const bool through_body = along > 0 && (sb - ua * along).len2() < body_r * body_r;
+    const float eff = P.power_max * P.kick_power_rate * kick_power_factor(P, B - S, body_team);
+    const bool through_body = path_through_body(P, S, B, ua);
     const float kicks = (eff > 1e-6f ? std::ceil(kick.speed / eff - 1e-4f) : 10.0f) + (through_body ? 1.0f : 0.0f);
 
     const float t_opp = no > 0 ? opps[0].icpt : kNever, t_mate = nm > 0 ? mates[0].icpt : kNever;
@@ -267,49 +263,12 @@ void Match::pass_attributes(int i, Vec2 T, float *out) const {
     *c++ = mates_before_opp;
 }
 
-float Match::pass_model_eval(int t, const float *attrs) const {
+float Players::pass_model_eval(int t, const float *attrs) const {
     const std::vector<tp_pass_model_node> &nodes = team[t].pass_model;
     int k = 0;
     // Children always come after their parent (checked on upload), so this ends within n steps.
     while (nodes[k].left >= 0) k = attrs[nodes[k].feature] <= nodes[k].threshold ? nodes[k].left : nodes[k].right;
     return nodes[k].p_success;
-}
-
-bool Match::set_pass_model(int t, const tp_pass_model_node *nodes, int n) {
-    if (t < 0 || t > 1) return fail("team %d outside 0..1", t);
-    if (n < 0) return fail("n_nodes %d is negative", n);
-    if (n > 0 && !nodes) return fail("nodes is null");
-    for (int k = 0; k < n; ++k) {
-        const tp_pass_model_node &q = nodes[k];
-        if (q.left < 0) {
-            if (q.left != -1 || q.right != -1)
-                return fail("node %d: a leaf must have left = right = -1 (got %d, %d)", k, q.left, q.right);
-            if (!finite(q.p_success) || q.p_success < 0 || q.p_success > 1)
-                return fail("node %d: p_success %g outside [0, 1]", k, double(q.p_success));
-        } else {
-            if (q.feature < 0 || q.feature >= TP_NUM_PASS_ATTRS)
-                return fail("node %d: feature %d outside 0..%d", k, q.feature, TP_NUM_PASS_ATTRS - 1);
-            if (q.left <= k || q.left >= n || q.right <= k || q.right >= n)
-                return fail("node %d: children %d, %d must lie in %d..%d", k, q.left, q.right, k + 1, n - 1);
-            if (!finite(q.threshold)) return fail("node %d: threshold is not finite", k);
-        }
-    }
-    team[t].pass_model.assign(nodes, nodes + n);
-    return true;
-}
-
-bool Match::pass_attrs(int k, float *out, int capacity) {
-    if (n_pending <= 0 || k < 0 || k >= n_pending)
-        return fail("decision %d is not pending (%d pending)", k, n_pending);
-    const tp_decision &d = decisions[k];
-    if (!out) return fail("out is null");
-    if (capacity < d.n_targets * TP_NUM_PASS_ATTRS)
-        return fail("capacity %d is less than n_targets * TP_NUM_PASS_ATTRS = %d", capacity,
-                    d.n_targets * TP_NUM_PASS_ATTRS);
-    const tp_team_def &td = team[d.team].def;
-    for (int a = 0; a < d.n_targets; ++a)
-        pass_attributes(d.player, Vec2(td.targets[a][0], td.targets[a][1]), out + a * TP_NUM_PASS_ATTRS);
-    return true;
 }
 
 }  // namespace tp

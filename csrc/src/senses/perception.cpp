@@ -1,23 +1,21 @@
-// perception.cpp -- each player's sight and world model.
+// perception.cpp -- what each player senses: the server's true state turned into see messages.
 //
 // A sight arrives every sight_interval (75/150/300 ms for the narrow/normal/wide view). It shows the
 // objects inside the view cone around the face direction (body + neck), and any object within
 // visible_distance in every direction. Distances are quantised as the server does,
 // d' = quantize(exp(quantize(ln d, quantize_step)), 0.1), directions are rounded to dir_quantize degrees,
 // velocities carry noise that grows with distance, and far players are not always identified by team or
-// number. Between sights every estimate is predicted forward under its decay, and its confidence decays
-// by wm_conf_decay per cycle. Players know their own position, body and neck exactly (the server's
-// landmark quantisation is 0.01: self-localisation errors are centimetres).
+// number. What a player makes of it (its world model) is the players' business (players/world_model.cpp).
 #include <algorithm>
 
-#include "match.hpp"
+#include "senses.hpp"
 
 namespace tp {
 
 
 // The server's distance quantisation, d' = quantize(exp(quantize(ln d, q)), 0.1), tabulated: ln d rounds
 // to k*q exactly when d lies between exp((k - 0.5) q) and exp((k + 0.5) q).
-void Match::build_distance_table() {
+void Senses::build_distance_table(const tp_params &P) {
     const double q = P.quantize_step;
     int k_lo = int(std::floor(std::log(1e-3) / q)) - 1, k_hi = int(std::ceil(std::log(2000.0) / q)) + 1;
     dq_bound2.clear();
@@ -32,40 +30,52 @@ void Match::build_distance_table() {
     }
 }
 
-void Match::predict_world_model(int i) {
-    WorldModel &w = brain[i].wm;
-    if (w.ball.seen >= 0) {
-        w.ball.pos += w.ball.vel;
-        w.ball.vel *= P.ball_decay;
+void Senses::init(const Server &s, uint64_t seed) {
+    view.init(s.P);
+    build_distance_table(s.P);
+    rng.seed(seed, 2);
+    // Sights are staggered: clients connect at different times.
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i)
+        next_sight_ms[i] = std::fmod(float(i) * 37.0f, view.interval_ms[s.team[team_of(i)].def.view_mode]);
+}
+
+void Senses::tell(const Server &s, int i, Sensation &out) {
+    out.body = s.body_sense(i);
+    out.sees = false;
+    if (perfect(s, i)) {
+        perfect_sight(s, out.see);
+        out.sees = true;
+        return;
     }
-    for (auto &e : w.player) {
-        if (e.seen < 0 || (e.vel.x == 0.0f && e.vel.y == 0.0f)) continue;
-        e.pos += e.vel;
-        e.vel *= P.player_decay;
-        if (e.vel.len2() < 1e-4f) e.vel = Vec2();  // below 1 cm per cycle: at rest
+    if (s.time_ms + 1e-3f >= next_sight_ms[i]) {
+        sight(s, i, out.see);
+        out.sees = true;
+        const float interval = view.interval_ms[s.team[team_of(i)].def.view_mode];
+        next_sight_ms[i] += interval;
+        if (next_sight_ms[i] <= s.time_ms) next_sight_ms[i] = s.time_ms + interval;
     }
 }
 
-void Match::perfect_sight(int i) {
-    WorldModel &w = brain[i].wm;
-    w.ball.pos = bpos();
-    w.ball.vel = bvel();
-    w.ball.seen = st.cycle;
-    for (int j = 0; j < TP_NUM_PLAYERS; ++j) {
-        if (!st.player_active[j]) continue;
-        w.player[j].pos = ppos(j);
-        w.player[j].vel = pvel(j);
-        w.player[j].seen = st.cycle;
-    }
-    w.sights += 1;
+void Senses::look(const Server &s, int i, See &out) {
+    if (perfect(s, i)) perfect_sight(s, out);
+    else sight(s, i, out);
 }
 
-void Match::sight(int i) {
-    WorldModel &w = brain[i].wm;
-    const int vm = team[team_of(i)].def.view_mode;
-    const float half = view_half_angle[vm];
+void Senses::perfect_sight(const Server &s, See &out) const {
+    out.ball = true;
+    out.ball_seen = Seen{-1, -1, true, s.bpos(), s.bvel()};
+    out.n_players = 0;
+    for (int j = 0; j < TP_NUM_PLAYERS; ++j)
+        if (s.st.player_active[j]) out.players[out.n_players++] = Seen{int8_t(team_of(j)), int8_t(j), true, s.ppos(j), s.pvel(j)};
+}
+
+void Senses::sight(const Server &s, int i, See &out) {
+    const tp_state &st = s.st;
+    const tp_params &P = s.P;
+    const int vm = s.team[team_of(i)].def.view_mode;
+    const float half = view.half_angle[vm];
     const float face = st.player_body[i] + st.player_neck[i];
-    const Vec2 fdir = polar(1.0f, face), self = ppos(i);
+    const Vec2 fdir = polar(1.0f, face), self = s.ppos(i);
     const float c = std::cos(half * kDeg), c2 = c * c;
     const float near2 = P.visible_distance * P.visible_distance;
     const float dq = P.dir_quantize, inv_dq = dq > 0 ? 1.0f / dq : 0.0f;
@@ -117,117 +127,42 @@ void Match::sight(int i) {
     auto noisy_vel = [&](Vec2 v, float d) {
         float r = P.vel_noise_rate * d;
         if (r <= 0) return v;
-        return Vec2(v.x + rng_percept.uniform(-r, r), v.y + rng_percept.uniform(-r, r));
+        return Vec2(v.x + rng.uniform(-r, r), v.y + rng.uniform(-r, r));
     };
 
-    // Ball.
-    if (visible[TP_NUM_PLAYERS]) {
+    // The ball; its velocity only when near enough.
+    out.ball = visible[TP_NUM_PLAYERS] != 0;
+    if (out.ball) {
         float d;
-        w.ball.pos = observe(TP_NUM_PLAYERS, d);
-        w.ball.vel = d <= P.team_far_length ? noisy_vel(bvel(), d) : w.ball.vel;
-        w.ball.seen = st.cycle;
-    } else if (w.ball.seen >= 0) {
-        // Where the ball should have been seen and was not, the estimate is wrong: forget it.
-        Vec2 prel = w.ball.pos - self;
-        float p2 = prel.len2(), dot = prel.dot(fdir);
-        bool cone = all_round || (wide_cone ? (dot >= 0.0f || dot * dot <= p2 * c2) : (dot > 0.0f && dot * dot >= p2 * c2));
-        if (p2 > near2 && cone) w.ball.seen = -1;
+        Seen &b = out.ball_seen;
+        b = Seen{};
+        b.pos = observe(TP_NUM_PLAYERS, d);
+        b.has_vel = d <= P.team_far_length;
+        if (b.has_vel) b.vel = noisy_vel(s.bvel(), d);
     }
-    // Players. For matching players whose number is not seen: each team's estimates as plain arrays, built
-    // when first needed, and which of them this sight has updated already.
-    float cand_x[2][TP_TEAM_SIZE], cand_y[2][TP_TEAM_SIZE];
-    bool cand_built[2] = {false, false};
-    bool updated[TP_NUM_PLAYERS] = {};
-    updated[i] = true;
+    // Players: the team is seen up to team_far_length (and by chance up to team_too_far_length), the
+    // number up to unum_far_length (and by chance up to unum_too_far_length).
+    out.n_players = 0;
     for (int j = 0; j < TP_NUM_PLAYERS; ++j) {
         if (!visible[j] || !st.player_active[j]) continue;
         float d = std::sqrt(rd2[j]);
         bool team_known = d <= P.team_far_length ||
                           (d < P.team_too_far_length &&
-                           rng_percept.uniform() * (P.team_too_far_length - P.team_far_length) <
+                           rng.uniform() * (P.team_too_far_length - P.team_far_length) <
                                P.team_too_far_length - d);
-        if (!team_known) continue;  // an unidentified shape: not used
+        if (!team_known) continue;  // an unidentified shape: not told
         Vec2 pos = observe(j, d);
         bool unum_known = d <= P.unum_far_length ||
                           (d < P.unum_too_far_length &&
-                           rng_percept.uniform() * (P.unum_too_far_length - P.unum_far_length) <
+                           rng.uniform() * (P.unum_too_far_length - P.unum_far_length) <
                                P.unum_too_far_length - d);
-        int entry = j;
-        if (!unum_known) {
-            // Known team, unknown number: the nearest estimate of that team not yet updated in this sight
-            // (never-seen estimates come last, in index order).
-            const int tj = team_of(j), base = tj * TP_TEAM_SIZE;
-            if (!cand_built[tj]) {
-                for (int k = 0; k < TP_TEAM_SIZE; ++k) {
-                    const Estimate &e = w.player[base + k];
-                    bool never = e.seen < 0;
-                    cand_x[tj][k] = never ? 1e6f + 1e3f * float(k) : e.pos.x;  // far away, in index order
-                    cand_y[tj][k] = never ? 0.0f : e.pos.y;
-                }
-                cand_built[tj] = true;
-            }
-            float best = 1e30f;
-            entry = -1;
-            for (int k = 0; k < TP_TEAM_SIZE; ++k) {
-                float dx = cand_x[tj][k] - pos.x, dy = cand_y[tj][k] - pos.y, e2 = dx * dx + dy * dy;
-                bool ok = !updated[base + k] & (e2 < best);
-                best = ok ? e2 : best;
-                entry = ok ? base + k : entry;
-            }
-            if (entry < 0) continue;
-        }
-        updated[entry] = true;
-        Estimate &e = w.player[entry];
+        Seen &e = out.players[out.n_players++];
+        e.team = int8_t(team_of(j));
+        e.player = int8_t(unum_known ? j : -1);
         e.pos = pos;
-        e.vel = d <= P.unum_far_length ? noisy_vel(pvel(j), d) : Vec2();
-        e.seen = st.cycle;
+        e.has_vel = d <= P.unum_far_length;
+        e.vel = e.has_vel ? noisy_vel(s.pvel(j), d) : Vec2();
     }
-    w.sights += 1;
-}
-
-void Match::perceive() {
-    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
-        if (!st.player_active[i] || !perceives(team_of(i))) continue;
-        Brain &b = brain[i];
-        WorldModel &w = b.wm;
-        predict_world_model(i);
-        w.self_pos = ppos(i);
-        w.self_vel = pvel(i);
-        w.self_body = st.player_body[i];
-        w.self_neck = st.player_neck[i];
-        w.player[i].pos = w.self_pos;
-        w.player[i].vel = w.self_vel;
-        w.player[i].seen = st.cycle;
-        const tp_team_def &td = team[team_of(i)].def;
-        if (td.perfect_vision) { perfect_sight(i); continue; }
-        if (time_ms + 1e-3f >= b.next_sight_ms) {
-            sight(i);
-            b.next_sight_ms += sight_interval[td.view_mode];
-            if (b.next_sight_ms <= time_ms) b.next_sight_ms = time_ms + sight_interval[td.view_mode];
-        }
-    }
-}
-
-void Match::world_model_copy(int i, tp_world_model *out) const {
-    const WorldModel &w = brain[i].wm;
-    std::memset(out, 0, sizeof *out);
-    out->self_pos[0] = w.self_pos.x;
-    out->self_pos[1] = w.self_pos.y;
-    out->self_body = w.self_body;
-    out->self_neck = w.self_neck;
-    out->ball_pos[0] = w.ball.pos.x;
-    out->ball_pos[1] = w.ball.pos.y;
-    out->ball_vel[0] = w.ball.vel.x;
-    out->ball_vel[1] = w.ball.vel.y;
-    out->ball_conf = conf(w.ball.seen);
-    out->ball_seen_cycle = w.ball.seen;
-    for (int j = 0; j < TP_NUM_PLAYERS; ++j) {
-        out->player_pos[j][0] = w.player[j].pos.x;
-        out->player_pos[j][1] = w.player[j].pos.y;
-        out->player_conf[j] = conf(w.player[j].seen);
-        out->player_seen_cycle[j] = w.player[j].seen;
-    }
-    out->sights = w.sights;
 }
 
 }  // namespace tp

@@ -6,7 +6,7 @@
 // rules, no perception, no skills: what any soccer server on Box2D must at least pay.
 #include <chrono>
 
-#include "match.hpp"
+#include "server.hpp"
 
 namespace tp {
 
@@ -21,21 +21,7 @@ bool bench_floor(const tp_params &P, int cycles, uint64_t seed, double *seconds,
     world.SetContinuousPhysics(false);
     const float S = kBox2dScale, hl = P.pitch_length / 2, hw = P.pitch_width / 2;
     auto circle = [&](b2BodyType type, float x, float y, float radius, float mass) {
-        b2BodyDef bd;
-        bd.type = type;
-        bd.position.Set(x * S, y * S);
-        bd.fixedRotation = true;
-        bd.allowSleep = false;
-        b2Body *b = world.CreateBody(&bd);
-        b2CircleShape shape;
-        shape.m_radius = radius * S;
-        b2FixtureDef fd;
-        fd.shape = &shape;
-        fd.friction = 0;
-        fd.restitution = 0;
-        fd.density = type == b2_staticBody ? 0.0f : mass / (kPi * shape.m_radius * shape.m_radius);
-        b->CreateFixture(&fd);
-        return b;
+        return make_circle(&world, type, Vec2(x, y), radius, mass, 0);
     };
     Rng rng;
     rng.seed(seed, 7);

@@ -1,13 +1,11 @@
 // physics.cpp -- the soccer server's command and motion model on Box2D.
 #include <algorithm>
 
-#include "match.hpp"
+#include "server.hpp"
 
 namespace tp {
 
 namespace {
-
-constexpr uintptr_t kBallTag = 100;
 
 // Collects ball-player contacts during a Box2D step; the touches are judged after the step.
 struct TouchListener : b2ContactListener {
@@ -20,6 +18,24 @@ struct TouchListener : b2ContactListener {
         else if (b == kBallTag && a >= 1 && a <= TP_NUM_PLAYERS && n < TP_NUM_PLAYERS) touched[n++] = int(a - 1);
     }
 };
+
+// Adds the server's motion noise to v: uniform per axis (old servers) or a random polar vector.
+inline Vec2 noisy(Vec2 v, float rand, bool polar_noise, Rng &rng) {
+    if (rand <= 0) return v;
+    float r = rand * v.len();
+    if (r <= 0) return v;
+    if (polar_noise) return v + polar(rng.uniform(0, r), rng.uniform(-180, 180));
+    return {v.x + rng.uniform(-r, r), v.y + rng.uniform(-r, r)};
+}
+
+inline Vec2 clip_len(Vec2 v, float max) {
+    if (max <= 0) return v;
+    float l2 = v.len2();
+    if (l2 > max * max) return v * (max / std::sqrt(l2));
+    return v;
+}
+
+}  // namespace
 
 b2Body *make_circle(b2World *w, b2BodyType type, Vec2 pos, float radius, float mass, uintptr_t tag) {
     b2BodyDef bd;
@@ -41,83 +57,55 @@ b2Body *make_circle(b2World *w, b2BodyType type, Vec2 pos, float radius, float m
     return b;
 }
 
-// Adds the server's motion noise to v: uniform per axis (old servers) or a random polar vector.
-inline Vec2 noisy(Vec2 v, float rand, bool polar_noise, Rng &rng) {
-    if (rand <= 0) return v;
-    float r = rand * v.len();
-    if (r <= 0) return v;
-    if (polar_noise) return v + polar(rng.uniform(0, r), rng.uniform(-180, 180));
-    return {v.x + rng.uniform(-r, r), v.y + rng.uniform(-r, r)};
+Server::~Server() { delete world; }
+
+void Server::init(const tp_match_def &d) {
+    P = d.params;
+    pitch.init(P);
+    record = d.record != 0;
+    for (int k = 0; k < 2; ++k) team[k].init(d.team[k], k);
+    rng_motion.seed(d.seed, 1);
+    std::memset(&st, 0, sizeof st);
+    st.attack_sign[0] = 1;
+    st.attack_sign[1] = -1;
+    st.half = 1;
+    st.last_touch = -1;
+    st.mode_team = -1;
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+        int t = team_of(i), f = i % TP_TEAM_SIZE;
+        st.player_active[i] = (team[t].def.active >> f) & 1;
+        st.player_stamina[i] = P.stamina_max;
+        st.player_effort[i] = P.effort_max;
+        st.player_recovery[i] = 1.0f;
+    }
+    build_world();
+    kick_off(0);
+    if (d.start_before_kick_off) set_mode(TP_MODE_BEFORE_KICK_OFF, -1);
+    prev_ball = bpos();
 }
 
-inline Vec2 clip_len(Vec2 v, float max) {
-    if (max <= 0) return v;
-    float l2 = v.len2();
-    if (l2 > max * max) return v * (max / std::sqrt(l2));
-    return v;
-}
-
-}  // namespace
-
-void Match::build_world() {
+void Server::build_world() {
     world = new b2World(b2Vec2(0, 0));
     world->SetAllowSleeping(false);
     world->SetContinuousPhysics(false);
     for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
         body_player[i] = make_circle(world, b2_dynamicBody, {0, 0}, P.player_size, P.player_mass, uintptr_t(i + 1));
-        if (!st.player_active[i]) {
-            // Removed players wait far outside the pitch, out of every collision.
-            body_player[i]->SetEnabled(false);
-            place_player(i, {0, half_wid + P.pitch_margin + 10.0f + float(i)}, 0);
-        }
+        if (!st.player_active[i]) remove_player(i);
     }
     body_ball = make_circle(world, b2_dynamicBody, {0, 0}, P.ball_size, P.ball_mass, kBallTag);
     if (P.goal_post_radius > 0) {
         for (int sx = -1; sx <= 1; sx += 2)
             for (int sy = -1; sy <= 1; sy += 2)
-                make_circle(world, b2_staticBody, {sx * half_len, sy * (P.goal_width / 2 + P.goal_post_radius)},
+                make_circle(world, b2_staticBody, {sx * pitch.half_len, sy * (P.goal_width / 2 + P.goal_post_radius)},
                             P.goal_post_radius, 0, 0);
     }
 }
 
-void Match::place_player(int i, Vec2 pos, float body_deg) {
-    body_player[i]->SetTransform(b2Vec2(pos.x * kBox2dScale, pos.y * kBox2dScale), 0);
-    body_player[i]->SetLinearVelocity(b2Vec2(0, 0));
-    st.player_pos[i][0] = pos.x;
-    st.player_pos[i][1] = pos.y;
-    st.player_vel[i][0] = st.player_vel[i][1] = 0;
-    st.player_body[i] = norm_deg(body_deg);
-    st.player_neck[i] = 0;
+bool Server::kickable(int i) const {
+    return dist2(ppos(i), bpos()) <= pitch.kickable_area * pitch.kickable_area;
 }
 
-void Match::place_ball(Vec2 pos, Vec2 vel) {
-    body_ball->SetTransform(b2Vec2(pos.x * kBox2dScale, pos.y * kBox2dScale), 0);
-    body_ball->SetLinearVelocity(b2Vec2(vel.x * kBox2dScale, vel.y * kBox2dScale));
-    st.ball_pos[0] = pos.x;
-    st.ball_pos[1] = pos.y;
-    st.ball_vel[0] = vel.x;
-    st.ball_vel[1] = vel.y;
-    prev_ball = pos;
-    accel_ball = Vec2();
-}
-
-bool Match::kickable(int i) const {
-    return dist2(ppos(i), bpos()) <= kickable_area * kickable_area;
-}
-
-bool Match::may_kick(int t) const {
-    int m = st.play_mode;
-    if (m == TP_MODE_PLAY_ON) return true;
-    return is_restart(m) && st.mode_team == t;
-}
-
-bool Match::in_own_penalty_area(int t, Vec2 p) const {
-    Vec2 q = to_team(t, p);
-    return q.x <= -half_len + P.penalty_area_length && q.x >= -half_len - 1.0f &&
-           std::fabs(q.y) <= P.penalty_area_width / 2;
-}
-
-void Match::apply_command(int i, const tp_command &c) {
+void Server::apply_command(int i, const tp_command &c) {
     const int t = team_of(i);
     Vec2 pos = ppos(i);
     float body = st.player_body[i];
@@ -143,13 +131,7 @@ void Match::apply_command(int i, const tp_command &c) {
     }
     case TP_CMD_KICK: {
         if (!may_kick(t) || !kickable(i)) break;
-        Vec2 rel = bpos() - pos;
-        float d = rel.len();
-        float gap = std::max(0.0f, d - P.player_size - P.ball_size);
-        float dir_diff = d > 0 ? std::fabs(norm_deg(angle_deg(rel) - body)) : 0.0f;
-        float eff = c.a * P.kick_power_rate *
-                    (1.0f - 0.25f * dir_diff / 180.0f - 0.25f * gap / P.kickable_margin);
-        eff = std::max(0.0f, eff);
+        float eff = c.a * P.kick_power_rate * kick_power_factor(P, bpos() - pos, body);
         Vec2 acc = polar(eff, body + c.b);
         if (P.kick_rand > 0 && eff > 0) {
             float r = P.kick_rand * eff;
@@ -163,7 +145,7 @@ void Match::apply_command(int i, const tp_command &c) {
         ball_holder = -1;
         event(TP_EV_KICK, t, i, st.play_mode, bpos());
         if (is_restart(st.play_mode)) set_mode(TP_MODE_PLAY_ON, -1);
-        if (P.offside) mark_offside(*this, i);
+        if (P.offside) mark_offside(i);
         break;
     }
     case TP_CMD_CATCH: {
@@ -193,7 +175,7 @@ void Match::apply_command(int i, const tp_command &c) {
     if (c.neck != 0) st.player_neck[i] = clampf(st.player_neck[i] + c.neck, P.neck_min, P.neck_max);
 }
 
-void Match::physics_step() {
+void Server::physics_step() {
     const bool polar_noise = P.motion_noise_polar != 0;
     float vmax = 0;
     Vec2 vb = clip_len(bvel() + clip_len(accel_ball, P.ball_accel_max), P.ball_speed_max);
@@ -221,14 +203,14 @@ void Match::physics_step() {
     st.substeps = n;
 
     const float inv = 1.0f / kBox2dScale;
-    const float px = half_len + P.pitch_margin, py = half_wid + P.pitch_margin;
     for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
         if (!st.player_active[i]) continue;
         b2Vec2 p = body_player[i]->GetPosition(), v = body_player[i]->GetLinearVelocity();
         float x = p.x * inv, y = p.y * inv;
-        if (std::fabs(x) > px || std::fabs(y) > py) {
-            x = clampf(x, -px, px);
-            y = clampf(y, -py, py);
+        if (!pitch.in_area(x, y)) {
+            const Vec2 q = pitch.clamp_to_area(Vec2(x, y));
+            x = q.x;
+            y = q.y;
             body_player[i]->SetTransform(b2Vec2(x * kBox2dScale, y * kBox2dScale), 0);
         }
         st.player_pos[i][0] = x;
@@ -245,7 +227,7 @@ void Match::physics_step() {
     for (int k = 0; k < listener.n; ++k) touch(listener.touched[k]);
 }
 
-void Match::update_stamina() {
+void Server::update_stamina() {
     const float smax = P.stamina_max;
     for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
         if (!st.player_active[i]) continue;
@@ -257,7 +239,7 @@ void Match::update_stamina() {
     }
 }
 
-void Match::cycle() {
+void Server::step(const tp_command *cmd) {
     for (int i = 0; i < TP_NUM_PLAYERS; ++i) st.player_kicked[i] = 0;
     for (int i = 0; i < TP_NUM_PLAYERS; ++i)
         if (st.player_active[i]) apply_command(i, cmd[i]);
@@ -271,12 +253,9 @@ void Match::cycle() {
     update_stamina();
     time_ms += P.cycle_ms;
     advance_clock();
-    perceive();
-    update_records();
-    if (def.record) record_frame();
 }
 
-void Match::record_frame() {
+void Server::record_frame() {
     tp_frame f;
     std::memset(&f, 0, sizeof f);
     auto cm = [](float v) { return int16_t(clampf(std::round(v * 100.0f), -32767.0f, 32767.0f)); };

@@ -1,7 +1,7 @@
 // referee.cpp -- play modes, goals, restarts and their placements, the clock, halves, offside.
 #include <algorithm>
 
-#include "match.hpp"
+#include "server.hpp"
 
 namespace tp {
 
@@ -10,12 +10,24 @@ constexpr size_t kMaxQueuedEvents = size_t(1) << 20;
 inline float sgn(float v) { return v < 0 ? -1.0f : 1.0f; }
 }  // namespace
 
-void Match::event(int kind, int t, int player, int mode, Vec2 at) {
+void Server::event(int kind, int t, int player, int mode, Vec2 at) {
     if (events.size() - events_head >= kMaxQueuedEvents) return;  // nobody is reading: stop queueing
     events.push_back(tp_event{st.cycle, kind, t, player, mode, at.x, at.y});
 }
 
-void Match::set_mode(int mode, int t) {
+void Server::call(int kind, int mode, int t, Vec2 at) {
+    RefereeCall c;
+    c.kind = kind;
+    c.cycle = st.cycle;
+    c.mode = mode;
+    c.team = t;
+    c.at = at;
+    c.attack_sign[0] = st.attack_sign[0];
+    c.attack_sign[1] = st.attack_sign[1];
+    calls.push_back(c);
+}
+
+void Server::set_mode(int mode, int t) {
     if (st.play_mode == mode && st.mode_team == t) return;
     st.play_mode = mode;
     st.mode_team = t;
@@ -26,12 +38,12 @@ void Match::set_mode(int mode, int t) {
     event(TP_EV_MODE, t, -1, mode, bpos());
 }
 
-void Match::touch(int i) {
+void Server::touch(int i) {
     const int t = team_of(i);
     if (P.offside && offside_mark[i] && st.play_mode == TP_MODE_PLAY_ON) {
         Vec2 at = ppos(i);
-        at.x = clampf(at.x, -half_len, half_len);
-        at.y = clampf(at.y, -half_wid, half_wid);
+        at.x = clampf(at.x, -pitch.half_len, pitch.half_len);
+        at.y = clampf(at.y, -pitch.half_wid, pitch.half_wid);
         event(TP_EV_OFFSIDE, t, i, st.play_mode, at);
         award_restart(TP_MODE_FREE_KICK, 1 - t, at, at, false);
         return;
@@ -46,74 +58,44 @@ void Match::touch(int i) {
 
 // At a kick by player `kicker`, its teammates in an offside position are marked: in the opponents'
 // half, ahead of the ball and of the second-last opponent. Touching the ball while marked is offside.
-static void mark_offside_impl(Match &m, int kicker) {
+void Server::mark_offside(int kicker) {
     const int t = team_of(kicker), o = 1 - t;
     float first = -1e9f, second = -1e9f;  // the two opponents nearest their own goal line, team frame x
     for (int k = 0; k < TP_TEAM_SIZE; ++k) {
         int j = o * TP_TEAM_SIZE + k;
-        if (!m.st.player_active[j]) continue;
-        float x = m.to_team(t, m.ppos(j)).x;
+        if (!st.player_active[j]) continue;
+        float x = to_team(t, ppos(j)).x;
         if (x > first) { second = first; first = x; }
         else if (x > second) second = x;
     }
-    float ball_x = m.to_team(t, m.bpos()).x;
+    float ball_x = to_team(t, bpos()).x;
     for (int k = 0; k < TP_TEAM_SIZE; ++k) {
         int j = t * TP_TEAM_SIZE + k;
-        if (j == kicker || !m.st.player_active[j]) continue;
-        float x = m.to_team(t, m.ppos(j)).x;
-        m.offside_mark[j] = x > 0 && x > ball_x && x > second;
+        if (j == kicker || !st.player_active[j]) continue;
+        float x = to_team(t, ppos(j)).x;
+        offside_mark[j] = x > 0 && x > ball_x && x > second;
     }
 }
 
-void Match::award_restart(int mode, int t, Vec2 ball_at, Vec2 out_at, bool out_of_bounds) {
+void Server::award_restart(int mode, int t, Vec2 ball_at, Vec2 out_at, bool out_of_bounds) {
     place_ball(ball_at, Vec2());
     event(TP_EV_RESTART, t, -1, mode, ball_at);
-    if (out_of_bounds) close_all_records(TP_OUTCOME_OUT, mode, t, out_at);
+    if (out_of_bounds) call(kCallOut, mode, t, out_at);
     set_mode(mode, t);
     clear_opponents();
 }
 
-// Where team t's players stand at a kick-off by kicking_team (team frame): their home positions pulled
-// into their own half; the other team's also out of the centre circle; players that would overlap are
-// spread along y; the kicking team's player nearest the centre stands at the ball. Returns that
-// player's formation index for the kicking team (-1 otherwise).
-int Match::kick_off_spots(int t, int kicking_team, Vec2 *spots) const {
-    const float r_clear = P.clear_distance + 0.5f, gap = 2.0f * P.player_size + 0.3f;
-    int kicker = -1;
-    float best = 1e18f;
-    for (int f = 0; f < TP_TEAM_SIZE; ++f) {
-        Vec2 p = formation_point(t, f);
-        p.x = std::min(p.x, -1.0f - P.player_size);
-        if (t != kicking_team && p.len() < r_clear) {
-            p = p.len2() > 1e-6f ? p * (r_clear / p.len()) : Vec2(-r_clear, 0);
-            p.x = std::min(p.x, -1.0f - P.player_size);
-        }
-        for (int g = 0; g < f; ++g) {  // spread players that would stand on each other
-            int guard = 0;
-            while (dist2(p, spots[g]) < gap * gap && guard++ < 40) p.y += (p.y >= 0 ? gap : -gap);
-        }
-        spots[f] = p;
-        int i = t * TP_TEAM_SIZE + f;
-        if (t == kicking_team && st.player_active[i] && i != team[t].goalie_player && p.len2() < best) {
-            best = p.len2();
-            kicker = f;
-        }
-    }
-    if (kicker >= 0) spots[kicker] = Vec2(-(P.player_size + P.ball_size + 0.3f * P.kickable_margin), 0.0f);
-    return kicker;
-}
-
-void Match::kick_off(int t) {
+void Server::kick_off(int t) {
     for (int k = 0; k < 2; ++k) {
         Vec2 spots[TP_TEAM_SIZE];
-        kick_off_spots(k, t, spots);
+        team[k].kick_off_spots(k == t, on_pitch_mask(k), st.cycle, P, spots);
         for (int f = 0; f < TP_TEAM_SIZE; ++f) {
             int i = k * TP_TEAM_SIZE + f;
             if (!st.player_active[i]) continue;
             place_player(i, to_field(k, spots[f]), st.attack_sign[k] > 0 ? 0.0f : 180.0f);
-            brain[i].kicking = false;
         }
     }
+    call(kCallKickOff, TP_MODE_KICK_OFF, t, Vec2());
     place_ball(Vec2(), Vec2());
     ball_holder = -1;
     event(TP_EV_RESTART, t, -1, TP_MODE_KICK_OFF, Vec2());
@@ -121,7 +103,7 @@ void Match::kick_off(int t) {
     clear_opponents();
 }
 
-void Match::clear_opponents() {
+void Server::clear_opponents() {
     if (!is_restart(st.play_mode) || st.mode_team < 0 || P.clear_distance <= 0) return;
     const int o = 1 - st.mode_team;
     const Vec2 b = bpos();
@@ -144,9 +126,8 @@ void Match::clear_opponents() {
             moved = true;
         }
         if (moved) {
-            float px = half_len + P.pitch_margin, py = half_wid + P.pitch_margin;
-            p.x = clampf(p.x, -px, px);
-            p.y = clampf(p.y, -py, py);
+            const float px = pitch.area_x;
+            p = pitch.clamp_to_area(p);
             // Pushed against the edge of the playing area: slide along it until out of the circle.
             Vec2 e = p - b;
             if (e.len2() < r * r) {
@@ -163,7 +144,7 @@ void Match::clear_opponents() {
     }
 }
 
-void Match::referee() {
+void Server::referee() {
     const int mode = st.play_mode;
     if (ball_holder >= 0) {
         // A goalie holding the ball carries it in front of its body.
@@ -178,32 +159,32 @@ void Match::referee() {
     if (mode == TP_MODE_BEFORE_KICK_OFF || mode == TP_MODE_GOAL || mode == TP_MODE_TIME_OVER) return;
     const Vec2 b = bpos(), a = prev_ball;
     const int lt = st.last_touch >= 0 ? team_of(st.last_touch) : -1;
-    if (std::fabs(b.x) > half_len) {
+    if (std::fabs(b.x) > pitch.half_len) {
         const float sx = sgn(b.x);
-        float t = b.x != a.x ? (sx * half_len - a.x) / (b.x - a.x) : 1.0f;
+        float t = b.x != a.x ? (sx * pitch.half_len - a.x) / (b.x - a.x) : 1.0f;
         t = clampf(t, 0.0f, 1.0f);
         const float yc = a.y + t * (b.y - a.y);
-        const Vec2 out_at(sx * half_len, clampf(yc, -half_wid, half_wid));
+        const Vec2 out_at(sx * pitch.half_len, clampf(yc, -pitch.half_wid, pitch.half_wid));
         const int attacker = st.attack_sign[0] == int(sx) ? 0 : 1, defender = 1 - attacker;
         if (std::fabs(yc) < P.goal_width / 2) {
             st.score[attacker] += 1;
             event(TP_EV_GOAL, attacker, st.last_touch, TP_MODE_GOAL, out_at);
-            close_all_records(TP_OUTCOME_OUT, TP_MODE_GOAL, attacker, out_at);
-            place_ball(Vec2(sx * (half_len + 1.0f), yc), Vec2());
+            call(kCallOut, TP_MODE_GOAL, attacker, out_at);
+            place_ball(Vec2(sx * (pitch.half_len + 1.0f), yc), Vec2());
             set_mode(TP_MODE_GOAL, attacker);
         } else if (lt == defender) {
-            Vec2 at(sx * (half_len - P.corner_kick_margin), sgn(yc) * (half_wid - P.corner_kick_margin));
+            Vec2 at(sx * (pitch.half_len - P.corner_kick_margin), sgn(yc) * (pitch.half_wid - P.corner_kick_margin));
             award_restart(TP_MODE_CORNER_KICK, attacker, at, out_at, true);
         } else {
-            Vec2 at(sx * (half_len - P.goal_area_length), sgn(yc) * (P.goal_area_width / 2));
+            Vec2 at(sx * (pitch.half_len - P.goal_area_length), sgn(yc) * (P.goal_area_width / 2));
             award_restart(TP_MODE_GOAL_KICK, defender, at, out_at, true);
         }
-    } else if (std::fabs(b.y) > half_wid) {
+    } else if (std::fabs(b.y) > pitch.half_wid) {
         const float sy = sgn(b.y);
-        float t = b.y != a.y ? (sy * half_wid - a.y) / (b.y - a.y) : 1.0f;
+        float t = b.y != a.y ? (sy * pitch.half_wid - a.y) / (b.y - a.y) : 1.0f;
         t = clampf(t, 0.0f, 1.0f);
-        const float xc = clampf(a.x + t * (b.x - a.x), -half_len, half_len);
-        const Vec2 at(xc, sy * half_wid);
+        const float xc = clampf(a.x + t * (b.x - a.x), -pitch.half_len, pitch.half_len);
+        const Vec2 at(xc, sy * pitch.half_wid);
         // The team that did not touch it last throws in; untouched, the team defending that half.
         int taker = lt >= 0 ? 1 - lt : (xc * float(st.attack_sign[0]) > 0 ? 1 : 0);
         award_restart(TP_MODE_KICK_IN, taker, at, at, true);
@@ -212,7 +193,7 @@ void Match::referee() {
     }
 }
 
-void Match::advance_clock() {
+void Server::advance_clock() {
     if (st.play_mode == TP_MODE_BEFORE_KICK_OFF || st.play_mode == TP_MODE_TIME_OVER) return;
     st.cycle += 1;
     // A mode set during this cycle has lasted no full cycle yet.
@@ -226,7 +207,7 @@ void Match::advance_clock() {
     }
     if (st.cycle >= st.half * P.half_cycles) {
         event(TP_EV_HALF, -1, -1, st.half, bpos());
-        close_all_records(TP_OUTCOME_CUT, -1, -1, Vec2());
+        call(kCallHalfEnd, -1, -1, Vec2());
         if (st.half < P.halves) {
             st.half += 1;
             if (P.side_change) {
@@ -237,8 +218,8 @@ void Match::advance_clock() {
                 st.player_stamina[i] = P.stamina_max;
                 st.player_effort[i] = P.effort_max;
                 st.player_recovery[i] = 1.0f;
-                brain[i].wm.ball.seen = -1;
             }
+            call(kCallHalfTime, -1, -1, Vec2());
             kick_off((st.half - 1) % 2);
         } else {
             set_mode(TP_MODE_TIME_OVER, -1);
@@ -246,7 +227,5 @@ void Match::advance_clock() {
         }
     }
 }
-
-void mark_offside(Match &m, int kicker) { mark_offside_impl(m, kicker); }
 
 }  // namespace tp

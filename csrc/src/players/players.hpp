@@ -1,0 +1,194 @@
+// players.hpp -- the 22 players: world models, skills, team policies, decision points and the
+// action-outcome records that feed the reward, and the features of a kick.
+//
+// Everything here is built from what the server tells the players (senses/sensation.hpp) and from the
+// rules everyone knows (common/rules.hpp): this folder is compiled without the server's headers on the
+// include path (CMakeLists.txt; tests/test_structure.py checks it), so no player can read the true state.
+// The players answer with commands.
+#pragma once
+
+#include <vector>
+
+#include "sensation.hpp"
+
+namespace tp {
+
+constexpr int kMaxPredict = 80;         // cycles of ball prediction for interceptions
+constexpr int kConfTable = 4096;
+constexpr int kActAge = 30;             // an estimate older than this many cycles is not acted upon
+
+// What one player believes about one object.
+struct Estimate {
+    Vec2 pos, vel;
+    int32_t seen = -1;  // clock of the last sight, -1 never (or invalidated)
+};
+
+struct WorldModel {
+    Vec2 self_pos, self_vel;
+    float self_body = 0, self_neck = 0;
+    Estimate ball;
+    Estimate player[TP_NUM_PLAYERS];
+    int32_t sights = 0;
+};
+
+// An open action-outcome record (see tp_outcome).
+struct OpenRecord {
+    bool open = false;
+    bool left = false;  // the ball has left the player's kickable area since the action
+    tp_outcome rec{};
+    double x_sum = 0;
+    int32_t next_sample = 0;
+};
+
+// A ball's predicted path under decay: the position after k cycles, in closed form.
+struct BallPath {
+    Vec2 p0, v0;
+    const float *geom = nullptr;   // geom[k] = (1 - decay^k) / (1 - decay)
+    Vec2 at(int k) const { return p0 + v0 * geom[k]; }
+};
+
+struct Brain {
+    WorldModel wm;
+    BodySense body;          // the last sense_body
+    bool on_pitch = false;
+    // The kick being carried out after a decision.
+    bool kicking = false;
+    int kick_cycles = 0;
+    Vec2 kick_target;        // field frame
+    float kick_speed = 0;    // m/cycle wanted right after the kick
+    // Decision protocol with the caller (TP_TEAM_EXTERNAL).
+    bool pending = false;
+    int answer = -1, answer_feature = 0;
+    OpenRecord record;
+    int search_sign = 0;     // sense of rotation while searching for the ball, 0 = not searching
+};
+
+struct TeamRuntime {
+    TeamSheet sheet;
+    std::vector<tp_pass_model_node> pass_model;
+    int line[TP_TEAM_SIZE] = {};               // 0 goalie, 1 defence, 2 midfield, 3 attack (by formation x)
+    int last_kicker = -1;                      // the teammate who said "I passed" (its pass is left to others)
+    int last_kick_cycle = -1000;
+    int said_kicker = -1, said_kick_cycle = -1000;  // said this cycle, heard from the next
+};
+
+// The kick a player makes toward a target (team frame), as the brain carries it out.
+struct KickPlan {
+    Vec2 aim;       // m, team frame: where the ball is sent
+    float speed;    // m/cycle right after the kick
+    bool shot;      // a kick at the opponent goal
+};
+
+// A scripted team's choice in possession (players/teams.cpp): a kick target (team frame) and speed, and
+// whether the kicker then chases its own ball (a dribble). action is the kick target's index, or -1
+// when the target is not one of the team's.
+struct KickChoice {
+    int action = -1;
+    Vec2 target;
+    float speed = 0;
+    bool dribble = false;
+};
+
+struct Players;
+using TeamPolicy = KickChoice (*)(Players &p, int i);
+// The team policy of a kind (players/teams.cpp); null for the kinds that choose no kicks themselves
+// (commands, idle, external).
+TeamPolicy team_policy(int kind);
+
+// A decision made while thinking (logged as TP_EV_DECISION by the match).
+struct Decided {
+    int player, action;
+};
+
+struct Players {
+    // ---- set-up and sensations (world_model.cpp) ----
+    void init(const tp_match_def &def);
+    void hear(const Referee &now);                          // the state of play
+    void hear(const RefereeCall &call);                     // a referee's call
+    void perceive(int i, const Sensation &s);               // predict, then the body and any sight
+    void first_look(int i, const BodySense &b, const See &see);  // before the kick-off
+    void see(int i, const BodySense &b, const See &see);   // a sight off the schedule (perfect vision)
+    void moved(int i, const BodySense &b);                  // the trainer moved this player
+    void forget_ball(int i);                                // the trainer moved the ball out of sight
+    void forget_all(int i);                                 // blank memories (drills)
+    void remove(int i) { brain[i].on_pitch = false; }       // taken off the pitch
+    void world_model_copy(int player, tp_world_model *out) const;
+    bool perceives(int t) const { return team[t].sheet.def.kind != TP_TEAM_COMMANDS; }
+
+    // ---- thinking (think.cpp) ----
+    bool think(tp_command *cmd);        // cmd[TP_NUM_PLAYERS]; false: decisions are pending
+    void decide(int n, const int32_t *actions, const int32_t *features);
+    KickPlan order_kick(int i, Vec2 target_team);   // the trainer's drill: kick toward target as in a game
+
+    // ---- outcome records (outcomes.cpp) ----
+    void update_records();
+
+    // ---- features (features.cpp) ----
+    float heur_index(int i, Vec2 from_team, Vec2 to_team) const;
+    void pass_attributes(int i, Vec2 target_team, float *out) const;
+    float pass_model_eval(int t, const float *attrs) const;
+    KickPlan plan_kick(int i, Vec2 target_team) const;
+
+    tp_params P{};
+    Pitch pitch;
+    ViewModes view;
+    Referee now;
+    TeamRuntime team[2];
+    Brain brain[TP_NUM_PLAYERS];
+    Rng rng_team[2];
+    std::vector<tp_outcome> outcomes;
+    size_t outcomes_head = 0;
+    tp_decision decisions[TP_NUM_PLAYERS];
+    int n_pending = 0;
+    int resume_players[TP_NUM_PLAYERS] = {};  // answered decisions whose players still have to think
+    int n_resume = 0;
+    Decided decided[TP_NUM_PLAYERS];          // decisions made by the last think
+    int n_decided = 0;
+
+    // Derived constants.
+    float reach[kMaxPredict + 1] = {};     // distance a player covers from rest in k cycles of full dashes
+    float geom[kMaxPredict + 1] = {};      // (1 - ball_decay^k) / (1 - ball_decay): a ball's travel per unit speed
+    float conf_table[kConfTable] = {};
+
+    float conf(int32_t seen) const {
+        if (seen < 0) return 0.0f;
+        int age = now.cycle - seen;
+        return age < 0 ? 1.0f : (age >= kConfTable ? 0.0f : conf_table[age]);
+    }
+    Vec2 to_field(int t, Vec2 v) const { return v * float(now.attack_sign[t]); }
+    Vec2 to_team(int t, Vec2 v) const { return v * float(now.attack_sign[t]); }
+    unsigned on_pitch_mask(int t) const;
+
+    // ---- world model (world_model.cpp) ----
+    void predict_world_model(int i);
+    void apply_see(int i, const BodySense &b, const See &see);
+
+    // ---- skills (skills.cpp) ----
+    void start_kick(int i, Vec2 target_field, float speed);
+    tp_command kick_skill(int i);
+    tp_command go_to(int i, Vec2 target, float tolerance, float power, bool face_ball);
+    tp_command intercept(int i, int &k_out);
+    int own_intercept(int i, BallPath &path) const;
+    Vec2 home_position(int i) const;     // field frame
+    tp_command goalie_play(int i, bool fastest);
+    float neck_toward(int i, const tp_command &body_cmd);
+    bool wm_kickable(int i) const;
+    float kick_speed_for(float distance) const;   // to stop at a point
+    float pass_speed_for(float distance) const;   // to reach a teammate with pass_end_speed left
+    float capped_kick_speed(float v) const;
+    float positioning_power(int i) const;
+    float chase_power(int i) const;
+    float own_pace(int i) const;
+
+    // ---- thinking (think.cpp) ----
+    void deliver_messages();
+    void think_player(int i, tp_command &cmd);
+    void fill_decision(int i, tp_decision &d);
+
+    // ---- outcome records (outcomes.cpp) ----
+    void open_record(int i, int action, int feature);
+    void close_record(int i, int outcome_case, int restart_mode, int restart_ours, Vec2 out_team, int cycle);
+    void close_all_records(const RefereeCall &call, int outcome_case);
+};
+
+}  // namespace tp

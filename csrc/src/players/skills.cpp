@@ -1,0 +1,218 @@
+// skills.cpp -- the players' skills: stamina management, interception, moving to a point, the kick, the
+// goalie, the neck; and the home position of the formation. All of it reads the player's own world model
+// and body sense.
+#include <algorithm>
+
+#include "players.hpp"
+
+namespace tp {
+
+namespace {
+// Stamina management. Below recover_dec_thr of its stamina a player's recovery falls for the rest of
+// the half, below effort_dec_thr its dashes weaken until the stamina is back above effort_inc_thr: a
+// dash that would take the stamina under a floor shrinks to what the player recovers per cycle. Chasing
+// the ball stays clear of both thresholds; positioning keeps a reserve halfway up to effort_inc_thr.
+float sustainable_power(const tp_params &P, const BodySense &body, float want, bool chasing) {
+    float low = std::max(P.recover_dec_thr, P.effort_dec_thr);
+    float thr = chasing ? low : 0.5f * (low + std::max(low, P.effort_inc_thr));
+    float floor = thr * P.stamina_max + P.power_max;
+    float s = body.stamina;
+    if (s - want >= floor) return want;
+    return std::min(want, body.recovery * P.stamina_inc_max);
+}
+}  // namespace
+
+float Players::positioning_power(int i) const { return sustainable_power(P, brain[i].body, P.power_max, false); }
+float Players::chase_power(int i) const { return sustainable_power(P, brain[i].body, P.power_max, true); }
+
+// How fast this player can run now, relative to a fresh one: its effort times the share of a full dash
+// its stamina management allows.
+float Players::own_pace(int i) const {
+    return brain[i].body.effort / std::max(1e-3f, P.effort_max) * chase_power(i) / P.power_max;
+}
+
+// The ball's predicted path from this player's estimate under ball decay, path.at(k) = p0 + v0 G_k with
+// the geometric sums G_k = (1 - decay^k) / (1 - decay) tabulated at init. own_intercept returns the first
+// k at which the ball is within 0.8 of the kickable area of where the player can be by then, or
+// kMaxPredict + 1. Since the ball covers at most |v0| G_k and the player reach_k, cycles that fail
+// dist(player, p0) <= |v0| G_k + reach_k pace + r cannot be it: a binary search skips them.
+int Players::own_intercept(int i, BallPath &path) const {
+    const WorldModel &w = brain[i].wm;
+    const float r = pitch.kickable_area * 0.8f, pace = own_pace(i);
+    path = BallPath{w.ball.pos, w.ball.vel, geom};
+    const float d0 = dist(w.self_pos, w.ball.pos), speed = w.ball.vel.len();
+    int lo = 0, hi = kMaxPredict + 1;   // the first k that passes the necessary condition
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (d0 <= speed * geom[mid] + reach[mid] * pace + r) hi = mid; else lo = mid + 1;
+    }
+    for (int k = lo; k <= kMaxPredict; ++k) {
+        float lim = reach[k] * pace + r;
+        if (dist2(w.self_pos, path.at(k)) <= lim * lim) return k;
+    }
+    return kMaxPredict + 1;
+}
+
+bool Players::wm_kickable(int i) const {
+    const WorldModel &w = brain[i].wm;
+    if (w.ball.seen < 0 || now.cycle - w.ball.seen > 3) return false;
+    float r = pitch.kickable_area - 0.05f;
+    return dist2(w.self_pos, w.ball.pos) <= r * r;
+}
+
+// The speed a kick needs for the ball to stop d metres away under ball decay (d = v0 / (1 - decay)),
+// within what one kick can give.
+float Players::kick_speed_for(float d) const { return capped_kick_speed(d * (1.0f - P.ball_decay)); }
+
+// A pass to a teammate arrives with pass_end_speed left: v0 = v_end + d (1 - decay).
+float Players::pass_speed_for(float d) const {
+    return capped_kick_speed(P.pass_end_speed + d * (1.0f - P.ball_decay));
+}
+
+float Players::capped_kick_speed(float v) const { return std::min(v, max_kick_speed(P)); }
+
+unsigned Players::on_pitch_mask(int t) const {
+    unsigned m = 0;
+    for (int f = 0; f < TP_TEAM_SIZE; ++f)
+        if (brain[t * TP_TEAM_SIZE + f].on_pitch) m |= 1u << f;
+    return m;
+}
+
+Vec2 Players::home_position(int i) const {
+    const int t = team_of(i), f = i % TP_TEAM_SIZE;
+    const TeamRuntime &T = team[t];
+    const WorldModel &w = brain[i].wm;
+    if (i == T.sheet.goalie_player) return to_field(t, Vec2(-pitch.half_len + 1.5f, 0));
+    Vec2 base = T.sheet.formation_point(f, now.cycle, P);
+    const bool sw = T.sheet.def.kind == TP_TEAM_SWITCHING;
+    Vec2 b = w.ball.seen >= 0 ? to_team(t, w.ball.pos) : Vec2();
+    Vec2 h(base.x + P.formation_shift_x * b.x, base.y + (sw ? 0.0f : P.formation_shift_y * b.y));
+    // Outfield players do not retreat into their own goal area, nor wait on the opponents' goal line.
+    h.x = clampf(h.x, -pitch.half_len + P.penalty_area_length * 0.6f, pitch.half_len - P.penalty_area_length * 0.5f);
+    h.y = clampf(h.y, -pitch.half_wid + 1.0f, pitch.half_wid - 1.0f);
+    return to_field(t, h);
+}
+
+tp_command Players::go_to(int i, Vec2 target, float tol, float power, bool face_ball) {
+    const WorldModel &w = brain[i].wm;
+    tp_command c{};
+    Vec2 d = target - w.self_pos;
+    float dd = d.len();
+    float speed = w.self_vel.len();
+    if (dd <= tol) {
+        if (face_ball && w.ball.seen >= 0) {
+            float ang = norm_deg(angle_deg(w.ball.pos - w.self_pos) - w.self_body);
+            if (std::fabs(ang) > 30.0f) {
+                c.kind = TP_CMD_TURN;
+                c.a = clampf(ang * (1.0f + P.inertia_moment * speed), P.moment_min, P.moment_max);
+            }
+        }
+        return c;
+    }
+    float ang = norm_deg(angle_deg(d) - w.self_body);
+    float tol_ang = std::max(12.0f, fast_atan2_deg(tol, dd));
+    if (std::fabs(ang) > tol_ang) {
+        c.kind = TP_CMD_TURN;
+        c.a = clampf(ang * (1.0f + P.inertia_moment * speed), P.moment_min, P.moment_max);
+        return c;
+    }
+    // Dash no harder than needed to arrive: the acceleration that covers the rest in one cycle.
+    float need = (dd - 0.5f * tol) / std::max(1e-4f, P.dash_power_rate * brain[i].body.effort);
+    c.kind = TP_CMD_DASH;
+    c.a = clampf(std::min(power, need), 0.0f, P.power_max);
+    return c;
+}
+
+
+tp_command Players::intercept(int i, int &k_out) {
+    BallPath path;
+    int k = own_intercept(i, path);
+    k_out = k;
+    Vec2 target = path.at(std::min(k, kMaxPredict));
+    return go_to(i, target, pitch.kickable_area * 0.5f, chase_power(i), true);
+}
+
+void Players::start_kick(int i, Vec2 target, float speed) {
+    Brain &b = brain[i];
+    b.kicking = true;
+    b.kick_cycles = 0;
+    b.kick_target = target;
+    b.kick_speed = speed;
+}
+
+// Kick the ball toward kick_target so that it leaves with kick_speed. When the straight path runs
+// through the kicker's own body, the ball is first kicked around the body; when one kick cannot reach
+// the wanted velocity, the sideways error is cancelled first and the rest goes along the line, and the
+// next cycle kicks again while the ball is still kickable.
+tp_command Players::kick_skill(int i) {
+    Brain &b = brain[i];
+    WorldModel &w = b.wm;
+    tp_command c{};
+    const Vec2 S = w.self_pos, B = w.ball.pos, Vb = w.ball.vel;
+    const float body = w.self_body;
+    Vec2 to = b.kick_target - B;
+    float tl = to.len();
+    Vec2 u = tl > 1e-4f ? to * (1.0f / tl) : polar(1.0f, body);
+    Vec2 v_des = u * b.kick_speed;
+    if (path_through_body(P, S, B, u)) {
+        float phi_b = angle_deg(B - S), phi_t = angle_deg(u);
+        float phi_q = phi_b + clampf(norm_deg(phi_t - phi_b), -90.0f, 90.0f);
+        Vec2 Q = S + polar(P.player_size + P.ball_size + 0.5f * P.kickable_margin, phi_q);
+        v_des = Q - B;
+    }
+    const float factor = kick_power_factor(P, B - S, body);
+    float eff_max = P.power_max * P.kick_power_rate * factor;
+    if (eff_max <= 1e-6f) return c;
+    Vec2 a = v_des - Vb;
+    float al = a.len();
+    if (al > eff_max) {
+        Vec2 ud = v_des.len2() > 1e-8f ? v_des * (1.0f / v_des.len()) : u;
+        Vec2 perp = Vb - ud * Vb.dot(ud);
+        float pl = perp.len();
+        if (pl >= eff_max) a = -perp * (eff_max / pl);
+        else a = -perp + ud * std::sqrt(eff_max * eff_max - pl * pl);
+        al = eff_max;
+    }
+    c.kind = TP_CMD_KICK;
+    c.a = clampf(al / (P.kick_power_rate * factor), 0.0f, P.power_max);
+    c.b = norm_deg(angle_deg(a) - body);
+    w.ball.vel = Vb + a;  // what the kicker expects the ball to do
+    return c;
+}
+
+tp_command Players::goalie_play(int i, bool fastest) {
+    const int t = team_of(i);
+    const WorldModel &w = brain[i].wm;
+    Vec2 b = to_team(t, w.ball.pos);
+    bool in_area = b.x <= -pitch.half_len + P.penalty_area_length && std::fabs(b.y) <= P.penalty_area_width / 2;
+    if (fastest && in_area) {
+        int k;
+        return intercept(i, k);
+    }
+    // Stand on the line from the goal centre to the ball, a little out of the goal.
+    Vec2 g(-pitch.half_len, 0);
+    Vec2 gb = b - g;
+    float l = gb.len();
+    float out = clampf(l * 0.15f, 1.0f, P.goal_area_length);
+    Vec2 p = l > 1e-3f ? g + gb * (out / l) : Vec2(-pitch.half_len + 1.0f, 0);
+    p.y = clampf(p.y, -P.goal_width / 2, P.goal_width / 2);
+    return go_to(i, to_field(t, p), 0.8f, positioning_power(i), true);
+}
+
+float Players::neck_toward(int i, const tp_command &c) {
+    const WorldModel &w = brain[i].wm;
+    float body_after = w.self_body;
+    if (c.kind == TP_CMD_TURN) body_after += c.a / (1.0f + P.inertia_moment * w.self_vel.len());
+    float desired;
+    if (w.ball.seen >= 0 && now.cycle - w.ball.seen <= kActAge) {
+        desired = norm_deg(angle_deg(w.ball.pos - w.self_pos) - body_after);
+    } else {
+        desired = float((now.cycle / 2) % 3 - 1) * P.neck_max;  // sweep left, ahead, right
+    }
+    desired = clampf(desired, P.neck_min, P.neck_max);
+    float m = clampf(desired - w.self_neck, P.neck_moment_min, P.neck_moment_max);
+    return std::fabs(m) < 0.5f ? 0.0f : m;
+}
+
+
+}  // namespace tp

@@ -1,0 +1,209 @@
+// world_model.cpp -- the players' set-up, and what they make of their sensations: each player's world
+// model, predicted forward under decay between sights, its confidence decaying by wm_conf_decay per cycle;
+// and what they do on hearing the referee.
+#include <algorithm>
+
+#include "players.hpp"
+
+namespace tp {
+
+void Players::init(const tp_match_def &d) {
+    P = d.params;
+    pitch.init(P);
+    view.init(P);
+    for (int k = 0; k < 2; ++k) {
+        TeamRuntime &T = team[k];
+        T.sheet.init(d.team[k], k);
+        const int g = T.sheet.def.goalie;
+        for (int f = 0; f < TP_TEAM_SIZE; ++f) {
+            float x = T.sheet.def.formation[f][0] / (pitch.half_len / 52.5f);
+            T.line[f] = (f == g) ? 0 : (x < -22 ? 1 : (x < 5 ? 2 : 3));
+        }
+    }
+    // Distance covered from rest in k cycles of full dashes, at full effort, one cycle lost to a turn.
+    {
+        float v = 0, x = 0;
+        reach[0] = 0;
+        for (int k = 1; k <= kMaxPredict; ++k) {
+            if (k > 1) {
+                float a = P.power_max * P.dash_power_rate * P.effort_max;
+                if (P.player_accel_max > 0) a = std::min(a, P.player_accel_max);
+                v += a;
+                if (P.player_speed_max > 0) v = std::min(v, P.player_speed_max);
+                x += v;
+                v *= P.player_decay;
+            }
+            reach[k] = x;
+        }
+    }
+    {
+        float g = 0, dk = 1;
+        for (int k = 0; k <= kMaxPredict; ++k) {
+            geom[k] = g;
+            g += dk;
+            dk *= P.ball_decay;
+        }
+    }
+    conf_table[0] = 1.0f;
+    for (int a = 1; a < kConfTable; ++a) conf_table[a] = conf_table[a - 1] * P.wm_conf_decay;
+    rng_team[0].seed(d.seed, 3);
+    rng_team[1].seed(d.seed, 4);
+    std::memset(decisions, 0, sizeof decisions);
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i)
+        brain[i].on_pitch = (team[team_of(i)].sheet.def.active >> (i % TP_TEAM_SIZE)) & 1;
+}
+
+void Players::hear(const Referee &r) { now = r; }
+
+void Players::hear(const RefereeCall &call) {
+    switch (call.kind) {
+    case kCallOut: close_all_records(call, TP_OUTCOME_OUT); break;
+    case kCallHalfEnd: close_all_records(call, TP_OUTCOME_CUT); break;
+    case kCallHalfTime:  // after the break nobody knows where the ball is
+        for (Brain &b : brain) b.wm.ball.seen = -1;
+        break;
+    case kCallKickOff:   // a kick in progress ends with the placement
+        for (Brain &b : brain)
+            if (b.on_pitch) b.kicking = false;
+        break;
+    default: break;
+    }
+}
+
+void Players::predict_world_model(int i) {
+    WorldModel &w = brain[i].wm;
+    if (w.ball.seen >= 0) {
+        w.ball.pos += w.ball.vel;
+        w.ball.vel *= P.ball_decay;
+    }
+    for (auto &e : w.player) {
+        if (e.seen < 0 || (e.vel.x == 0.0f && e.vel.y == 0.0f)) continue;
+        e.pos += e.vel;
+        e.vel *= P.player_decay;
+        if (e.vel.len2() < 1e-4f) e.vel = Vec2();  // below 1 cm per cycle: at rest
+    }
+}
+
+void Players::perceive(int i, const Sensation &s) {
+    Brain &b = brain[i];
+    WorldModel &w = b.wm;
+    b.body = s.body;
+    predict_world_model(i);
+    w.self_pos = s.body.pos;
+    w.self_vel = s.body.vel;
+    w.self_body = s.body.body;
+    w.self_neck = s.body.neck;
+    w.player[i].pos = w.self_pos;
+    w.player[i].vel = w.self_vel;
+    w.player[i].seen = now.cycle;
+    if (s.sees) apply_see(i, s.body, s.see);
+}
+
+void Players::first_look(int i, const BodySense &body, const See &see) {
+    WorldModel &w = brain[i].wm;
+    w.self_pos = body.pos;
+    w.self_body = body.body;
+    apply_see(i, body, see);
+}
+
+void Players::see(int i, const BodySense &body, const See &see) { apply_see(i, body, see); }
+
+void Players::moved(int i, const BodySense &body) {
+    WorldModel &w = brain[i].wm;
+    w.self_pos = body.pos;
+    w.self_vel = body.vel;
+    w.self_body = body.body;
+    w.self_neck = body.neck;
+    w.player[i].pos = body.pos;
+}
+
+void Players::forget_ball(int i) { brain[i].wm.ball.seen = -1; }
+
+void Players::forget_all(int i) {
+    WorldModel &w = brain[i].wm;
+    w.ball = Estimate();
+    for (Estimate &e : w.player) e = Estimate();
+    w.sights = 0;
+}
+
+// A see message into the world model. The ball: where it should have been seen and was not, the estimate
+// is wrong: forgotten. A player seen without its number: the nearest estimate of its team not yet
+// updated by this sight (never-seen estimates come last, in index order).
+void Players::apply_see(int i, const BodySense &body, const See &see) {
+    WorldModel &w = brain[i].wm;
+    if (see.ball) {
+        w.ball.pos = see.ball_seen.pos;
+        if (see.ball_seen.has_vel) w.ball.vel = see.ball_seen.vel;
+        w.ball.seen = now.cycle;
+    } else if (w.ball.seen >= 0) {
+        const float half = view.half_angle[team[team_of(i)].sheet.def.view_mode];
+        const Vec2 fdir = polar(1.0f, body.body + body.neck);
+        const float c = std::cos(half * kDeg), c2 = c * c;
+        const float near2 = P.visible_distance * P.visible_distance;
+        const bool wide_cone = half > 90.0f, all_round = half >= 180.0f;
+        Vec2 prel = w.ball.pos - body.pos;
+        float p2 = prel.len2(), dot = prel.dot(fdir);
+        bool cone = all_round || (wide_cone ? (dot >= 0.0f || dot * dot <= p2 * c2) : (dot > 0.0f && dot * dot >= p2 * c2));
+        if (p2 > near2 && cone) w.ball.seen = -1;
+    }
+    // For matching players whose number is not seen: each team's estimates as plain arrays, built when
+    // first needed, and which of them this sight has updated already.
+    float cand_x[2][TP_TEAM_SIZE], cand_y[2][TP_TEAM_SIZE];
+    bool cand_built[2] = {false, false};
+    bool updated[TP_NUM_PLAYERS] = {};
+    updated[i] = true;
+    for (int k = 0; k < see.n_players; ++k) {
+        const Seen &s = see.players[k];
+        int entry = s.player;
+        if (entry < 0) {
+            const int tj = s.team, base = tj * TP_TEAM_SIZE;
+            if (!cand_built[tj]) {
+                for (int m = 0; m < TP_TEAM_SIZE; ++m) {
+                    const Estimate &e = w.player[base + m];
+                    bool never = e.seen < 0;
+                    cand_x[tj][m] = never ? 1e6f + 1e3f * float(m) : e.pos.x;  // far away, in index order
+                    cand_y[tj][m] = never ? 0.0f : e.pos.y;
+                }
+                cand_built[tj] = true;
+            }
+            float best = 1e30f;
+            for (int m = 0; m < TP_TEAM_SIZE; ++m) {
+                float dx = cand_x[tj][m] - s.pos.x, dy = cand_y[tj][m] - s.pos.y, e2 = dx * dx + dy * dy;
+                bool ok = !updated[base + m] & (e2 < best);
+                best = ok ? e2 : best;
+                entry = ok ? base + m : entry;
+            }
+            if (entry < 0) continue;
+        }
+        updated[entry] = true;
+        Estimate &e = w.player[entry];
+        e.pos = s.pos;
+        e.vel = s.has_vel ? s.vel : Vec2();
+        e.seen = now.cycle;
+    }
+    w.sights += 1;
+}
+
+void Players::world_model_copy(int i, tp_world_model *out) const {
+    const WorldModel &w = brain[i].wm;
+    std::memset(out, 0, sizeof *out);
+    out->self_pos[0] = w.self_pos.x;
+    out->self_pos[1] = w.self_pos.y;
+    out->self_body = w.self_body;
+    out->self_neck = w.self_neck;
+    out->ball_pos[0] = w.ball.pos.x;
+    out->ball_pos[1] = w.ball.pos.y;
+    out->ball_vel[0] = w.ball.vel.x;
+    out->ball_vel[1] = w.ball.vel.y;
+    out->ball_conf = conf(w.ball.seen);
+    out->ball_seen_cycle = w.ball.seen;
+    for (int j = 0; j < TP_NUM_PLAYERS; ++j) {
+        out->player_pos[j][0] = w.player[j].pos.x;
+        out->player_pos[j][1] = w.player[j].pos.y;
+        out->player_conf[j] = conf(w.player[j].seen);
+        out->player_seen_cycle[j] = w.player[j].seen;
+    }
+    out->sights = w.sights;
+}
+
+}  // namespace tp
