@@ -19,15 +19,18 @@ ROOT = Path(__file__).resolve().parents[1]
 QUICKSTART = ROOT / "tournaments" / "quickstart.yaml"
 TIMING_KEYS = {"seconds", "wall_s", "elapsed_s", "started", "finished", "time"}
 
-SHORT_SHA256 = "25d5cad67866197ed9ef4217d2ec5d274c8a470cd0ffb392315c0dfec22c7220"
-FULL_SHA256 = "069f790f4472d51a5ceab466e17e33d8d3bf826daf2f32a1b7e49955a13d2b86"
+SHORT_SHA256 = "142dcc48cf945202c0926fb18990120a4423023337fa5447c2c8dd4cdf2939ce"
+FULL_SHA256 = "0bd51a114c82aeb7a11f79223f2f6eba4392ae3d600a95febdd58be91412b90b"
 
 
 def results_sha256(path: Path) -> str:
-    """sha256 of results.jsonl with timing fields removed (each line re-serialised as written)."""
+    """sha256 of results.jsonl with timing fields removed, its records in game order (the journal's order
+    is the order games finished in, which depends on the workers)."""
+    recs = [{k: v for k, v in json.loads(line).items() if k not in TIMING_KEYS}
+            for line in path.read_text().splitlines()]
+    recs.sort(key=lambda r: (r["run"], r["repeat"], r["phase"], r["game"]))
     h = hashlib.sha256()
-    for line in path.read_text().splitlines():
-        rec = {k: v for k, v in json.loads(line).items() if k not in TIMING_KEYS}
+    for rec in recs:
         h.update(json.dumps(rec, separators=(",", ":")).encode() + b"\n")
     return h.hexdigest()
 
@@ -41,7 +44,7 @@ def play(tmp_path: Path, short: bool) -> Path:
         cfg["phases"] = {"training": {"games": 3}, "evaluation": {"games": 1}}
     (league_dir / "league.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     out = tmp_path / "out"
-    assert main([str(league_dir / "league.yaml"), "--out", str(out), "--no-progress", "--jobs", "1"]) == 0
+    assert main([str(league_dir / "league.yaml"), "--out", str(out), "--no-progress"]) == 0
     return out / "results.jsonl"
 
 

@@ -7,7 +7,7 @@ TPOT-RL, trained off-line on passing drills.
    target; 0: an opponent got it first, it went out, or nothing happened). Drill k depends only on the
    seed and k, so chunks run in parallel processes give the same data whatever the chunking.
 2. Attributes: the 200 pass attributes from the passer's own world model at the moment of the kick
-   (csrc/src/features.cpp, names in tpot.passmodel.ATTRIBUTE_NAMES).
+   (csrc/src/players/features.cpp, names in tpot.passmodel.ATTRIBUTE_NAMES).
 3. Training (``train``): scikit-learn's entropy decision tree plays C4.5. Pruning is minimal
    cost-complexity pruning, its strength chosen on a validation split by the one-standard-error rule;
    the confidence of a prediction is its leaf's class probability. The report gives held-out accuracy
@@ -348,6 +348,7 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--warmup-cycles", type=int, help="cycles of looking around before the kick (10)")
     ap.add_argument("--pressure", type=int, metavar="PERCENT",
                     help="share of drills in which an opponent presses the passer from 1.5..4.5 m (20)")
+    ap.add_argument("--max-cycles", type=int, help="a drill gives up this many cycles after the kick (120)")
     ap.add_argument("--target-mode", choices=sorted(TARGET_MODES), default="targets",
                     help="kick targets only, or a teammate half the time")
     ap.add_argument("--min-samples-leaf", type=int, default=TrainConfig.min_samples_leaf)
@@ -369,7 +370,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                             n_mates=tuple(args.mates) if args.mates else None,
                             n_opps=tuple(args.opps) if args.opps else None, radius_m=args.radius,
                             warmup_cycles=args.warmup_cycles, target_mode=args.target_mode,
-                            pressure_percent=args.pressure)
+                            pressure_percent=args.pressure, max_cycles=args.max_cycles)
     train_cfg = TrainConfig(seed=args.seed, min_samples_leaf=args.min_samples_leaf)
     try:
         drill_def = drill_cfg.drill_def()

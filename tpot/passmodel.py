@@ -42,7 +42,7 @@ _NODE_FIELDS = ("feature", "left", "right", "threshold", "p_success")
 
 
 def _attribute_names() -> list[str]:
-    # The layout of Match::pass_attributes (csrc/src/features.cpp), where each one is documented.
+    # The layout of Players::pass_attributes (csrc/src/players/features.cpp), where each one is documented.
     names = ["kicker_x", "kicker_y", "target_x", "target_y", "kick_length", "kick_direction", "kick_off_body",
              "target_to_opp_goal", "target_to_own_goal", "kicker_to_opp_goal", "ball_conf", "stamina_fraction",
              "opps_known", "mates_known", "target_to_touch_line", "target_to_end_line"]
@@ -76,7 +76,7 @@ def threshold_to_float32(t64: np.ndarray) -> np.ndarray:
 # ---- validation ----------------------------------------------------------------------------------
 
 def validate_nodes(nodes: np.ndarray, where: str = "pass model") -> None:
-    """The core's checks (csrc/src/features.cpp, Match::set_pass_model), in Python, with ValueError."""
+    """The core's checks (csrc/src/match.cpp, Match::set_pass_model), in Python, with ValueError."""
     n = len(nodes)
     if n == 0:
         raise ValueError(f"{where}: the tree has no nodes")
