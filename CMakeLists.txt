@@ -65,9 +65,16 @@ add_library(tpot_core SHARED
 target_include_directories(tpot_core PUBLIC ${TPOT_INCLUDE})
 target_include_directories(tpot_core PRIVATE ${TPOT_SERVER_INCLUDES} ${TPOT_SRC}/players)
 target_link_libraries(tpot_core PRIVATE box2d::box2d)
+# Link-time optimisation lets the players' skills, the senses and the match inline across the units'
+# files, as they did when they were one file (results are unchanged: the golden hashes).
+include(CheckIPOSupported)
+check_ipo_supported(RESULT TPOT_IPO LANGUAGES CXX)
 foreach(t tpot_common tpot_server tpot_players tpot_core)
   set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${t} PRIVATE ${TPOT_CXX_OPTIONS})
+  if(TPOT_IPO AND NOT TPOT_SANITIZE)
+    set_target_properties(${t} PROPERTIES INTERPROCEDURAL_OPTIMIZATION ON)
+  endif()
 endforeach()
 target_compile_definitions(tpot_core PRIVATE TPOT_VERSION="${PROJECT_VERSION}")
 set_target_properties(tpot_core PROPERTIES OUTPUT_NAME tpot_core)

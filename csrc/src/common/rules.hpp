@@ -71,14 +71,16 @@ inline bool path_through_body(const tp_params &P, Vec2 S, Vec2 B, Vec2 u) {
     return along > 0 && (sb - u * along).len2() < body_r * body_r;
 }
 
-// The view modes: how often a sight comes (ms) and the half angle of the view cone (deg), by tp_view_mode.
+// The view modes: how often a sight comes (ms), the half angle of the view cone (deg) and its cosine, by
+// tp_view_mode.
 struct ViewModes {
-    float interval_ms[3] = {}, half_angle[3] = {};
+    float interval_ms[3] = {}, half_angle[3] = {}, cos_half[3] = {};
     void init(const tp_params &P) {
         for (int v = 0; v < 3; ++v) {
             float f = v == TP_VIEW_NARROW ? 0.5f : (v == TP_VIEW_NORMAL ? 1.0f : 2.0f);
             interval_ms[v] = P.sight_interval_ms * f;
             half_angle[v] = std::min(180.0f, P.visible_angle * f / 2);
+            cos_half[v] = std::cos(half_angle[v] * kDeg);
         }
     }
 };
@@ -93,7 +95,16 @@ struct TeamSheet {
     void init(const tp_team_def &d, int k);
     // Formation position f at this cycle, team frame; the switching team squeezes the whole formation's
     // width into one half of the pitch, and changes that half every switch interval (default: each half).
-    Vec2 formation_point(int f, int cycle, const tp_params &P) const;
+    Vec2 formation_point(int f, int cycle, const tp_params &P) const {
+        Vec2 base(def.formation[f][0], def.formation[f][1]);
+        if (def.kind == TP_TEAM_SWITCHING && f != def.goalie) {
+            const float half_wid = P.pitch_width / 2;
+            int interval = def.switch_interval_cycles > 0 ? def.switch_interval_cycles : P.half_cycles;
+            float side_y = (cycle / interval) % 2 == 0 ? 1.0f : -1.0f;
+            base.y = side_y * (2.0f + (base.y + half_wid) * (half_wid - 4.0f) / (2.0f * half_wid));
+        }
+        return base;
+    }
     // Where the team's players stand at a kick-off (team frame), with whether the team kicks it off and
     // which of its positions are on the pitch (bit f); returns the kick-off taker's position or -1.
     int kick_off_spots(bool kicking, unsigned on_pitch, int cycle, const tp_params &P, Vec2 *spots) const;

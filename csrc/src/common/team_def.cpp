@@ -98,17 +98,6 @@ void TeamSheet::init(const tp_team_def &d, int k) {
     goalie_player = (g >= 0 && (def.active >> g & 1)) ? k * TP_TEAM_SIZE + g : -1;
 }
 
-Vec2 TeamSheet::formation_point(int f, int cycle, const tp_params &P) const {
-    Vec2 base(def.formation[f][0], def.formation[f][1]);
-    if (def.kind == TP_TEAM_SWITCHING && f != def.goalie) {
-        const float half_wid = P.pitch_width / 2;
-        int interval = def.switch_interval_cycles > 0 ? def.switch_interval_cycles : P.half_cycles;
-        float side_y = (cycle / interval) % 2 == 0 ? 1.0f : -1.0f;
-        base.y = side_y * (2.0f + (base.y + half_wid) * (half_wid - 4.0f) / (2.0f * half_wid));
-    }
-    return base;
-}
-
 // Their home positions pulled into their own half; the other team's also out of the centre circle;
 // players that would overlap are spread along y; the kicking team's player nearest the centre stands at
 // the ball.

@@ -89,6 +89,19 @@ struct KickChoice {
     bool dribble = false;
 };
 
+// Stamina management. Below recover_dec_thr of its stamina a player's recovery falls for the rest of
+// the half, below effort_dec_thr its dashes weaken until the stamina is back above effort_inc_thr: a
+// dash that would take the stamina under a floor shrinks to what the player recovers per cycle. Chasing
+// the ball stays clear of both thresholds; positioning keeps a reserve halfway up to effort_inc_thr.
+inline float sustainable_power(const tp_params &P, const BodySense &body, float want, bool chasing) {
+    float low = std::max(P.recover_dec_thr, P.effort_dec_thr);
+    float thr = chasing ? low : 0.5f * (low + std::max(low, P.effort_inc_thr));
+    float floor = thr * P.stamina_max + P.power_max;
+    float s = body.stamina;
+    if (s - want >= floor) return want;
+    return std::min(want, body.recovery * P.stamina_inc_max);
+}
+
 struct Players;
 using TeamPolicy = KickChoice (*)(Players &p, int i);
 // The team policy of a kind (players/teams.cpp); null for the kinds that choose no kicks themselves
@@ -172,13 +185,22 @@ struct Players {
     Vec2 home_position(int i) const;     // field frame
     tp_command goalie_play(int i, bool fastest);
     float neck_toward(int i, const tp_command &body_cmd);
-    bool wm_kickable(int i) const;
+    bool wm_kickable(int i) const {
+        const WorldModel &w = brain[i].wm;
+        if (w.ball.seen < 0 || now.cycle - w.ball.seen > 3) return false;
+        float r = pitch.kickable_area - 0.05f;
+        return dist2(w.self_pos, w.ball.pos) <= r * r;
+    }
     float kick_speed_for(float distance) const;   // to stop at a point
     float pass_speed_for(float distance) const;   // to reach a teammate with pass_end_speed left
     float capped_kick_speed(float v) const;
-    float positioning_power(int i) const;
-    float chase_power(int i) const;
-    float own_pace(int i) const;
+    float positioning_power(int i) const { return sustainable_power(P, brain[i].body, P.power_max, false); }
+    float chase_power(int i) const { return sustainable_power(P, brain[i].body, P.power_max, true); }
+    // How fast this player can run now, relative to a fresh one: its effort times the share of a full
+    // dash its stamina management allows.
+    float own_pace(int i) const {
+        return brain[i].body.effort / std::max(1e-3f, P.effort_max) * chase_power(i) / P.power_max;
+    }
 
     // ---- thinking (think.cpp) ----
     void deliver_messages();

@@ -1,4 +1,4 @@
-// skills.cpp -- the players' skills: stamina management, interception, moving to a point, the kick, the
+// skills.cpp -- the players' skills (stamina management: players.hpp): interception, moving to a point, the kick, the
 // goalie, the neck; and the home position of the formation. All of it reads the player's own world model
 // and body sense.
 #include <algorithm>
@@ -6,30 +6,6 @@
 #include "players.hpp"
 
 namespace tp {
-
-namespace {
-// Stamina management. Below recover_dec_thr of its stamina a player's recovery falls for the rest of
-// the half, below effort_dec_thr its dashes weaken until the stamina is back above effort_inc_thr: a
-// dash that would take the stamina under a floor shrinks to what the player recovers per cycle. Chasing
-// the ball stays clear of both thresholds; positioning keeps a reserve halfway up to effort_inc_thr.
-float sustainable_power(const tp_params &P, const BodySense &body, float want, bool chasing) {
-    float low = std::max(P.recover_dec_thr, P.effort_dec_thr);
-    float thr = chasing ? low : 0.5f * (low + std::max(low, P.effort_inc_thr));
-    float floor = thr * P.stamina_max + P.power_max;
-    float s = body.stamina;
-    if (s - want >= floor) return want;
-    return std::min(want, body.recovery * P.stamina_inc_max);
-}
-}  // namespace
-
-float Players::positioning_power(int i) const { return sustainable_power(P, brain[i].body, P.power_max, false); }
-float Players::chase_power(int i) const { return sustainable_power(P, brain[i].body, P.power_max, true); }
-
-// How fast this player can run now, relative to a fresh one: its effort times the share of a full dash
-// its stamina management allows.
-float Players::own_pace(int i) const {
-    return brain[i].body.effort / std::max(1e-3f, P.effort_max) * chase_power(i) / P.power_max;
-}
 
 // The ball's predicted path from this player's estimate under ball decay, path.at(k) = p0 + v0 G_k with
 // the geometric sums G_k = (1 - decay^k) / (1 - decay) tabulated at init. own_intercept returns the first
@@ -51,13 +27,6 @@ int Players::own_intercept(int i, BallPath &path) const {
         if (dist2(w.self_pos, path.at(k)) <= lim * lim) return k;
     }
     return kMaxPredict + 1;
-}
-
-bool Players::wm_kickable(int i) const {
-    const WorldModel &w = brain[i].wm;
-    if (w.ball.seen < 0 || now.cycle - w.ball.seen > 3) return false;
-    float r = pitch.kickable_area - 0.05f;
-    return dist2(w.self_pos, w.ball.pos) <= r * r;
 }
 
 // The speed a kick needs for the ball to stop d metres away under ball decay (d = v0 / (1 - decay)),

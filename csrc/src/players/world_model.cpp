@@ -136,9 +136,10 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         if (see.ball_seen.has_vel) w.ball.vel = see.ball_seen.vel;
         w.ball.seen = now.cycle;
     } else if (w.ball.seen >= 0) {
-        const float half = view.half_angle[team[team_of(i)].sheet.def.view_mode];
+        const int vm = team[team_of(i)].sheet.def.view_mode;
+        const float half = view.half_angle[vm];
         const Vec2 fdir = polar(1.0f, body.body + body.neck);
-        const float c = std::cos(half * kDeg), c2 = c * c;
+        const float c = view.cos_half[vm], c2 = c * c;
         const float near2 = P.visible_distance * P.visible_distance;
         const bool wide_cone = half > 90.0f, all_round = half >= 180.0f;
         Vec2 prel = w.ball.pos - body.pos;
@@ -178,7 +179,7 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         updated[entry] = true;
         Estimate &e = w.player[entry];
         e.pos = s.pos;
-        e.vel = s.has_vel ? s.vel : Vec2();
+        e.vel = s.vel;   // zero when not seen
         e.seen = now.cycle;
     }
     w.sights += 1;

@@ -76,7 +76,7 @@ void Senses::sight(const Server &s, int i, See &out) {
     const float half = view.half_angle[vm];
     const float face = st.player_body[i] + st.player_neck[i];
     const Vec2 fdir = polar(1.0f, face), self = s.ppos(i);
-    const float c = std::cos(half * kDeg), c2 = c * c;
+    const float c = view.cos_half[vm], c2 = c * c;
     const float near2 = P.visible_distance * P.visible_distance;
     const float dq = P.dir_quantize, inv_dq = dq > 0 ? 1.0f / dq : 0.0f;
     const bool wide_cone = half > 90.0f, all_round = half >= 180.0f;
@@ -108,11 +108,10 @@ void Senses::sight(const Server &s, int i, See &out) {
         }
     }
     visible[i] = 0;
-    // The server's view of an object at rel from the player: quantised distance and direction.
-    auto observe = [&](int j, float &d) {
+    // The server's view of object j, at distance d from the player: quantised distance and direction.
+    auto observe = [&](int j, float d) {
         Vec2 rel(rx[j], ry[j]);
         float d2 = rd2[j];
-        d = std::sqrt(d2);
         if (d < 1e-4f) return self + rel;
         Vec2 r = rel * (quantized_distance(d2) / d);
         if (dq > 0) {
@@ -133,9 +132,8 @@ void Senses::sight(const Server &s, int i, See &out) {
     // The ball; its velocity only when near enough.
     out.ball = visible[TP_NUM_PLAYERS] != 0;
     if (out.ball) {
-        float d;
+        const float d = std::sqrt(rd2[TP_NUM_PLAYERS]);
         Seen &b = out.ball_seen;
-        b = Seen{};
         b.pos = observe(TP_NUM_PLAYERS, d);
         b.has_vel = d <= P.team_far_length;
         if (b.has_vel) b.vel = noisy_vel(s.bvel(), d);
@@ -161,7 +159,7 @@ void Senses::sight(const Server &s, int i, See &out) {
         e.player = int8_t(unum_known ? j : -1);
         e.pos = pos;
         e.has_vel = d <= P.unum_far_length;
-        e.vel = e.has_vel ? noisy_vel(s.pvel(j), d) : Vec2();
+        e.vel = e.has_vel ? noisy_vel(s.pvel(j), d) : Vec2();   // zero when not seen
     }
 }
 

@@ -25,7 +25,8 @@ struct Seen {
     int8_t team = -1;      // 0 or 1 for a player whose team is seen; -1 for the ball
     int8_t player = -1;    // player index 0..21 when its number is seen, -1 when only its team is
     bool has_vel = false;  // near enough for its velocity to be seen
-    Vec2 pos, vel;         // m, m/cycle, field frame (vel: with the server's distance-dependent noise)
+    Vec2 pos, vel;         // m, m/cycle, field frame (vel: with the server's distance-dependent noise;
+                           // a player's is zero when not seen)
 };
 
 // A see message: the ball if it is in view, then every player in view whose team is seen, in index order.

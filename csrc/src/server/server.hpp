@@ -102,7 +102,18 @@ struct Server {
     Vec2 bpos() const { return {st.ball_pos[0], st.ball_pos[1]}; }
     Vec2 bvel() const { return {st.ball_vel[0], st.ball_vel[1]}; }
     Referee referee_state() const;
-    BodySense body_sense(int i) const;
+    BodySense body_sense(int i) const {
+        BodySense b;
+        b.pos = ppos(i);
+        b.vel = pvel(i);
+        b.body = st.player_body[i];
+        b.neck = st.player_neck[i];
+        b.stamina = st.player_stamina[i];
+        b.effort = st.player_effort[i];
+        b.recovery = st.player_recovery[i];
+        b.catch_ban = catch_ban;
+        return b;
+    }
 };
 
 }  // namespace tp

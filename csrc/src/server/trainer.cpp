@@ -70,17 +70,4 @@ Referee Server::referee_state() const {
     return r;
 }
 
-BodySense Server::body_sense(int i) const {
-    BodySense b;
-    b.pos = ppos(i);
-    b.vel = pvel(i);
-    b.body = st.player_body[i];
-    b.neck = st.player_neck[i];
-    b.stamina = st.player_stamina[i];
-    b.effort = st.player_effort[i];
-    b.recovery = st.player_recovery[i];
-    b.catch_ban = catch_ban;
-    return b;
-}
-
 }  // namespace tp
