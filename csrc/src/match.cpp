@@ -65,7 +65,7 @@ void Match::refresh_after_trainer(bool ball_moved) {
         if (!server.st.player_active[i] || !server.perceives(team_of(i))) continue;
         if (senses.perfect(server, i)) {
             senses.look(server, i, sense_.see);
-            players.see(i, server.body_sense(i), sense_.see);
+            players.apply_see(i, server.body_sense(i), sense_.see);
         } else if (ball_moved) {
             players.forget_ball(i);
         }

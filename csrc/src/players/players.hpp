@@ -120,7 +120,6 @@ struct Players {
     void hear(const RefereeCall &call);                     // a referee's call
     void perceive(int i, const Sensation &s);               // predict, then the body and any sight
     void first_look(int i, const BodySense &b, const See &see);  // before the kick-off
-    void see(int i, const BodySense &b, const See &see);   // a sight off the schedule (perfect vision)
     void moved(int i, const BodySense &b);                  // the trainer moved this player
     void forget_ball(int i);                                // the trainer moved the ball out of sight
     void forget_all(int i);                                 // blank memories (drills)
@@ -174,7 +173,7 @@ struct Players {
 
     // ---- world model (world_model.cpp) ----
     void predict_world_model(int i);
-    void apply_see(int i, const BodySense &b, const See &see);
+    void apply_see(int i, const BodySense &b, const See &see);   // also a sight off the schedule
 
     // ---- skills (skills.cpp) ----
     void start_kick(int i, Vec2 target_field, float speed);

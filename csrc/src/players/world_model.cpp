@@ -106,8 +106,6 @@ void Players::first_look(int i, const BodySense &body, const See &see) {
     apply_see(i, body, see);
 }
 
-void Players::see(int i, const BodySense &body, const See &see) { apply_see(i, body, see); }
-
 void Players::moved(int i, const BodySense &body) {
     WorldModel &w = brain[i].wm;
     w.self_pos = body.pos;
