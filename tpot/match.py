@@ -95,6 +95,8 @@ class Team:
     active: Sequence[int] | None = None
     t_lim_cycles: int = 300
     sample_cycles: int = 10
+    shoot_range: float = 28.0
+    heur_threshold: float = 0.5
     name: str = ""
 
     def fill(self, td: _core.TeamDef, pitch_scale: tuple[float, float]) -> None:
@@ -111,6 +113,8 @@ class Team:
         td.perfect_vision = int(bool(self.perfect_vision))
         td.t_lim_cycles = _core.check_int(self.t_lim_cycles, "t_lim_cycles")
         td.sample_cycles = _core.check_int(self.sample_cycles, "sample_cycles")
+        td.shoot_range = _core.check_float(self.shoot_range, "shoot_range")
+        td.heur_threshold = _core.check_float(self.heur_threshold, "heur_threshold")
         if self.active is not None:
             mask = 0
             for f in self.active:

@@ -7,7 +7,7 @@ TPOT-RL, trained off-line on passing drills.
    target; 0: an opponent got it first, it went out, or nothing happened). Drill k depends only on the
    seed and k, so chunks run in parallel processes give the same data whatever the chunking.
 2. Attributes: the 200 pass attributes from the passer's own world model at the moment of the kick
-   (csrc/src/features.cpp, names in tpot.passmodel.ATTRIBUTE_NAMES).
+   (csrc/src/players/features.cpp, names in tpot.passmodel.ATTRIBUTE_NAMES).
 3. Training (``train``): scikit-learn's entropy decision tree plays C4.5. Pruning is minimal
    cost-complexity pruning, its strength chosen on a validation split by the one-standard-error rule;
    the confidence of a prediction is its leaf's class probability. The report gives held-out accuracy
@@ -73,6 +73,7 @@ class DrillConfig:
     warmup_cycles: int | None = None           # cycles of looking around before the kick (10)
     target_mode: str = "targets"               # "targets": a kick target; "mixed": a teammate half the time
     pressure_percent: int | None = None        # share of drills with an opponent 1.5..4.5 m from the passer (20)
+    max_cycles: int | None = None              # a drill gives up this many cycles after the kick (120)
 
     def drill_def(self) -> _core.DrillDef:
         if self.preset not in _core.PRESETS:
@@ -91,6 +92,8 @@ class DrillConfig:
             d.warmup_cycles = _core.check_int(self.warmup_cycles, "warmup_cycles")
         if self.pressure_percent is not None:
             d.pressure_percent = _core.check_int(self.pressure_percent, "pressure_percent")
+        if self.max_cycles is not None:
+            d.max_cycles = _core.check_int(self.max_cycles, "max_cycles")
         d.target_mode = TARGET_MODES[self.target_mode]
         return d
 
@@ -103,7 +106,7 @@ class DrillConfig:
                 "region_max": [round(float(v), 4) for v in d.region_max],
                 "warmup_cycles": d.warmup_cycles, "target_mode": self.target_mode,
                 "pressure_percent": d.pressure_percent,
-                "reach_radius_m": d.reach_radius_x100 / 100.0, "max_cycles": int(d.params.drill_max_cycles)}
+                "reach_radius_m": d.reach_radius_x100 / 100.0, "max_cycles": int(d.max_cycles)}
 
 
 @dataclass
@@ -345,6 +348,7 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--warmup-cycles", type=int, help="cycles of looking around before the kick (10)")
     ap.add_argument("--pressure", type=int, metavar="PERCENT",
                     help="share of drills in which an opponent presses the passer from 1.5..4.5 m (20)")
+    ap.add_argument("--max-cycles", type=int, help="a drill gives up this many cycles after the kick (120)")
     ap.add_argument("--target-mode", choices=sorted(TARGET_MODES), default="targets",
                     help="kick targets only, or a teammate half the time")
     ap.add_argument("--min-samples-leaf", type=int, default=TrainConfig.min_samples_leaf)
@@ -366,7 +370,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                             n_mates=tuple(args.mates) if args.mates else None,
                             n_opps=tuple(args.opps) if args.opps else None, radius_m=args.radius,
                             warmup_cycles=args.warmup_cycles, target_mode=args.target_mode,
-                            pressure_percent=args.pressure)
+                            pressure_percent=args.pressure, max_cycles=args.max_cycles)
     train_cfg = TrainConfig(seed=args.seed, min_samples_leaf=args.min_samples_leaf)
     try:
         drill_def = drill_cfg.drill_def()

@@ -30,6 +30,8 @@ class ScriptedSpec:
     name: str
     kind: str = "random"
     switch_interval_cycles: int = 0
+    shoot_range: float = 28.0          # m: switching: forwards shoot from this distance to the goal or closer
+    heur_threshold: float = 0.5        # forward, switching: a kick line is clear when its heur index is at least this
     formation: tuple | None = None
     targets: tuple | None = None
     goalie: int = 0
@@ -137,7 +139,8 @@ def spec_team(spec) -> Team:
     """The core's view of a spec (tpot.match.Team)."""
     if isinstance(spec, ScriptedSpec):
         return Team(spec.kind, formation=spec.formation, targets=spec.targets, goalie=spec.goalie, view=spec.view,
-                    switch_interval_cycles=spec.switch_interval_cycles, name=spec.name)
+                    switch_interval_cycles=spec.switch_interval_cycles, shoot_range=spec.shoot_range,
+                    heur_threshold=spec.heur_threshold, name=spec.name)
     return spec.team()
 
 

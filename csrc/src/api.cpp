@@ -58,24 +58,24 @@ tp_status refuse(Match &m, tp_status status, const char *f, A... a) {
 tp_status ok_or_arg(bool ok) { return ok ? TP_OK : TP_ERR_ARG; }
 
 tp_status step_state(Match &m) {
-    if (m.n_pending > 0 || m.n_resume > 0)
+    if (m.players.n_pending > 0 || m.players.n_resume > 0)
         return refuse(m, TP_ERR_STATE,
                       "%d decisions are pending: answer them with tp_match_decide and continue with tp_match_run",
-                      m.n_pending > 0 ? m.n_pending : m.n_resume);
+                      m.players.n_pending > 0 ? m.players.n_pending : m.players.n_resume);
     for (int t = 0; t < 2; ++t)
-        if (m.team[t].def.kind == TP_TEAM_EXTERNAL)
+        if (m.server.team[t].def.kind == TP_TEAM_EXTERNAL)
             return refuse(m, TP_ERR_STATE, "team %d is of kind external: its decisions need tp_match_run", t);
-    if (m.st.game_over) return refuse(m, TP_ERR_STATE, "the game is over (cycle %d)", m.st.cycle);
+    if (m.server.st.game_over) return refuse(m, TP_ERR_STATE, "the game is over (cycle %d)", m.server.st.cycle);
     return TP_OK;
 }
 
 tp_status run_state(Match &m) {
     for (int t = 0; t < 2; ++t)
-        if (m.team[t].def.kind == TP_TEAM_COMMANDS)
+        if (m.server.team[t].def.kind == TP_TEAM_COMMANDS)
             return refuse(m, TP_ERR_STATE, "team %d is of kind commands: drive it with tp_match_step", t);
-    if (m.n_pending > 0)
+    if (m.players.n_pending > 0)
         return refuse(m, TP_ERR_STATE, "%d decisions are pending: answer them with tp_match_decide first",
-                      m.n_pending);
+                      m.players.n_pending);
     return TP_OK;
 }
 
@@ -147,7 +147,7 @@ TP_API void tp_match_destroy(tp_match *h) { delete h; }
 
 TP_API const char *tp_match_last_error(const tp_match *h) { return h ? h->m.err : "match is null"; }
 
-TP_API const tp_state *tp_match_state(const tp_match *h) { return h ? &h->m.st : nullptr; }
+TP_API const tp_state *tp_match_state(const tp_match *h) { return h ? &h->m.server.st : nullptr; }
 
 TP_API uint64_t tp_match_hash(const tp_match *h) { return h ? h->m.hash() : 0; }
 
@@ -165,15 +165,15 @@ TP_API tp_status tp_match_run(tp_match *h, int32_t max_cycles, tp_run_info *info
     });
 }
 
-TP_API const tp_decision *tp_match_decisions(const tp_match *h) { return h ? h->m.decisions : nullptr; }
+TP_API const tp_decision *tp_match_decisions(const tp_match *h) { return h ? h->m.players.decisions : nullptr; }
 
 TP_API tp_status tp_match_decide(tp_match *h, int32_t n, const int32_t *actions, const int32_t *features) {
     return guarded(h, [&](Match &m) {
-        if (m.n_pending == 0 && n != 0)
+        if (m.players.n_pending == 0 && n != 0)
             return refuse(m, TP_ERR_STATE, "%d decisions are pending, but %d answers were given", 0, n);
-        if (n == m.n_pending && actions)
+        if (n == m.players.n_pending && actions)
             for (int k = 0; k < n; ++k) {
-                const tp_decision &d = m.decisions[k];
+                const tp_decision &d = m.players.decisions[k];
                 if (actions[k] < 0 || actions[k] >= d.n_targets)
                     return refuse(m, TP_ERR_RANGE, "decision %d (player %d): action %d outside 0..%d", k, d.player,
                                   actions[k], d.n_targets - 1);
@@ -184,9 +184,9 @@ TP_API tp_status tp_match_decide(tp_match *h, int32_t n, const int32_t *actions,
 
 TP_API tp_status tp_match_pass_attrs(tp_match *h, int32_t k, float *out, int32_t capacity) {
     return guarded(h, [&](Match &m) {
-        if (m.n_pending <= 0) return refuse(m, TP_ERR_STATE, "decision %d is not pending (0 pending)", k);
-        if (k < 0 || k >= m.n_pending)
-            return refuse(m, TP_ERR_RANGE, "decision %d is not pending (%d pending)", k, m.n_pending);
+        if (m.players.n_pending <= 0) return refuse(m, TP_ERR_STATE, "decision %d is not pending (0 pending)", k);
+        if (k < 0 || k >= m.players.n_pending)
+            return refuse(m, TP_ERR_RANGE, "decision %d is not pending (%d pending)", k, m.players.n_pending);
         return ok_or_arg(m.pass_attrs(k, out, capacity));
     });
 }
@@ -197,11 +197,11 @@ TP_API tp_status tp_match_events(tp_match *h, tp_event *buf, int32_t cap, int32_
         *n_out = 0;
         if (cap < 0) return m.fail("capacity %d is negative", cap);
         if (cap > 0 && !buf) return m.fail("buf is null");
-        size_t avail = m.events.size() - m.events_head;
+        size_t avail = m.server.events.size() - m.server.events_head;
         size_t k = std::min(avail, size_t(cap));
-        if (k) std::memcpy(buf, m.events.data() + m.events_head, k * sizeof(tp_event));
-        m.events_head += k;
-        if (m.events_head == m.events.size()) { m.events.clear(); m.events_head = 0; }
+        if (k) std::memcpy(buf, m.server.events.data() + m.server.events_head, k * sizeof(tp_event));
+        m.server.events_head += k;
+        if (m.server.events_head == m.server.events.size()) { m.server.events.clear(); m.server.events_head = 0; }
         *n_out = int32_t(k);
         return true;
     });
@@ -213,11 +213,11 @@ TP_API tp_status tp_match_outcomes(tp_match *h, tp_outcome *buf, int32_t cap, in
         *n_out = 0;
         if (cap < 0) return m.fail("capacity %d is negative", cap);
         if (cap > 0 && !buf) return m.fail("buf is null");
-        size_t avail = m.outcomes.size() - m.outcomes_head;
+        size_t avail = m.players.outcomes.size() - m.players.outcomes_head;
         size_t k = std::min(avail, size_t(cap));
-        if (k) std::memcpy(buf, m.outcomes.data() + m.outcomes_head, k * sizeof(tp_outcome));
-        m.outcomes_head += k;
-        if (m.outcomes_head == m.outcomes.size()) { m.outcomes.clear(); m.outcomes_head = 0; }
+        if (k) std::memcpy(buf, m.players.outcomes.data() + m.players.outcomes_head, k * sizeof(tp_outcome));
+        m.players.outcomes_head += k;
+        if (m.players.outcomes_head == m.players.outcomes.size()) { m.players.outcomes.clear(); m.players.outcomes_head = 0; }
         *n_out = int32_t(k);
         return true;
     });
@@ -238,7 +238,7 @@ TP_API tp_status tp_match_trainer_player(tp_match *h, int32_t i, float x, float 
     return guarded(h, [&](Match &m) {
         tp_status s = player_index(m, i, "player index");
         if (s != TP_OK) return s;
-        if (!m.st.player_active[i]) return refuse(m, TP_ERR_STATE, "player %d is not on the pitch", i);
+        if (!m.server.st.player_active[i]) return refuse(m, TP_ERR_STATE, "player %d is not on the pitch", i);
         return ok_or_arg(m.trainer_player(i, x, y, vx, vy, body));
     });
 }
@@ -247,7 +247,7 @@ TP_API tp_status tp_match_trainer_mode(tp_match *h, int32_t mode, int32_t team) 
     return guarded(h, [&](Match &m) {
         if (mode < 0 || mode >= TP_MODE_COUNT)
             return refuse(m, TP_ERR_RANGE, "play mode %d is not a tp_mode (0..%d)", mode, TP_MODE_COUNT - 1);
-        if (m.st.game_over) return refuse(m, TP_ERR_STATE, "the game is over");
+        if (m.server.st.game_over) return refuse(m, TP_ERR_STATE, "the game is over");
         return ok_or_arg(m.trainer_mode(mode, team));
     });
 }
@@ -283,13 +283,13 @@ TP_API tp_status tp_match_recording(const tp_match *h, int32_t first, tp_frame *
     return guarded(mh, [&](Match &m) {
         if (!n_out) return m.fail("n_out is null");
         *n_out = 0;
-        int32_t size = int32_t(m.recording.size());
+        int32_t size = int32_t(m.server.recording.size());
         if (total) *total = size;
         if (first < 0 || cap < 0) return m.fail("first %d and capacity %d must not be negative", first, cap);
         if (cap > 0 && !buf) return m.fail("buf is null");
         if (first >= size || cap == 0) return true;
         int32_t k = std::min(cap, size - first);
-        std::memcpy(buf, m.recording.data() + first, size_t(k) * sizeof(tp_frame));
+        std::memcpy(buf, m.server.recording.data() + first, size_t(k) * sizeof(tp_frame));
         *n_out = k;
         return true;
     });

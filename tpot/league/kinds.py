@@ -139,7 +139,9 @@ TPOT_RULES = KindRules(fields={
     **_PLACES,
 }, checks=[_tpot_check], hidden={"frozen_from"})
 
-SCRIPTED_RULES = KindRules(fields={"switch_interval_cycles": in_range(0, 10_000_000, "cycles"), **_PLACES})
+SCRIPTED_RULES = KindRules(fields={"switch_interval_cycles": in_range(0, 10_000_000, "cycles"),
+                                   "shoot_range": in_range(0.0, 150.0, "m"),
+                                   "heur_threshold": in_range(0.0, 1.0), **_PLACES})
 
 
 # ---- frozen ---------------------------------------------------------------------------------------
