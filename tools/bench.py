@@ -6,6 +6,8 @@
     python tools/bench.py decision  # the learner's per-decision cost in Python
     python tools/bench.py pass-dt   # passing drills per second, pass-model evaluation per decision
     python tools/bench.py league    # a small league with 1 and 2 worker processes
+    python tools/bench.py stats --home forward --away switching [--games N] [--preset P] [--param NAME=VALUE]
+                                    # game statistics (tpot.stats): shots, conversion, passes, restarts, speeds
 
 Every figure is the median of --repeats runs; each comparison is measured in the same process, with
 its baseline interleaved, because these machines are noisy.
@@ -346,9 +348,56 @@ BENCHES = {"core": bench_core, "match": bench_match, "decision": bench_decision,
            "league": bench_league}
 
 
+def _param(text: str):
+    name, sep, value = text.partition("=")
+    if not sep or not name:
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    try:
+        number = float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{name}: {value!r} is not a number") from None
+    return name, int(number) if number.is_integer() and "." not in value else number
+
+
+def main_stats(argv) -> int:
+    from tpot import stats
+    from tpot.league import ConfigError
+    ap = argparse.ArgumentParser(prog="bench.py stats", description="Game statistics (tpot.stats) of N games "
+                                 "between two teams; the last line is JSON.")
+    ap.add_argument("--home", required=True, help="random, switching, forward, idle, a team YAML file or a frozen "
+                    "table (.json)")
+    ap.add_argument("--away", required=True, help="as --home")
+    ap.add_argument("--games", type=int, default=20, help="games, seeds SEED..SEED+N-1 (default 20)")
+    ap.add_argument("--preset", default="rcss-1998", choices=sorted(_core.PRESETS))
+    ap.add_argument("--param", type=_param, action="append", default=[], metavar="NAME=VALUE",
+                    help="a parameter override (repeatable)")
+    ap.add_argument("--seed", type=int, default=0, help="seed of the first game (default 0)")
+    args = ap.parse_args(argv)
+    if args.games < 1:
+        ap.error("--games must be at least 1")
+    try:
+        home, away = stats.team_spec(args.home), stats.team_spec(args.away)
+        params = dict(args.param)
+        t0 = time.perf_counter()
+        res = stats.measure(home, away, args.games, args.preset, params, args.seed)
+    except (ConfigError, ValueError, KeyError) as e:
+        print(f"bench.py stats: {e.args[0] if isinstance(e, KeyError) else e}", file=sys.stderr)
+        return 2
+    res = {"benchmark": "stats", "home_team": args.home, "away_team": args.away, "preset": args.preset, "params": params,
+           "seed": args.seed, **res, "seconds": round(time.perf_counter() - t0, 1)}
+    print(f"stats: {args.home} (home) vs {args.away} (away), {args.games} games, {args.preset}"
+          + (f", {params}" if params else "") + f"; score {res['score'][0]}-{res['score'][1]}")
+    print(stats.format_table(res))
+    print(json.dumps(res))
+    return 0
+
+
 def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["stats"]:
+        return main_stats(argv[1:])
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("which", choices=sorted(BENCHES))
+    ap.add_argument("which", choices=sorted([*BENCHES, "stats"]))
     ap.add_argument("--repeats", type=int, default=5, help="runs per figure (median), default 5")
     args = ap.parse_args(argv)
     res = BENCHES[args.which](args.repeats)

@@ -26,7 +26,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-ABI_VERSION = 1          # the tpot.h this binding is written for (TP_ABI_VERSION)
+ABI_VERSION = 2          # the tpot.h this binding is written for (TP_ABI_VERSION)
 LIB_NAME = "libtpot_core.so"
 INT32_MIN, INT32_MAX = -2 ** 31, 2 ** 31 - 1
 UINT64_MAX = 2 ** 64 - 1
@@ -208,6 +208,7 @@ NUM_PLAYERS = _constant("TP_NUM_PLAYERS")
 MAX_TARGETS = _constant("TP_MAX_TARGETS")
 NUM_PASS_ATTRS = _constant("TP_NUM_PASS_ATTRS")
 ERROR_LEN = _constant("TP_ERROR_LEN")
+SPEED_BINS = _constant("TP_SPEED_BINS")       # tp_counters.player_speed: 0.01 m/cycle bins
 
 TP_OK = _constant("TP_OK")
 STATUS_NAMES = {e.value: e.constant for e in ENUM_ITEMS if e.type == "tp_status"}      # 3 -> "TP_ERR_RANGE"
@@ -224,6 +225,8 @@ CMD_NONE, CMD_DASH, CMD_TURN, CMD_KICK, CMD_CATCH, CMD_MOVE = (COMMAND_KINDS[k] 
                                                                ("none", "dash", "turn", "kick", "catch", "move"))
 EVENT_NAMES = _names("tp_event_kind")
 EVENT = enum("tp_event_kind")
+KICK_SEQ_MASK, KICK_SHOT, KICK_DRIBBLE = (_constant(k) for k in ("TP_KICK_SEQ_MASK", "TP_KICK_SHOT",
+                                                                  "TP_KICK_DRIBBLE"))  # a kick event's info bits
 RUN_REASONS = _names("tp_run_reason")
 RUN_CYCLES, RUN_DECISION, RUN_GAME_OVER = (RUN_REASONS.index(k) for k in ("cycles", "decision", "game_over"))
 OUTCOME_CASES = enum("tp_outcome_case")      # "out" -> 1
@@ -297,6 +300,7 @@ Frame = STRUCT_CLASSES["tp_frame"]
 WorldModel = STRUCT_CLASSES["tp_world_model"]
 DrillDef = STRUCT_CLASSES["tp_drill_def"]
 PassModelNode = STRUCT_CLASSES["tp_pass_model_node"]
+Counters = STRUCT_CLASSES["tp_counters"]
 
 COMMAND_DTYPE = np.dtype(Command)
 WORLD_MODEL_DTYPE = np.dtype(WorldModel)
@@ -357,6 +361,7 @@ _FUNCTIONS = [
     ("tp_match_decisions", POINTER(Decision * NUM_PLAYERS), [MatchPtr], None),
     ("tp_match_decide", _status, [MatchPtr, c_int32, _buf, _buf], _check_match),
     ("tp_match_pass_attrs", _status, [MatchPtr, c_int32, _buf, c_int32], _check_match),
+    ("tp_match_counters", _status, [MatchPtr, POINTER(Counters)], _check_match),
     ("tp_match_outcomes", _status, [MatchPtr, _buf, c_int32, POINTER(c_int32)], _check_match),
     ("tp_match_set_pass_model", _status, [MatchPtr, c_int32, _buf, c_int32], _check_match),
     ("tp_match_trainer_ball", _status, [MatchPtr, c_float, c_float, c_float, c_float], _check_match),
@@ -576,6 +581,13 @@ class MatchHandle:
 
     def outcomes(self, capacity) -> np.ndarray:
         return self._drain(_outcomes, OUTCOME_DTYPE, capacity)
+
+    def counters(self):
+        if _get_ident() != self.owner:
+            self._foreign()
+        c = Counters()
+        lib.tp_match_counters(self.ptr, ctypes.byref(c))
+        return c
 
     def recording(self) -> np.ndarray:
         if _get_ident() != self.owner:

@@ -19,6 +19,8 @@ class GameResult:
     stats: list[dict] = field(default_factory=list)   # per side: learner statistics of this game ({} if scripted);
                                                       # a TPOT-RL side's "q" is its table Q[P][a][e] after it
     recording: np.ndarray | None = None
+    events: np.ndarray | None = None     # with events=True: every event of the game (tp_event), in order
+    counters: dict | None = None         # with events=True: the game's counters (Match.counters)
 
 
 def _stats_snapshot(learner):
@@ -52,8 +54,9 @@ def _stats_delta(before, learner, rewards):
 
 
 def play_game(runtimes, *, params=None, preset: str = "rcss-1998", seed: int = 0, game: float = 0.0,
-              record: bool = False) -> GameResult:
-    """Plays one full game. runtimes: (home, away), each a teams.*Runtime; game: the schedule's clock."""
+              record: bool = False, events: bool = False) -> GameResult:
+    """Plays one full game. runtimes: (home, away), each a teams.*Runtime; game: the schedule's clock;
+    events: keep the game's events and counters (tpot.stats)."""
     home, away = runtimes
     m = Match(home.team(), away.team(), preset=preset, params=params, seed=seed, record=record)
     for side, rt in enumerate(runtimes):
@@ -77,7 +80,11 @@ def play_game(runtimes, *, params=None, preset: str = "rcss-1998", seed: int = 0
             break
     _route_outcomes(m, runtimes)
     stats = [_stats_delta(b, rt.learner, getattr(rt, "rewards_this_game", [])) for b, rt in zip(before, runtimes)]
-    return GameResult(m.score, m.cycle, seed, stats, m.recording() if record else None)
+    result = GameResult(m.score, m.cycle, seed, stats, m.recording() if record else None)
+    if events:
+        result.events = m.events()      # the core queues a game's events (up to 2^20 of them) until taken
+        result.counters = m.counters()
+    return result
 
 
 def _route_outcomes(m: Match, runtimes) -> None:

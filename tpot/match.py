@@ -296,8 +296,20 @@ class Match:
 
     # ---- what happened ----
     def events(self, capacity: int = 4096) -> np.ndarray:
-        """Takes the queued events (structured array: cycle, kind, team, player, mode, x, y)."""
+        """Takes the queued events (structured array: cycle, kind, team, player, mode, x, y, a, b, speed,
+        info; see tp_event)."""
         return self._handle.events(capacity)
+
+    def counters(self) -> dict:
+        """The game's counters so far (tp_counters): cycles by play mode, the play_on player-speed histogram
+        (0.01 m/cycle bins), the ball's nearest player's dashes, the goalies' catch commands."""
+        c = self._handle.counters()
+        return {
+            "cycles_by_mode": {name: int(c.cycles_by_mode[k]) for k, name in enumerate(_core.MODE_NAMES)},
+            "player_speed": np.ctypeslib.as_array(c.player_speed).copy(),
+            "nearest_cycles": int(c.nearest_cycles), "nearest_dash": int(c.nearest_dash),
+            "nearest_reduced_dash": int(c.nearest_reduced_dash), "catch_commands": int(c.catch_commands),
+        }
 
     def outcomes(self, capacity: int = 256) -> np.ndarray:
         """Takes the closed action-outcome records (structured array, see tp_outcome)."""

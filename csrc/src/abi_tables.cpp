@@ -95,7 +95,13 @@ constexpr int32_t extent_of(M S::*, int dim) {
 
 #define TP_FIELDS_tp_event(F)                                                                              \
     F(tp_event, cycle, "cycles") F(tp_event, kind, "") F(tp_event, team, "") F(tp_event, player, "")       \
-    F(tp_event, mode, "") F(tp_event, x, "m") F(tp_event, y, "m")
+    F(tp_event, mode, "") F(tp_event, x, "m") F(tp_event, y, "m") F(tp_event, a, "") F(tp_event, b, "")   \
+    F(tp_event, speed, "m/cycle") F(tp_event, info, "")
+
+#define TP_FIELDS_tp_counters(F)                                                                           \
+    F(tp_counters, cycles_by_mode, "cycles") F(tp_counters, player_speed, "player-cycles")                 \
+    F(tp_counters, nearest_cycles, "cycles") F(tp_counters, nearest_dash, "cycles")                        \
+    F(tp_counters, nearest_reduced_dash, "cycles") F(tp_counters, catch_commands, "")
 
 #define TP_FIELDS_tp_run_info(F)                                                                           \
     F(tp_run_info, reason, "") F(tp_run_info, cycles_run, "cycles") F(tp_run_info, n_decisions, "")        \

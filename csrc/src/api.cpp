@@ -207,6 +207,15 @@ TP_API tp_status tp_match_events(tp_match *h, tp_event *buf, int32_t cap, int32_
     });
 }
 
+TP_API tp_status tp_match_counters(const tp_match *h, tp_counters *out) {
+    auto *mh = const_cast<tp_match *>(h);
+    return guarded(mh, [&](Match &m) {
+        if (!out) return m.fail("out is null");
+        *out = m.server.counters;
+        return true;
+    });
+}
+
 TP_API tp_status tp_match_outcomes(tp_match *h, tp_outcome *buf, int32_t cap, int32_t *n_out) {
     return guarded(h, [&](Match &m) {
         if (!n_out) return m.fail("n_out is null");

@@ -42,6 +42,15 @@ void Match::perceive() {
 }
 
 void Match::cycle() {
+    // Beside each kick command, what the player meant by it (the kick events of tpot.stats).
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+        const Brain &b = players.brain[i];
+        KickNote &note = server.kick_note[i];
+        note.given = cmd[i].kind == TP_CMD_KICK && b.kicking;
+        if (!note.given) continue;
+        note.aim = b.kick_target;
+        note.info = std::min(b.kick_cycles, int(TP_KICK_SEQ_MASK)) | b.kick_info;
+    }
     server.step(cmd);
     tell_referee();
     perceive();

@@ -201,6 +201,14 @@ def _check_size(doc: YDict, pairings: Pairings, repeats: int) -> None:
                           f"the schedule has {n_runs} runs (pairings x repeats), more than {MAX_RUNS}")
 
 
+def load_team(path: str | Path, name: str | None = None, ctx: Context | None = None) -> TeamEntry:
+    """One team file (kind and its fields, includes merged) as a league would load it; errors are
+    ConfigError lines."""
+    p = Path(path).expanduser().resolve()
+    body, source = _team_file(str(p), "team", Loc(display_path(p), 1), p.parent, [])
+    return _build_team(name or p.stem, body, source, "team", ctx or Context(), {})
+
+
 def _default_name(path: Path) -> str:
     stem = re.sub(r"[^A-Za-z0-9_-]", "-", path.stem)[:40].lstrip("-_")
     return stem if stem and NAME_RE.fullmatch(stem) else "league"

@@ -29,11 +29,12 @@
 extern "C" {
 #endif
 
-#define TP_ABI_VERSION 1        /* bumped whenever a struct layout or a signature changes */
+#define TP_ABI_VERSION 2        /* bumped whenever a struct layout or a signature changes */
 #define TP_TEAM_SIZE 11         /* players per team; also m, the number of formation positions */
 #define TP_NUM_PLAYERS 22       /* players in a match */
 #define TP_MAX_TARGETS 16       /* most kick targets (actions) a team may have */
 #define TP_NUM_PASS_ATTRS 200   /* attributes of one pass evaluation (see tp_match_pass_attrs) */
+#define TP_SPEED_BINS 300       /* bins of tp_counters.player_speed: 0.01 m/cycle each; the last holds all faster */
 #define TP_ERROR_LEN 256        /* bytes of a last-error message, terminator included */
 /* The numbers above, for the enum table (as enum "tp_limit"): X(constant, value, name). */
 #define TP_LIMIT_LIST(X)                               \
@@ -42,7 +43,8 @@ extern "C" {
     X(TP_NUM_PLAYERS, TP_NUM_PLAYERS, "num_players")   \
     X(TP_MAX_TARGETS, TP_MAX_TARGETS, "max_targets")   \
     X(TP_NUM_PASS_ATTRS, TP_NUM_PASS_ATTRS, "num_pass_attrs") \
-    X(TP_ERROR_LEN, TP_ERROR_LEN, "error_len")
+    X(TP_ERROR_LEN, TP_ERROR_LEN, "error_len")         \
+    X(TP_SPEED_BINS, TP_SPEED_BINS, "speed_bins")
 
 /* ------------------------------------------------------------------------------------------------ */
 /* Status codes: X(name, value, summary). */
@@ -85,7 +87,8 @@ TP_API size_t tp_sizeof(int32_t which);                 /* size of a public stru
     X(TP_SIZEOF_PARAM_INFO, 13, tp_param_info)                   \
     X(TP_SIZEOF_ENUM_ITEM, 14, tp_enum_item)                     \
     X(TP_SIZEOF_FIELD_INFO, 15, tp_field_info)                   \
-    X(TP_SIZEOF_STRUCT_INFO, 16, tp_struct_info)
+    X(TP_SIZEOF_STRUCT_INFO, 16, tp_struct_info)                 \
+    X(TP_SIZEOF_COUNTERS, 17, tp_counters)
 
 typedef enum tp_sizeof_kind {
 #define TP_X_(name, value, type) name = value,
@@ -323,7 +326,9 @@ TP_API tp_status tp_match_step(tp_match *match, const tp_command *commands, int3
     X(TP_EV_OFFSIDE, 5, "offside")   /* player (of team) was offside; the free kick goes to the other team */ \
     X(TP_EV_HALF, 6, "half")         /* a half ended: mode = the half that ended */                         \
     X(TP_EV_KICK, 7, "kick")         /* a kick reached the ball: player, team */                            \
-    X(TP_EV_DECISION, 8, "decision") /* a decision was made: player, team; mode = the action */
+    X(TP_EV_DECISION, 8, "decision") /* a decision was made: player, team; mode = the action */    \
+    X(TP_EV_DROP_BALL, 9, "drop_ball") /* a restart not taken within drop_ball_cycles: the ball is dropped; mode = that restart */ \
+    X(TP_EV_CONTACT, 10, "contact")  /* the ball met a player's body (Box2D contact) in a cycle the player did not kick */
 
 typedef enum tp_event_kind {
 #define TP_X_(name, value, text) name = value,
@@ -331,13 +336,42 @@ typedef enum tp_event_kind {
 #undef TP_X_
 } tp_event_kind;
 
+/* Kick events: bits of tp_event.info (as enum "tp_kick_bits"). */
+#define TP_KICK_BITS_LIST(X)                                                                             \
+    X(TP_KICK_SEQ_MASK, 255, "seq_mask")  /* the kick's number in its kick sequence (1 = first); 0: a command team's kick */ \
+    X(TP_KICK_SHOT, 256, "shot")          /* the sequence is a shot: aimed at the opponents' goal */          \
+    X(TP_KICK_DRIBBLE, 512, "dribble")    /* the kicker plays the ball ahead of itself to chase it (a dribble) */
+typedef enum tp_kick_bits {
+#define TP_X_(name, value, text) name = value,
+    TP_KICK_BITS_LIST(TP_X_)
+#undef TP_X_
+} tp_kick_bits;
+
 typedef struct tp_event {
     int32_t cycle, kind, team, player, mode;
     float x, y;   /* m, field frame */
+    float a, b;   /* kick: the kicker's aim, m, field frame (a command team's kick: 1 m along the kick);
+                     contact: the ball's speed before and after the contact, m/cycle (before decay) */
+    float speed;  /* kick: the ball's speed right after the kick, m/cycle (before noise and decay);
+                     contact: the player's speed, m/cycle (before decay) */
+    int32_t info; /* kick: TP_KICK_* bits; contact: the angle between the ball's velocities before and after, deg */
 } tp_event;
 
 /* Moves up to capacity of the oldest queued events into buf; *n_out gets the number moved. */
 TP_API tp_status tp_match_events(tp_match *match, tp_event *buf, int32_t capacity, int32_t *n_out);
+
+/* Counters of what a game looked like, kept by the match from its creation (tp_match_counters). */
+typedef struct tp_counters {
+    int32_t cycles_by_mode[TP_MODE_COUNT];    /* cycles the clock ran in each play mode */
+    int32_t player_speed[TP_SPEED_BINS];      /* play_on player-cycles by speed |v| before decay, 0.01 m/cycle bins */
+    int32_t nearest_cycles;        /* play_on cycles, counted for the player nearest the ball */
+    int32_t nearest_dash;          /* ... in which that player dashed */
+    int32_t nearest_reduced_dash;  /* ... in which its dash had |power| below power_max (its choice or its stamina) */
+    int32_t catch_commands;        /* catch commands of goalies in play_on */
+} tp_counters;
+
+/* Copies the match's counters into out. */
+TP_API tp_status tp_match_counters(const tp_match *match, tp_counters *out);
 
 /* ------------------------------------------------------------------------------------------------ */
 /* Running with players' brains, decision points and action outcomes. */
@@ -528,6 +562,7 @@ typedef enum tp_drill_label {
     X(tp_mode, TP_MODE_LIST)                   \
     X(tp_command_kind, TP_COMMAND_KIND_LIST)   \
     X(tp_event_kind, TP_EVENT_KIND_LIST)       \
+    X(tp_kick_bits, TP_KICK_BITS_LIST)         \
     X(tp_run_reason, TP_RUN_REASON_LIST)       \
     X(tp_outcome_case, TP_OUTCOME_CASE_LIST)   \
     X(tp_drill_label, TP_DRILL_LABEL_LIST)

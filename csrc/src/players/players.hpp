@@ -56,6 +56,7 @@ struct Brain {
     int kick_cycles = 0;
     Vec2 kick_target;        // field frame
     float kick_speed = 0;    // m/cycle wanted right after the kick
+    int kick_info = 0;       // TP_KICK_SHOT / TP_KICK_DRIBBLE of the kick being carried out (its events)
     // Decision protocol with the caller (TP_TEAM_EXTERNAL).
     bool pending = false;
     int answer = -1, answer_feature = 0;

@@ -107,6 +107,7 @@ void Players::start_kick(int i, Vec2 target, float speed) {
     b.kick_cycles = 0;
     b.kick_target = target;
     b.kick_speed = speed;
+    b.kick_info = 0;
 }
 
 // Kick the ball toward kick_target so that it leaves with kick_speed. When the straight path runs

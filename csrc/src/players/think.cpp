@@ -121,6 +121,7 @@ void Players::think_player(int i, tp_command &cmd) {
         if (T.sheet.def.record_outcomes) open_record(i, action, feature);
         decided[n_decided++] = Decided{i, action};
         start_kick(i, to_field(t, target), speed);
+        b.kick_info = (plan.shot ? TP_KICK_SHOT : 0) | (dribble ? TP_KICK_DRIBBLE : 0);
         c = kick_skill(i);
         b.kick_cycles = 1;
         if (!dribble) {  // "I passed": teammates hear it from the next cycle on, whatever their order
@@ -254,6 +255,7 @@ KickPlan Players::order_kick(int i, Vec2 target) {
     const int t = team_of(i);
     const KickPlan kick = plan_kick(i, target);
     start_kick(i, kick.aim, kick.speed);
+    brain[i].kick_info = kick.shot ? TP_KICK_SHOT : 0;
     team[t].last_kicker = i;
     team[t].last_kick_cycle = now.cycle;
     return kick;

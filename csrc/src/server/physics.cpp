@@ -120,6 +120,7 @@ void Server::apply_command(int i, const tp_command &c) {
             cost = stamina;
         }
         stamina -= cost;
+        dash_power[i] = std::fabs(power);
         float a = st.player_effort[i] * power * P.dash_power_rate;
         accel_player[i] += polar(a, body);
         break;
@@ -144,11 +145,22 @@ void Server::apply_command(int i, const tp_command &c) {
         st.player_kicked[i] = 1;
         ball_holder = -1;
         event(TP_EV_KICK, t, i, st.play_mode, bpos());
+        {
+            // What the kick was meant to do: the kicker's note (aim, place in its kick sequence).
+            tp_event &e = events.back();
+            const KickNote &note = kick_note[i];
+            const Vec2 aim = note.given ? note.aim : bpos() + polar(1.0f, body + c.b);
+            e.a = aim.x;
+            e.b = aim.y;
+            e.speed = clip_len(bvel() + clip_len(accel_ball, P.ball_accel_max), P.ball_speed_max).len();
+            e.info = note.info;
+        }
         if (is_restart(st.play_mode)) set_mode(TP_MODE_PLAY_ON, -1);
         if (P.offside) mark_offside(i);
         break;
     }
     case TP_CMD_CATCH: {
+        if (i == team[t].goalie_player && st.play_mode == TP_MODE_PLAY_ON) counters.catch_commands += 1;
         if (i != team[t].goalie_player || st.play_mode != TP_MODE_PLAY_ON || catch_ban > 0) break;
         if (!in_own_penalty_area(t, pos)) break;
         // The catchable area: a rectangle catchable_area_l long and _w wide in the catch direction.
@@ -196,6 +208,7 @@ void Server::physics_step() {
     // Box2D moves a body at most b2_maxTranslation units per step: split fast cycles.
     const float per_step = 0.95f * b2_maxTranslation / kBox2dScale;
     int n = vmax <= per_step ? 1 : std::min(kMaxSubsteps, int(std::ceil(vmax / per_step)));
+    const Vec2 ball_before = vb;
     TouchListener listener;
     world->SetContactListener(&listener);
     for (int s = 0; s < n; ++s) world->Step(1.0f / float(n), kVelocityIterations, kPositionIterations);
@@ -224,6 +237,21 @@ void Server::physics_step() {
     st.ball_pos[1] = p.y * inv;
     st.ball_vel[0] = v.x * inv * P.ball_decay;
     st.ball_vel[1] = v.y * inv * P.ball_decay;
+    for (int k = 0; k < listener.n; ++k) {
+        const int j = listener.touched[k];
+        if (st.player_kicked[j]) continue;
+        // A body met the ball: how it changed the ball's velocity (game statistics, docs/fidelity.md).
+        Vec2 after(v.x * inv, v.y * inv);
+        float before_len = ball_before.len(), after_len = after.len();
+        float turn = before_len > 1e-4f && after_len > 1e-4f
+                         ? std::fabs(norm_deg(angle_deg(after) - angle_deg(ball_before))) : 0.0f;
+        event(TP_EV_CONTACT, team_of(j), j, st.play_mode, bpos());
+        tp_event &e = events.back();
+        e.a = before_len;
+        e.b = after_len;
+        e.speed = P.player_decay > 0 ? pvel(j).len() / P.player_decay : 0.0f;
+        e.info = int32_t(std::lround(turn));
+    }
     for (int k = 0; k < listener.n; ++k) touch(listener.touched[k]);
 }
 
@@ -240,9 +268,10 @@ void Server::update_stamina() {
 }
 
 void Server::step(const tp_command *cmd) {
-    for (int i = 0; i < TP_NUM_PLAYERS; ++i) st.player_kicked[i] = 0;
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) st.player_kicked[i] = 0, dash_power[i] = 0;
     for (int i = 0; i < TP_NUM_PLAYERS; ++i)
         if (st.player_active[i]) apply_command(i, cmd[i]);
+    tally(cmd);
     if (st.play_mode == TP_MODE_BEFORE_KICK_OFF || st.play_mode == TP_MODE_TIME_OVER) {
         // The ball and the clock stand still; players may still turn and move.
         accel_ball = Vec2();
@@ -253,6 +282,28 @@ void Server::step(const tp_command *cmd) {
     update_stamina();
     time_ms += P.cycle_ms;
     advance_clock();
+}
+
+// Before the objects move: the speeds the players moved with in the last cycle, and what the player
+// nearest the ball commanded in this one.
+void Server::tally(const tp_command *cmd) {
+    if (st.play_mode != TP_MODE_PLAY_ON) return;
+    const Vec2 b = bpos();
+    int nearest = -1;
+    float best = 1e30f;
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+        if (!st.player_active[i]) continue;
+        float v = P.player_decay > 0 ? pvel(i).len() / P.player_decay : 0.0f;
+        counters.player_speed[clampi(int(v * 100.0f), 0, TP_SPEED_BINS - 1)] += 1;
+        float d2 = dist2(ppos(i), b);
+        if (d2 < best) { best = d2; nearest = i; }
+    }
+    if (nearest < 0) return;
+    counters.nearest_cycles += 1;
+    if (cmd[nearest].kind == TP_CMD_DASH) {
+        counters.nearest_dash += 1;
+        if (dash_power[nearest] < P.power_max) counters.nearest_reduced_dash += 1;
+    }
 }
 
 void Server::record_frame() {

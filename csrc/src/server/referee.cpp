@@ -12,7 +12,7 @@ inline float sgn(float v) { return v < 0 ? -1.0f : 1.0f; }
 
 void Server::event(int kind, int t, int player, int mode, Vec2 at) {
     if (events.size() - events_head >= kMaxQueuedEvents) return;  // nobody is reading: stop queueing
-    events.push_back(tp_event{st.cycle, kind, t, player, mode, at.x, at.y});
+    events.push_back(tp_event{st.cycle, kind, t, player, mode, at.x, at.y, at.x, at.y, 0.0f, 0});
 }
 
 void Server::call(int kind, int mode, int t, Vec2 at) {
@@ -195,6 +195,7 @@ void Server::referee() {
 
 void Server::advance_clock() {
     if (st.play_mode == TP_MODE_BEFORE_KICK_OFF || st.play_mode == TP_MODE_TIME_OVER) return;
+    counters.cycles_by_mode[st.play_mode] += 1;
     st.cycle += 1;
     // A mode set during this cycle has lasted no full cycle yet.
     if (!mode_fresh) st.mode_cycles += 1;
@@ -203,6 +204,7 @@ void Server::advance_clock() {
     if (st.play_mode == TP_MODE_GOAL && st.mode_cycles >= P.after_goal_cycles) {
         kick_off(1 - st.mode_team);
     } else if (is_restart(st.play_mode) && P.drop_ball_cycles > 0 && st.mode_cycles >= P.drop_ball_cycles) {
+        event(TP_EV_DROP_BALL, -1, -1, st.play_mode, bpos());
         set_mode(TP_MODE_PLAY_ON, -1);  // a restart not taken in time: the ball is dropped where it is
     }
     if (st.cycle >= st.half * P.half_cycles) {

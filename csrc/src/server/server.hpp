@@ -29,6 +29,14 @@ constexpr int kMaxSubsteps = 64;
 constexpr uintptr_t kBallTag = 100;
 b2Body *make_circle(b2World *w, b2BodyType type, Vec2 pos, float radius, float mass, uintptr_t tag);
 
+// What a player's kick command is meant to do, as the player says beside it (tp_event of the kick):
+// its aim (m, field frame) and TP_KICK_* bits; none (given false) for a command team's kick.
+struct KickNote {
+    bool given = false;
+    Vec2 aim;
+    int32_t info = 0;
+};
+
 struct Server {
     Server() = default;
     ~Server();
@@ -49,6 +57,13 @@ struct Server {
     size_t events_head = 0;
     std::vector<tp_frame> recording;
     std::vector<RefereeCall> calls;   // made since the players last heard them
+
+    // Game statistics (tp_match_counters), and what they need of this cycle's commands: the dash's
+    // |power| after the stamina limit (0 = no dash) and what each kick was meant to do (the kicking
+    // player's note beside its command, for the kick events only; it does not change the kick).
+    tp_counters counters{};
+    float dash_power[TP_NUM_PLAYERS] = {};
+    KickNote kick_note[TP_NUM_PLAYERS];
 
     // Referee memory.
     Vec2 prev_ball;
@@ -81,6 +96,7 @@ struct Server {
     void event(int kind, int team, int player, int mode, Vec2 at);
     void call(int kind, int mode, int team, Vec2 at);
     void record_frame();
+    void tally(const tp_command *cmd);   // this cycle's counters, after the commands
 
     // ---- the trainer's hands (trainer.cpp; arguments validated by the caller) ----
     void place_player(int i, Vec2 pos, float body_deg);
