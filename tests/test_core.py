@@ -111,6 +111,22 @@ def test_turn_slows_with_speed():
     assert m.state.player_body[1] == pytest.approx(90 / (1 + 5.0 * 0.5))
 
 
+def test_turn_noise_scales_the_moment_by_one_plus_player_rand():
+    # rcssserver player.cpp Player::turn: body += (1 + uniform(-player_rand, player_rand)) * moment
+    # / (1 + inertia_moment * speed). At rest with player_rand 0.1, a 60 deg turn lands in [54, 66].
+    m = commands_match(params={"player_rand": 0.1})
+    clear_pitch(m, keep=(1,))
+    turned = []
+    for _ in range(400):
+        m.place_player(1, -20, 0, body=0)
+        m.step(one(TURN, 60, player=1))
+        turned.append(float(m.state.player_body[1]))
+    turned = np.array(turned)
+    assert turned.min() >= 54 - 1e-4 and turned.max() <= 66 + 1e-4
+    assert turned.min() < 54.5 and turned.max() > 65.5          # the whole range, uniformly
+    assert turned.mean() == pytest.approx(60, abs=0.4)
+
+
 def test_kick_effective_power():
     # eff = power * kick_power_rate * (1 - 0.25 * dir_diff / 180 - 0.25 * gap / kickable_margin)
     m = commands_match()
@@ -378,8 +394,8 @@ def test_golden_hash():
     assert (m.score, m.hash) == GOLDEN_GAME
 
 
-GOLDEN_SCRIPTED_HASH = 8871808238171244549
-GOLDEN_GAME = ((0, 1), 1741585193089724328)
+GOLDEN_SCRIPTED_HASH = 3506713596066266082
+GOLDEN_GAME = ((0, 1), 14501724293456855864)
 
 
 # ---- bad input across the ABI -----------------------------------------------------------------------

@@ -126,8 +126,10 @@ void Server::apply_command(int i, const tp_command &c) {
         break;
     }
     case TP_CMD_TURN: {
+        // rcssserver player.cpp Player::turn: the moment times 1 + uniform(-player_rand, player_rand).
         float speed = pvel(i).len();
-        st.player_body[i] = norm_deg(body + c.a / (1.0f + P.inertia_moment * speed));
+        float noise = P.player_rand > 0 ? 1.0f + rng_motion.uniform(-P.player_rand, P.player_rand) : 1.0f;
+        st.player_body[i] = norm_deg(body + noise * c.a / (1.0f + P.inertia_moment * speed));
         break;
     }
     case TP_CMD_KICK: {
