@@ -347,6 +347,37 @@ def test_goalie_catches_inside_its_area_only():
         m.step(one(CATCH, 0, 0, player=3))
 
 
+def test_every_catch_command_bans_that_goalie_for_catch_ban_cycles():
+    # rcssserver player.cpp Player::goalieCatch: a catch in play_on by a goalie without a ban sets its ban to
+    # catch_ban_cycles (5) whether or not the ball is in reach; Player::updateCapacity takes one off at the
+    # end of every cycle. A miss at cycle k: catches at k+1..k+4 fail, the one at k+5 holds the ball.
+    m = commands_match()
+    clear_pitch(m, keep=(0, 11))
+    m.place_player(0, -48, 0, body=0)
+    m.place_player(11, 48, 0, body=180)
+    m.place_ball(-44, 0)                     # 4 m ahead: beyond catchable_area_l (2 m)
+    m.step(one(CATCH, 0, 0, player=0))
+    assert m.play_mode == "play_on"
+    m.place_ball(-47, 0)                     # now within reach
+    for _ in range(4):
+        m.step(one(CATCH, 0, 0, player=0))
+        assert m.play_mode == "play_on"
+    m.step(one(CATCH, 0, 0, player=0))
+    assert (m.play_mode, m.state.mode_team) == ("free_kick", 0)
+
+
+def test_the_catch_ban_is_each_goalies_own():
+    m = commands_match()
+    clear_pitch(m, keep=(0, 11))
+    m.place_player(0, -48, 0, body=0)
+    m.place_player(11, 48, 0, body=180)
+    m.place_ball(-44, 0)
+    m.step(one(CATCH, 0, 0, player=0))      # goalie 0 misses: only goalie 0 is banned
+    m.place_ball(47, 0)
+    m.step(one(CATCH, 0, 0, player=11))
+    assert (m.play_mode, m.state.mode_team) == ("free_kick", 1)
+
+
 def test_offside_when_enabled():
     m = commands_match({"offside": 1})
     clear_pitch(m, keep=(6, 10))
@@ -394,8 +425,8 @@ def test_golden_hash():
     assert (m.score, m.hash) == GOLDEN_GAME
 
 
-GOLDEN_SCRIPTED_HASH = 3506713596066266082
-GOLDEN_GAME = ((0, 1), 14501724293456855864)
+GOLDEN_SCRIPTED_HASH = 12003468492588730882
+GOLDEN_GAME = ((0, 1), 7951856025117910568)
 
 
 # ---- bad input across the ABI -----------------------------------------------------------------------

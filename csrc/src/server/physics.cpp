@@ -163,14 +163,16 @@ void Server::apply_command(int i, const tp_command &c) {
     }
     case TP_CMD_CATCH: {
         if (i == team[t].goalie_player && st.play_mode == TP_MODE_PLAY_ON) counters.catch_commands += 1;
-        if (i != team[t].goalie_player || st.play_mode != TP_MODE_PLAY_ON || catch_ban > 0) break;
+        if (i != team[t].goalie_player || st.play_mode != TP_MODE_PLAY_ON || catch_ban[t] > 0) break;
+        // rcssserver player.cpp Player::goalieCatch: every catch that gets this far bans the goalie's next
+        // ones for catch_ban_cycles, whether it succeeds or not (ChangeLog 4.00: "after it uses a catch command").
+        catch_ban[t] = P.catch_ban_cycles;
         if (!in_own_penalty_area(t, pos)) break;
         // The catchable area: a rectangle catchable_area_l long and _w wide in the catch direction.
         Vec2 rel = (bpos() - pos).rotated(-(body + c.b));
         if (rel.x < 0 || rel.x > P.catchable_area_l + P.ball_size ||
             std::fabs(rel.y) > P.catchable_area_w / 2 + P.ball_size)
             break;
-        catch_ban = P.catch_ban_cycles;
         if (P.catch_probability < 1 && rng_motion.uniform() >= P.catch_probability) break;
         touch(i);
         ball_holder = i;

@@ -200,7 +200,7 @@ void Server::advance_clock() {
     // A mode set during this cycle has lasted no full cycle yet.
     if (!mode_fresh) st.mode_cycles += 1;
     mode_fresh = false;
-    if (catch_ban > 0) catch_ban -= 1;
+    for (int &ban : catch_ban) if (ban > 0) ban -= 1;
     if (st.play_mode == TP_MODE_GOAL && st.mode_cycles >= P.after_goal_cycles) {
         kick_off(1 - st.mode_team);
     } else if (is_restart(st.play_mode) && P.drop_ball_cycles > 0 && st.mode_cycles >= P.drop_ball_cycles) {

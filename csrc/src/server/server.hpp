@@ -68,7 +68,7 @@ struct Server {
     // Referee memory.
     Vec2 prev_ball;
     int ball_holder = -1;           // goalie holding the ball after a catch, or -1
-    int catch_ban = 0;              // cycles until catches are allowed again
+    int catch_ban[2] = {};          // by team: cycles until its goalie may catch again (player.cpp M_goalie_catch_ban)
     bool offside_mark[TP_NUM_PLAYERS] = {};
     float time_ms = 0;
     bool mode_fresh = false;        // the play mode was set during the current cycle
@@ -127,7 +127,7 @@ struct Server {
         b.stamina = st.player_stamina[i];
         b.effort = st.player_effort[i];
         b.recovery = st.player_recovery[i];
-        b.catch_ban = catch_ban;
+        b.catch_ban = catch_ban[team_of(i)];
         return b;
     }
 };
