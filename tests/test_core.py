@@ -305,10 +305,12 @@ def test_goal_pause_and_kick_off_for_the_conceding_team():
     assert m.score == (1, 0) and m.play_mode == "goal" and m.state.mode_team == 0
     ev = modes(m)
     assert ev[0][:3] == ("goal", "goal", 0) and ev[0][3] == pytest.approx(52.5)
+    # stadium.cpp Stadium::step: the clock stands through the 50-cycle pause and ticks once as it ends.
+    goal_cycle = m.cycle
     m.step(Match.commands(49))
-    assert m.play_mode == "goal"
+    assert m.play_mode == "goal" and m.cycle == goal_cycle
     m.step(Match.commands(1))
-    assert (m.play_mode, m.state.mode_team) == ("kick_off", 1)
+    assert (m.play_mode, m.state.mode_team) == ("kick_off", 1) and m.cycle == goal_cycle + 1
     assert m.state.ball_pos == pytest.approx((0, 0))
     pos, sign = m.state.player_pos, m.state.attack_sign
     for i in range(22):
@@ -426,7 +428,7 @@ def test_golden_hash():
 
 
 GOLDEN_SCRIPTED_HASH = 12003468492588730882
-GOLDEN_GAME = ((0, 1), 7951856025117910568)
+GOLDEN_GAME = ((0, 1), 18247478909625861070)
 
 
 # ---- bad input across the ABI -----------------------------------------------------------------------

@@ -196,13 +196,17 @@ void Server::referee() {
 void Server::advance_clock() {
     if (st.play_mode == TP_MODE_BEFORE_KICK_OFF || st.play_mode == TP_MODE_TIME_OVER) return;
     counters.cycles_by_mode[st.play_mode] += 1;
-    st.cycle += 1;
+    // rcssserver stadium.cpp Stadium::step: in the pause after a goal the clock stands (stoppage time), and
+    // it ticks once, in the cycle that ends the pause.
+    const bool after_goal = st.play_mode == TP_MODE_GOAL && !mode_fresh;
+    if (!after_goal) st.cycle += 1;
     // A mode set during this cycle has lasted no full cycle yet.
     if (!mode_fresh) st.mode_cycles += 1;
     mode_fresh = false;
     for (int &ban : catch_ban) if (ban > 0) ban -= 1;
     if (st.play_mode == TP_MODE_GOAL && st.mode_cycles >= P.after_goal_cycles) {
         kick_off(1 - st.mode_team);
+        if (after_goal) st.cycle += 1;
     } else if (is_restart(st.play_mode) && P.drop_ball_cycles > 0 && st.mode_cycles >= P.drop_ball_cycles) {
         event(TP_EV_DROP_BALL, -1, -1, st.play_mode, bpos());
         set_mode(TP_MODE_PLAY_ON, -1);  // a restart not taken in time: the ball is dropped where it is
