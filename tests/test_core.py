@@ -263,6 +263,18 @@ def test_kick_in_for_the_other_team_at_the_crossing_point():
     assert modes(m) == [("restart", "kick_in", 1, 10.0, 34.0)]
 
 
+@pytest.mark.parametrize("x, y, mode", [(52.58, 20.0, "play_on"), (52.59, 20.0, "goal_kick"),
+                                         (10.0, 34.08, "play_on"), (10.0, 34.09, "kick_in")])
+def test_the_ball_is_out_only_when_wholly_over_the_line(x, y, mode):
+    # rcssserver referee.cpp TouchRef::analyseImpl: out when |x| > 105 / 2 + ball_size = 52.585 m, or
+    # |y| > 68 / 2 + ball_size = 34.085 m (the ball's centre one radius beyond the line).
+    m = commands_match()
+    clear_pitch(m)
+    m.place_ball(x, y)
+    m.step(Match.commands(1))
+    assert m.play_mode == mode
+
+
 def test_goal_kick_when_the_attackers_played_it_over():
     m = commands_match()
     clear_pitch(m, keep=(9,))
@@ -428,7 +440,7 @@ def test_golden_hash():
 
 
 GOLDEN_SCRIPTED_HASH = 12003468492588730882
-GOLDEN_GAME = ((0, 1), 18247478909625861070)
+GOLDEN_GAME = ((0, 1), 1782040218492077412)
 
 
 # ---- bad input across the ABI -----------------------------------------------------------------------

@@ -322,22 +322,27 @@ def test_random_team_kicks_to_uniformly_random_targets():
 
 
 def test_switching_team_stays_on_one_side_and_switches():
-    m = Match(Team("switching"), Team("random"), seed=5, params={"half_cycles": 600}, record=True)
-    m.play()
-    fr = m.recording()
-    y = fr["pos"][:, 1:11, 1] / 100.0            # outfield players of team 0, field frame
-    first = y[100:600]                           # first half: team frame = field frame
-    second = -y[700:1200]                        # second half: team 0's frame is the field turned 180 deg
-    assert (first > 0).mean() > 0.9              # side +1 of its own frame...
-    assert (second < 0).mean() > 0.9             # ...then side -1
+    first, second = [], []
+    for seed in (4, 5, 6):                       # pooled: one chase across the pitch can hold a player long
+        m = Match(Team("switching"), Team("random"), seed=seed, params={"half_cycles": 600}, record=True)
+        m.play()
+        fr = m.recording()
+        y = fr["pos"][:, 1:11, 1] / 100.0        # outfield players of team 0, field frame
+        c = fr["cycle"]                          # (the clock stands after goals: frames are not cycles)
+        first.append(y[(c >= 100) & (c < 600)])  # first half: team frame = field frame
+        second.append(-y[(c >= 700) & (c < 1200)])   # second half: team 0's frame is the field turned 180 deg
+    assert (np.concatenate(first) > 0).mean() > 0.9     # side +1 of its own frame...
+    assert (np.concatenate(second) < 0).mean() > 0.9    # ...then side -1
 
 
 def test_switching_interval_is_a_parameter():
     m = Match(Team("switching", switch_interval_cycles=300), Team("random"), seed=5, params={"half_cycles": 1200},
               record=True)
     m.play()
-    y = m.recording()["pos"][:, 1:11, 1] / 100.0
-    assert np.median(y[200:290]) > 0 and np.median(y[500:590]) < 0 and np.median(y[800:890]) > 0
+    fr = m.recording()
+    y, c = fr["pos"][:, 1:11, 1] / 100.0, fr["cycle"]
+    assert np.median(y[(c >= 200) & (c < 290)]) > 0 and np.median(y[(c >= 500) & (c < 590)]) < 0
+    assert np.median(y[(c >= 800) & (c < 890)]) > 0
 
 
 def test_idle_team_does_nothing():

@@ -132,7 +132,8 @@ def test_the_core_reports_kicks_with_aim_sequence_and_speed():
     shots = kicks[(kicks["info"] & _core.KICK_SHOT) != 0]
     assert len(shots) and np.all(np.abs(np.abs(shots["a"]) - HL) < 1e-3)   # aimed at a goal line
     c = m.counters()
-    assert sum(c["cycles_by_mode"].values()) == 1200 and c["player_speed"].sum() > 0
+    # Every simulated cycle is counted; the clock stands for 49 of the 51 cycles of each goal's pause.
+    assert sum(c["cycles_by_mode"].values()) == 1200 + 49 * sum(m.score) and c["player_speed"].sum() > 0
     assert 0 < c["nearest_dash"] <= c["nearest_cycles"] and c["nearest_reduced_dash"] <= c["nearest_dash"]
 
 

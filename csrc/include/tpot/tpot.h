@@ -362,7 +362,7 @@ TP_API tp_status tp_match_events(tp_match *match, tp_event *buf, int32_t capacit
 
 /* Counters of what a game looked like, kept by the match from its creation (tp_match_counters). */
 typedef struct tp_counters {
-    int32_t cycles_by_mode[TP_MODE_COUNT];    /* cycles the clock ran in each play mode */
+    int32_t cycles_by_mode[TP_MODE_COUNT];    /* cycles simulated in each play mode (after-goal pauses included) */
     int32_t player_speed[TP_SPEED_BINS];      /* play_on player-cycles by speed |v| before decay, 0.01 m/cycle bins */
     int32_t nearest_cycles;        /* play_on cycles, counted for the player nearest the ball */
     int32_t nearest_dash;          /* ... in which that player dashed */

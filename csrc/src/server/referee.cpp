@@ -159,14 +159,18 @@ void Server::referee() {
     if (mode == TP_MODE_BEFORE_KICK_OFF || mode == TP_MODE_GOAL || mode == TP_MODE_TIME_OVER) return;
     const Vec2 b = bpos(), a = prev_ball;
     const int lt = st.last_touch >= 0 ? team_of(st.last_touch) : -1;
-    if (std::fabs(b.x) > pitch.half_len) {
+    // rcssserver referee.cpp TouchRef::analyseImpl and Referee::crossGoalLine: the ball is out when it is
+    // wholly over a line (its centre beyond the line + ball_size); a goal when it crosses the goal line there
+    // within goal_width / 2 + goal_post_radius of the centre.
+    const float out_x = pitch.half_len + P.ball_size, out_y = pitch.half_wid + P.ball_size;
+    if (std::fabs(b.x) > out_x) {
         const float sx = sgn(b.x);
-        float t = b.x != a.x ? (sx * pitch.half_len - a.x) / (b.x - a.x) : 1.0f;
+        float t = b.x != a.x ? (sx * out_x - a.x) / (b.x - a.x) : 1.0f;
         t = clampf(t, 0.0f, 1.0f);
         const float yc = a.y + t * (b.y - a.y);
         const Vec2 out_at(sx * pitch.half_len, clampf(yc, -pitch.half_wid, pitch.half_wid));
         const int attacker = st.attack_sign[0] == int(sx) ? 0 : 1, defender = 1 - attacker;
-        if (std::fabs(yc) < P.goal_width / 2) {
+        if (std::fabs(yc) <= P.goal_width / 2 + P.goal_post_radius) {
             st.score[attacker] += 1;
             event(TP_EV_GOAL, attacker, st.last_touch, TP_MODE_GOAL, out_at);
             call(kCallOut, TP_MODE_GOAL, attacker, out_at);
@@ -179,9 +183,9 @@ void Server::referee() {
             Vec2 at(sx * (pitch.half_len - P.goal_area_length), sgn(yc) * (P.goal_area_width / 2));
             award_restart(TP_MODE_GOAL_KICK, defender, at, out_at, true);
         }
-    } else if (std::fabs(b.y) > pitch.half_wid) {
+    } else if (std::fabs(b.y) > out_y) {
         const float sy = sgn(b.y);
-        float t = b.y != a.y ? (sy * pitch.half_wid - a.y) / (b.y - a.y) : 1.0f;
+        float t = b.y != a.y ? (sy * out_y - a.y) / (b.y - a.y) : 1.0f;
         t = clampf(t, 0.0f, 1.0f);
         const float xc = clampf(a.x + t * (b.x - a.x), -pitch.half_len, pitch.half_len);
         const Vec2 at(xc, sy * pitch.half_wid);
