@@ -111,7 +111,7 @@ def test_the_ctypes_structures_are_laid_out_from_the_table():
     assert _core.State.UNITS["ball_vel"] == "m/cycle" and _core.Frame.UNITS["pos"] == "cm"
     team = {f.name: f for f in _core.STRUCTS["tp_match_def"].fields}["team"]
     assert (team.type, team.shape) == ("tp_team_def", (2,))
-    assert _core.MatchDef.seed.offset == team.offset + team.size + 4       # the u64's alignment
+    assert _core.MatchDef.seed.offset == -(-(team.offset + team.size) // 8) * 8   # at the u64's alignment
     assert _core.DECISION_DTYPE.itemsize == _core.lib.tp_sizeof(list(_core.STRUCTS).index("tp_decision"))
     # the handle is a typed pointer: an untyped one is refused by ctypes before it reaches C
     with pytest.raises(ctypes.ArgumentError):

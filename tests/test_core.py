@@ -94,13 +94,21 @@ def test_dash_from_rest():
     assert m.state.player_stamina[1] == pytest.approx(1840)
 
 
-def test_backward_dash_costs_double_stamina():
+def test_backward_dash_costs_its_power_in_1998_and_double_in_19():
+    # rcssserver ChangeLog 4.14: a dash costs |power| (4.x); 5.00: "dash backword ... consumes doubled
+    # stamina", as player.cpp Player::applyDashEffect still charges (-power per leg, two legs).
     m = commands_match()
     clear_pitch(m, keep=(1,))
     m.place_player(1, -20, 0, body=0)
     m.step(one(DASH, -30, player=1))
     assert m.state.player_pos[1] == pytest.approx((-20.3, 0.0), abs=1e-5)
-    assert m.state.player_stamina[1] == pytest.approx(2000 - 60 + 20)
+    assert m.state.player_stamina[1] == pytest.approx(2000 - 30 + 20)
+    m = commands_match(preset="rcss-19")
+    clear_pitch(m, keep=(1,))
+    m.place_player(1, -20, 0, body=0)
+    m.step(one(DASH, -50, player=1))
+    assert m.state.player_pos[1] == pytest.approx((-20.3, 0.0), abs=1e-5)   # 50 * 0.006
+    assert m.state.player_stamina[1] == pytest.approx(8000 - 100 + 45)
 
 
 def test_turn_slows_with_speed():

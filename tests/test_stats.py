@@ -147,7 +147,7 @@ def test_bench_stats_prints_a_table_and_json(tmp_path):
                 "restarts_per_game", "possession_changes_per_game", "player_speed_p50", "player_speed_p90",
                 "nearest_reduced_dash_share"):
         assert key in res
-    assert res["games"] == 1 and res["cycles_per_game"] == 600 
+    assert res["games"] == 1 and res["cycles_per_game"] == 600 + 49 * sum(res["score"])
     table = out.splitlines()[1:-1]
     assert table[0].split() == ["figure", "all", "home", "away"]
     assert [r for r in table if r.split()[0] == "shots_per_game"][0].split()[1] == f"{res['shots_per_game']:.3f}"

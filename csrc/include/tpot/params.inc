@@ -52,6 +52,7 @@ TP_PARAM(I, motion_noise_polar,      0,       1,       0,        1,    "", "1: n
 /* ---- stamina ---- */
 TP_PARAM(F, stamina_max,          2000.0f,  8000.0f,    1.0f, 1.0e6f, "", "stamina capacity of one player")
 TP_PARAM(F, stamina_inc_max,        20.0f,    45.0f,    0.0f, 1.0e5f, "1/cycle", "stamina recovered per cycle at full recovery")
+TP_PARAM(F, back_dash_cost,          1.0f,    2.0f,    0.0f,    10.0f, "", "stamina per unit of |power| of a backward dash (ChangeLog 4.14: |power|; 5.00: doubled)")
 TP_PARAM(F, recover_dec_thr,         0.3f,    0.3f,    0.0f,     1.0f, "", "recovery falls while stamina < this * stamina_max")
 TP_PARAM(F, recover_dec,             0.05f,   0.002f,  0.0f,     1.0f, "1/cycle", "recovery decrement")
 TP_PARAM(F, recover_min,             0.1f,    0.5f,    0.0f,     1.0f, "", "smallest recovery")

@@ -113,10 +113,11 @@ void Server::apply_command(int i, const tp_command &c) {
     case TP_CMD_DASH: {
         float power = c.a;
         float &stamina = st.player_stamina[i];
-        // Stamina pays for the dash (double when dashing backwards); a tired player dashes weaker.
-        float cost = power >= 0 ? power : -2.0f * power;
+        // Stamina pays for the dash: |power| forwards, back_dash_cost |power| backwards (rcssserver ChangeLog
+        // 4.14 and 5.00; player.cpp Player::applyDashEffect); a tired player dashes weaker.
+        float cost = power >= 0 ? power : -P.back_dash_cost * power;
         if (cost > stamina) {
-            power = power >= 0 ? stamina : -stamina / 2.0f;
+            power = power >= 0 ? stamina : -stamina / std::max(P.back_dash_cost, 1e-6f);
             cost = stamina;
         }
         stamina -= cost;
