@@ -283,6 +283,24 @@ def test_the_ball_is_out_only_when_wholly_over_the_line(x, y, mode):
     assert m.play_mode == mode
 
 
+@pytest.mark.parametrize("preset, wait", [("rcss-1998", 200), ("rcss-19", 100)])
+def test_a_restart_not_taken_becomes_a_dropped_ball(preset, wait):
+    # rcssserver referee.cpp FreeKickRef: the timer starts at drop_ball_time when the restart is awarded and
+    # the ball is dropped when it has counted down to 0; serverparam.cpp DROP_TIME = 100 (rcss-19), 200 in
+    # the 4.x defaults (SP_drop_ball_time).
+    m = commands_match(preset=preset)
+    clear_pitch(m, keep=(5,))
+    kick_toward(m, 5, 10, 40, (10, 30))
+    run_until_restart(m)
+    assert m.play_mode == "kick_in"
+    awarded = m.cycle
+    m.events()
+    while m.play_mode == "kick_in":
+        m.step(Match.commands(1))
+    assert m.play_mode == "play_on" and m.cycle == awarded + wait
+    assert [_core.EVENT_NAMES[k] for k in m.events()["kind"]][:2] == ["drop_ball", "mode"]
+
+
 def test_goal_kick_when_the_attackers_played_it_over():
     m = commands_match()
     clear_pitch(m, keep=(9,))

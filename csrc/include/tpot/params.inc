@@ -72,7 +72,7 @@ TP_PARAM(I, half_cycles,          3000,    3000,       1,  1000000,    "cycles",
 TP_PARAM(I, halves,                  2,       2,       1,        8,    "", "number of halves")
 TP_PARAM(I, side_change,             1,       1,       0,        1,    "", "1: the teams change ends at half time")
 TP_PARAM(I, after_goal_cycles,      50,      50,       0,    10000,    "cycles", "pause after a goal before the kick-off")
-TP_PARAM(I, drop_ball_cycles,      200,     200,       0,   100000,    "cycles", "a restart not taken within this many cycles becomes a dropped ball; 0 = never")
+TP_PARAM(I, drop_ball_cycles,      200,     100,       0,   100000,    "cycles", "a restart not taken within this many cycles becomes a dropped ball; 0 = never")
 TP_PARAM(F, clear_distance,          9.15f,   9.15f,   0.0f,    50.0f, "m", "opponents are kept this far from the ball at kick-offs and restarts")
 TP_PARAM(I, offside,                 0,       0,       0,        1,    "", "1: the offside rule is applied")
 /* ---- vision (per player) ---- */
