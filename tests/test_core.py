@@ -149,6 +149,27 @@ def test_kick_effective_power():
     assert m.state.last_touch == 2
 
 
+def test_kick_noise_is_the_servers_polar_vector():
+    # rcssserver player.cpp Player::kick: noise = polar(uniform(0, max_rand), uniform(-180, 180)) with
+    # max_rand = kick_rand (power / max_power) (pos_rate + speed_rate). A ball at rest straight ahead and
+    # touching the body (dir_diff 0, gap 0): pos_rate = speed_rate = 0.5, so with kick_rand 0.1 a kick of
+    # power 50 (1.35 m/cycle, below ball_accel_max) is off by at most 0.1 * 0.5 * 1 = 0.05 m/cycle.
+    m = commands_match(preset="rcss-19")
+    clear_pitch(m, keep=(2,))
+    size = 0.3 + 0.085
+    off = []
+    for _ in range(400):
+        m.set_play_mode("play_on")
+        m.place_player(2, 0, -30, body=0)
+        m.place_ball(size, -30)
+        m.step(one(KICK, 50, 0, player=2))
+        v = np.array(m.state.ball_vel) / 0.94
+        off.append(np.hypot(v[0] - 50 * 0.027, v[1]))
+    off = np.array(off)
+    assert off.max() <= 0.05 + 1e-4 and off.max() > 0.048
+    assert off.mean() == pytest.approx(0.025, abs=0.003)     # the radius is uniform on [0, 0.05]
+
+
 def test_kick_off_the_body_direction_loses_power():
     m = commands_match()
     clear_pitch(m, keep=(2,))

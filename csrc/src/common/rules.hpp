@@ -45,14 +45,23 @@ struct Pitch {
     }
 };
 
+// The ball's place relative to a kicker whose body faces body_deg: its direction off the body (deg) and
+// its gap to the body (m).
+struct KickPlace {
+    float dir_diff, gap;
+};
+inline KickPlace kick_place(const tp_params &P, Vec2 rel, float body_deg) {
+    float d = rel.len();
+    return {d > 0 ? std::fabs(norm_deg(angle_deg(rel) - body_deg)) : 0.0f,
+            std::max(0.0f, d - P.player_size - P.ball_size)};
+}
+
 // The server's kick model: the share of a kick's power that reaches the ball, for a ball at rel from the
 // kicker whose body faces body_deg: 1 - 0.25 (its direction off the body) / 180 - 0.25 (its gap to the
 // body) / kickable_margin, and no less than 0. The ball's acceleration is power * kick_power_rate * this.
 inline float kick_power_factor(const tp_params &P, Vec2 rel, float body_deg) {
-    float d = rel.len();
-    float gap = std::max(0.0f, d - P.player_size - P.ball_size);
-    float dir_diff = d > 0 ? std::fabs(norm_deg(angle_deg(rel) - body_deg)) : 0.0f;
-    return std::max(0.0f, 1.0f - 0.25f * dir_diff / 180.0f - 0.25f * gap / P.kickable_margin);
+    const KickPlace k = kick_place(P, rel, body_deg);
+    return std::max(0.0f, 1.0f - 0.25f * k.dir_diff / 180.0f - 0.25f * k.gap / P.kickable_margin);
 }
 
 // The fastest a ball can leave a kick: full power, perfectly placed, within ball_speed_max.

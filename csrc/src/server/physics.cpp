@@ -137,9 +137,16 @@ void Server::apply_command(int i, const tp_command &c) {
         if (!may_kick(t) || !kickable(i)) break;
         float eff = c.a * P.kick_power_rate * kick_power_factor(P, bpos() - pos, body);
         Vec2 acc = polar(eff, body + c.b);
-        if (P.kick_rand > 0 && eff > 0) {
-            float r = P.kick_rand * eff;
-            acc += Vec2(rng_motion.uniform(-r, r), rng_motion.uniform(-r, r));
+        if (P.kick_rand > 0 && c.a > 0) {
+            // rcssserver player.cpp Player::kick: a random polar vector of length up to kick_rand
+            // (power / power_max) (pos_rate + speed_rate), where pos_rate = 0.5 + 0.25 (dir_diff / 180 +
+            // gap / kickable_margin) and speed_rate = 0.5 + 0.5 |ball vel| / (ball_speed_max ball_decay).
+            const KickPlace k = kick_place(P, bpos() - pos, body);
+            float pos_rate = 0.5f + 0.25f * (k.dir_diff / 180.0f + k.gap / P.kickable_margin);
+            float speed_rate = P.ball_speed_max > 0
+                                   ? 0.5f + 0.5f * bvel().len() / (P.ball_speed_max * P.ball_decay) : 0.5f;
+            float r = P.kick_rand * (c.a / P.power_max) * (pos_rate + speed_rate);
+            acc += polar(rng_motion.uniform(0, r), rng_motion.uniform(-180, 180));
         }
         const int mode_before = st.play_mode;
         touch(i);
