@@ -44,6 +44,44 @@ def test_nothing_is_seen_behind_beyond_three_metres():
     assert dist(w["player_pos"][12], m.state.player_pos[12]) < 0.3
 
 
+def test_a_player_sensed_only_by_nearness_has_no_team_number_or_velocity():
+    # rcssserver visualsenderplayer.cpp sendHighPlayer: outside the view cone but within visible_distance
+    # (3 m) a player is sent as (P) with distance and direction only. Player 5 faces +x; opponent 12 runs
+    # behind it, 2 m away, where teammate 6 was last seen: the shape updates the nearest estimate, 6's.
+    m = Match(Team("idle", active=[5, 6]), Team("idle", active=[1]), seed=3)
+    m.set_play_mode("play_on")
+    m.place_player(5, 0, 0, body=0)
+    m.place_player(6, -2.2, 0.3)
+    m.place_player(12, 15, 0)
+    m.step(None, 2)                                   # 6 is sensed behind, 12 seen ahead with its number
+    w = m.world_model(5)
+    assert dist(w["player_pos"][12], (15, 0)) < 0.3
+    m.place_player(6, 10, 20)                         # 6 leaves (out of sight), 12 takes its place behind
+    m.place_player(12, -2.0, 0.0, vx=0.3, vy=0.0)
+    seen_12 = w["player_seen_cycle"][12]
+    m.step(None, 2)
+    w = m.world_model(5)
+    # ln 2.0 = 0.693 -> 0.7; exp(0.7) = 2.014 -> 2.0 m, direction 180 deg; and no velocity.
+    truth = m.state.player_pos[12]
+    assert w["player_seen_cycle"][12] == seen_12            # nobody saw "player 12", but a shape, taken for 6
+    assert dist(w["player_pos"][6], truth) < 0.15 and m.cycle - w["player_seen_cycle"][6] <= 1
+    assert np.hypot(*w["player_pos"][6]) == pytest.approx(round(np.exp(round(np.log(np.hypot(*truth)), 1)), 1),
+                                                          abs=0.02)
+
+
+def test_the_ball_sensed_only_by_nearness_gives_no_velocity():
+    m = looker()
+    m.place_player(5, 0, 0, body=0)
+    m.place_ball(-1.5, 1.0, 0.5, 0.2)                 # behind, 1.8 m, rolling
+    m.step(None, 2)
+    w = m.world_model(5)
+    assert dist(w["ball_pos"], m.state.ball_pos) < 0.15 and m.cycle - w["ball_seen_cycle"] <= 1
+    assert np.hypot(*w["ball_vel"]) < 0.05                  # the true 0.5 m/cycle was not sent
+    m.place_ball(1.5, 1.0, 0.5, 0.2)                  # ahead, in the cone: the velocity is seen
+    m.step(None, 2)
+    assert np.hypot(*m.world_model(5)["ball_vel"]) > 0.3
+
+
 def test_seen_distances_are_quantised_like_the_server():
     m = looker(perfect_vision=False)
     m.place_player(5, 0, 0, body=0)

@@ -125,13 +125,16 @@ void Players::forget_all(int i) {
 }
 
 // A see message into the world model. The ball: where it should have been seen and was not, the estimate
-// is wrong: forgotten. A player seen without its number: the nearest estimate of its team not yet
-// updated by this sight (never-seen estimates come last, in index order).
+// is wrong: forgotten; seen only by its nearness, it keeps its own velocity estimate (none if it had no
+// estimate). A player seen without its number: the nearest estimate of its team not yet updated by this
+// sight (never-seen estimates come last, in index order); a player seen only by its nearness (no team):
+// after those, the nearest estimate of either team not yet updated, of the players on the pitch.
 void Players::apply_see(int i, const BodySense &body, const See &see) {
     WorldModel &w = brain[i].wm;
     if (see.ball) {
         w.ball.pos = see.ball_seen.pos;
         if (see.ball_seen.has_vel) w.ball.vel = see.ball_seen.vel;
+        else if (see.ball_seen.near_only && w.ball.seen < 0) w.ball.vel = Vec2();
         w.ball.seen = now.cycle;
     } else if (w.ball.seen >= 0) {
         const int vm = team[team_of(i)].sheet.def.view_mode;
@@ -179,6 +182,22 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         e.pos = s.pos;
         e.vel = s.vel;   // zero when not seen
         e.seen = now.cycle;
+    }
+    for (int k = 0; k < see.n_near; ++k) {
+        const Vec2 pos = see.near[k].pos;
+        int entry = -1;
+        float best = 1e30f;
+        for (int j = 0; j < TP_NUM_PLAYERS; ++j) {
+            if (updated[j] || !brain[j].on_pitch) continue;   // who is on the pitch is known to all
+            const Estimate &e = w.player[j];
+            float e2 = e.seen < 0 ? 1e12f : dist2(e.pos, pos);   // never seen: last, the first in index order
+            if (e2 < best) { best = e2; entry = j; }
+        }
+        if (entry < 0) continue;
+        updated[entry] = true;
+        w.player[entry].pos = pos;
+        w.player[entry].vel = Vec2();
+        w.player[entry].seen = now.cycle;
     }
     w.sights += 1;
 }

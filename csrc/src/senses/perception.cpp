@@ -1,8 +1,9 @@
 // perception.cpp -- what each player senses: the server's true state turned into see messages.
 //
 // A sight arrives every sight_interval (75/150/300 ms for the narrow/normal/wide view). It shows the
-// objects inside the view cone around the face direction (body + neck), and any object within
-// visible_distance in every direction. Distances are quantised as the server does,
+// objects inside the view cone around the face direction (body + neck), and, in every direction, objects
+// within visible_distance as the server sends them: distance and direction only, no team, number or
+// velocity (rcssserver visualsenderplayer.cpp). Distances are quantised as the server does,
 // d' = quantize(exp(quantize(ln d, quantize_step)), 0.1), directions are rounded to dir_quantize degrees,
 // velocities carry noise that grows with distance, and far players are not always identified by team or
 // number. What a player makes of it (its world model) is the players' business (players/world_model.cpp).
@@ -65,6 +66,7 @@ void Senses::perfect_sight(const Server &s, See &out) const {
     out.ball = true;
     out.ball_seen = Seen{-1, -1, true, s.bpos(), s.bvel()};
     out.n_players = 0;
+    out.n_near = 0;
     for (int j = 0; j < TP_NUM_PLAYERS; ++j)
         if (s.st.player_active[j]) out.players[out.n_players++] = Seen{int8_t(team_of(j)), int8_t(j), true, s.ppos(j), s.pvel(j)};
 }
@@ -84,7 +86,7 @@ void Senses::sight(const Server &s, int i, See &out) {
     // Pass 1, branch-free over all objects (the compiler vectorises it): which ones does this sight show?
     // Index 22 is the ball.
     float rx[TP_NUM_PLAYERS + 1], ry[TP_NUM_PLAYERS + 1], rd2[TP_NUM_PLAYERS + 1];
-    int32_t visible[TP_NUM_PLAYERS + 1];
+    int32_t visible[TP_NUM_PLAYERS + 1], cone[TP_NUM_PLAYERS + 1];
     const float fx = fdir.x, fy = fdir.y, sx = self.x, sy = self.y;
     const int32_t round_all = all_round ? 1 : 0;
     for (int j = 0; j < TP_NUM_PLAYERS; ++j) {
@@ -99,12 +101,14 @@ void Senses::sight(const Server &s, int i, See &out) {
     if (wide_cone) {
         for (int j = 0; j <= TP_NUM_PLAYERS; ++j) {
             float dot = rx[j] * fx + ry[j] * fy, d2 = rd2[j];
-            visible[j] = round_all | int32_t(dot >= 0.0f) | int32_t(dot * dot <= d2 * c2) | int32_t(d2 <= near2);
+            cone[j] = round_all | int32_t(dot >= 0.0f) | int32_t(dot * dot <= d2 * c2);
+            visible[j] = cone[j] | int32_t(d2 <= near2);
         }
     } else {
         for (int j = 0; j <= TP_NUM_PLAYERS; ++j) {
             float dot = rx[j] * fx + ry[j] * fy, d2 = rd2[j];
-            visible[j] = (int32_t(dot > 0.0f) & int32_t(dot * dot >= d2 * c2)) | int32_t(d2 <= near2);
+            cone[j] = int32_t(dot > 0.0f) & int32_t(dot * dot >= d2 * c2);
+            visible[j] = cone[j] | int32_t(d2 <= near2);
         }
     }
     visible[i] = 0;
@@ -129,21 +133,32 @@ void Senses::sight(const Server &s, int i, See &out) {
         return Vec2(v.x + rng.uniform(-r, r), v.y + rng.uniform(-r, r));
     };
 
-    // The ball; its velocity only when near enough.
+    // The ball; its velocity only in the cone and near enough (outside the cone, within visible_distance,
+    // the server sends its distance and direction only: sendHighBall, closeName).
     out.ball = visible[TP_NUM_PLAYERS] != 0;
     if (out.ball) {
         const float d = std::sqrt(rd2[TP_NUM_PLAYERS]);
         Seen &b = out.ball_seen;
         b.pos = observe(TP_NUM_PLAYERS, d);
-        b.has_vel = d <= P.team_far_length;
+        b.near_only = !cone[TP_NUM_PLAYERS];
+        b.has_vel = !b.near_only && d <= P.team_far_length;
         if (b.has_vel) b.vel = noisy_vel(s.bvel(), d);
     }
     // Players: the team is seen up to team_far_length (and by chance up to team_too_far_length), the
     // number up to unum_far_length (and by chance up to unum_too_far_length).
     out.n_players = 0;
+    out.n_near = 0;
     for (int j = 0; j < TP_NUM_PLAYERS; ++j) {
         if (!visible[j] || !st.player_active[j]) continue;
         float d = std::sqrt(rd2[j]);
+        if (!cone[j]) {
+            // Outside the cone, within visible_distance: a player of no known team or number, distance and
+            // direction only (visualsenderplayer.cpp sendHighPlayer: closeName).
+            Seen &e = out.near[out.n_near++];
+            e.near_only = true;
+            e.pos = observe(j, d);
+            continue;
+        }
         bool team_known = d <= P.team_far_length ||
                           (d < P.team_too_far_length &&
                            rng.uniform() * (P.team_too_far_length - P.team_far_length) <

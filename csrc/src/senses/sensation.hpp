@@ -22,21 +22,27 @@ struct BodySense {
 
 // One object in a see message.
 struct Seen {
-    int8_t team = -1;      // 0 or 1 for a player whose team is seen; -1 for the ball
+    int8_t team = -1;      // 0 or 1 for a player whose team is seen; -1 for the ball and near-only players
     int8_t player = -1;    // player index 0..21 when its number is seen, -1 when only its team is
-    bool has_vel = false;  // near enough for its velocity to be seen
+    bool has_vel = false;  // inside the view cone and near enough for its velocity to be seen
     Vec2 pos, vel;         // m, m/cycle, field frame (vel: with the server's distance-dependent noise;
                            // a player's is zero when not seen)
+    bool near_only = false;  // outside the view cone, within visible_distance: distance and direction only
+                             // (rcssserver visualsenderplayer.cpp sendHighBall/sendHighPlayer: closeName)
 };
 
-// A see message: the ball if it is in view, then every player in view whose team is seen, in index order.
-// Players farther than team_too_far_length (or unlucky beyond team_far_length) are shapes without a team
-// and are not listed. With perfect vision (tests, ablations) it lists the true state of everything.
+// A see message: the ball if it is in view (or near), then every player in the view cone whose team is
+// seen, in index order, then the players outside the cone within visible_distance, in index order, with
+// neither team nor number nor velocity. Players in the cone farther than team_too_far_length (or unlucky
+// beyond team_far_length) are shapes without a team and are not listed. With perfect vision (tests,
+// ablations) it lists the true state of everything.
 struct See {
     bool ball = false;
     Seen ball_seen;
     int32_t n_players = 0;
     Seen players[TP_NUM_PLAYERS];
+    int32_t n_near = 0;
+    Seen near[TP_NUM_PLAYERS];   // near-only players: pos only
 };
 
 // A player's sensations of one cycle.
