@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 QUICKSTART = ROOT / "tournaments" / "quickstart.yaml"
 TIMING_KEYS = {"seconds", "wall_s", "elapsed_s", "started", "finished", "time"}
 
-SHORT_SHA256 = "7463020fe3c65fe6ceea9474ede1dbe0f985c6f8c843c310cde2b4cb27872c2f"
+SHORT_SHA256 = "fa2339ddb580311d82edd4840ed8c7fa9f164db59cb9321ad4e3815b2f982f7a"
 FULL_SHA256 = "0bd51a114c82aeb7a11f79223f2f6eba4392ae3d600a95febdd58be91412b90b"
 
 

@@ -82,6 +82,27 @@ def test_the_ball_sensed_only_by_nearness_gives_no_velocity():
     assert np.hypot(*m.world_model(5)["ball_vel"]) > 0.3
 
 
+def test_rcss_1998_players_have_no_neck_and_turn_to_keep_the_ball_in_view():
+    # rcssserver ChangeLog 5.00: "Neck is introduced"; the 4.20 server of RoboCup-98 had none. In rcss-1998
+    # the neck range is 0: a turn_neck of 90 leaves the neck at clamp(0 + 90, 0, 0) = 0.
+    m = Match(Team("commands"), Team("commands"))
+    m.set_play_mode("play_on")
+    c = Match.commands(1)
+    c["neck"][0, 4] = 90
+    m.step(c)
+    assert m.state.player_neck[4] == 0
+    # Players that cannot watch the ball over their shoulder turn to it once their estimate of it falls
+    # below wm_known_conf (0.99^11 = 0.895 < 0.9: 11 cycles unseen), so most of them know where it is.
+    m = Match(Team("forward"), Team("switching"), seed=1, params={"half_cycles": 1000})
+    known, neck = [], 0.0
+    while not m.game_over:
+        m.run(25)
+        if m.play_mode == "play_on":
+            known.append(np.mean(m.world_models(range(22))["ball_conf"] >= 0.9))
+            neck = max(neck, float(np.abs(m.state.player_neck).max()))
+    assert neck == 0 and np.mean(known) > 0.95
+
+
 def test_seen_distances_are_quantised_like_the_server():
     m = looker(perfect_vision=False)
     m.place_player(5, 0, 0, body=0)

@@ -45,8 +45,8 @@ TP_PARAM(F, moment_min,           -180.0f,  -180.0f, -180.0f,    0.0f, "deg", "s
 TP_PARAM(F, moment_max,            180.0f,   180.0f,    0.0f,  180.0f, "deg", "largest turn moment")
 TP_PARAM(F, neck_moment_min,      -180.0f,  -180.0f, -180.0f,    0.0f, "deg", "smallest turn_neck moment")
 TP_PARAM(F, neck_moment_max,       180.0f,   180.0f,    0.0f,  180.0f, "deg", "largest turn_neck moment")
-TP_PARAM(F, neck_min,              -90.0f,   -90.0f, -180.0f,    0.0f, "deg", "smallest neck angle relative to the body")
-TP_PARAM(F, neck_max,               90.0f,    90.0f,    0.0f,  180.0f, "deg", "largest neck angle relative to the body")
+TP_PARAM(F, neck_min,                0.0f,   -90.0f, -180.0f,    0.0f, "deg", "smallest neck angle relative to the body (0 in rcss-1998: necks came with server 5.00)")
+TP_PARAM(F, neck_max,                0.0f,    90.0f,    0.0f,  180.0f, "deg", "largest neck angle relative to the body (0 in rcss-1998)")
 TP_PARAM(F, inertia_moment,          5.0f,    5.0f,    0.0f,   100.0f, "", "turn = moment / (1 + inertia_moment * speed)")
 TP_PARAM(I, motion_noise_polar,      0,       1,       0,        1,    "", "1: noise as a random polar vector (new servers); 0: uniform per axis (old servers)")
 /* ---- stamina ---- */

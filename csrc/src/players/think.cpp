@@ -204,6 +204,18 @@ void Players::think_player(int i, tp_command &cmd) {
         else if (fastest) c = go_to(i, path.at(std::min(k_self, kMaxPredict)), pitch.kickable_area * 0.5f, chase_power(i), true);
         else c = go_to(i, home_position(i), P.home_tolerance, positioning_power(i), true);
     }
+    // Without a neck (rcss-1998: rcssserver 4.x had none, ChangeLog 5.00) a player cannot run one way and
+    // watch the ball another: once its ball estimate is no longer known (wm_known_conf) and the ball is
+    // outside its view cone, it turns to look instead of dashing on.
+    if (P.neck_max - P.neck_min < 1.0f && c.kind == TP_CMD_DASH && w.ball.seen >= 0 &&
+        conf(w.ball.seen) < P.wm_known_conf) {
+        float ang = norm_deg(angle_deg(w.ball.pos - w.self_pos) - w.self_body);
+        if (std::fabs(ang) > view.half_angle[T.sheet.def.view_mode]) {
+            c = tp_command{};
+            c.kind = TP_CMD_TURN;
+            c.a = clampf(ang * (1.0f + P.inertia_moment * w.self_vel.len()), P.moment_min, P.moment_max);
+        }
+    }
     c.neck = neck_toward(i, c);
     cmd = c;
 }
