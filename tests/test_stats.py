@@ -161,3 +161,14 @@ def test_bench_stats_plays_a_tpot_team_from_its_yaml_and_refuses_a_bad_team():
     assert json.loads(r.stdout.strip().splitlines()[-1])["passes_per_game"] > 0
     r = subprocess.run(args + ["--home", "forwrd"], capture_output=True, text=True)
     assert r.returncode == 2 and "forwrd" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_measure_plays_a_frozen_table_greedily(tmp_path):
+    from tpot.league.fields import to_plain
+    from tpot.teams import TPOTSpec
+    spec = TPOTSpec("learned", feature="heur", empty="estimate")
+    rt = spec.runtime(0)
+    rt.learner.save(tmp_path / "t.json", {"spec": to_plain(spec.to_dict())})
+    frozen = stats.team_spec(str(tmp_path / "t.json"))
+    res = stats.measure(frozen, stats.team_spec("random"), games=1, params={"half_cycles": 200})
+    assert res["games"] == 1 and res["home"]["passes_per_game"] + res["home"]["shots_per_game"] > 0

@@ -380,7 +380,7 @@ def main_stats(argv) -> int:
         params = dict(args.param)
         t0 = time.perf_counter()
         res = stats.measure(home, away, args.games, args.preset, params, args.seed)
-    except (ConfigError, ValueError, KeyError) as e:
+    except (ConfigError, ValueError, KeyError, OSError) as e:
         print(f"bench.py stats: {e.args[0] if isinstance(e, KeyError) else e}", file=sys.stderr)
         return 2
     res = {"benchmark": "stats", "home_team": args.home, "away_team": args.away, "preset": args.preset, "params": params,
