@@ -5,7 +5,8 @@
 // the ball give or take 90 degrees; in pressure_percent of the drills one opponent instead presses the
 // passer from 1.5..4.5 m. Memories start blank. Everyone holds still for warmup_cycles while
 // perceiving: the passer looks around (left, ahead, right, behind), the others follow the ball with their
-// necks, so that the passer's world model is partial and noisy as in a game. Then the passer kicks toward
+// necks (with their bodies where there is no neck), so that the passer's world model is partial and noisy
+// as in a game. Then the passer kicks toward
 // the drill's target as in a game (plan_kick: a kick that stops the ball at the target, or a shot at the
 // far post), and every player plays on with the game's skills. Success: a teammate gets the ball first
 // (within its kickable area), or the ball comes within reach_radius of the target (a goal, when the
@@ -168,24 +169,41 @@ static int run_drill(const tp_drill_def &d, int64_t index, float *attrs, float *
     // ahead and right with its neck, then behind (a half turn of the body), then turns back to face the
     // ball as before and keeps sweeping its neck; the last cycle turns back if it is not facing forward
     // yet. The others turn their necks toward the ball, as players who have been following it would.
+    // Without a neck the body does all of it (below).
     tp_world_model wm;
     m.world_model_copy(passer, &wm);
     const int first_sight = wm.sights;
+    const float passer_body = st.player_body[passer];
+    const bool neckless = P.neck_max - P.neck_min < 1.0f;
     bool turned = false;
     tp_command cmd[TP_NUM_PLAYERS];
     for (int c = 0; c < d.warmup_cycles; ++c) {
         std::memset(cmd, 0, sizeof cmd);
         for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
             if (!st.player_active[i] || i == passer) continue;
-            float want = clampf(norm_deg(angle_deg(bp - ppos(i)) - st.player_body[i]), P.neck_min, P.neck_max);
+            float face = norm_deg(angle_deg(bp - ppos(i)) - st.player_body[i]);
+            float want = clampf(face, P.neck_min, P.neck_max);
             cmd[i].neck = clampf(want - st.player_neck[i], P.neck_moment_min, P.neck_moment_max);
+            // Without a neck (rcss-1998) a player that has been following the ball faces it with its body.
+            if (neckless && std::fabs(face) > 1.0f) {
+                cmd[i].kind = TP_CMD_TURN;
+                cmd[i].a = face;
+            }
         }
         m.world_model_copy(passer, &wm);
         const int seen = wm.sights - first_sight;
         const bool last = c == d.warmup_cycles - 1;
         float neck = float(seen % 3 - 1) * P.neck_max;
         tp_command &pc = cmd[passer];
-        if ((seen == 3 && !turned && !last) || (turned && (seen >= 4 || last))) {
+        if (neckless) {
+            // No neck (rcss-1998): the body turns to look right, ahead, left and behind, then back.
+            float look = last ? 0.0f : (seen < 3 ? float(seen - 1) * 90.0f : (seen == 3 ? 180.0f : 0.0f));
+            float turn = norm_deg(passer_body + look - st.player_body[passer]);
+            if (std::fabs(turn) > 1.0f) {
+                pc.kind = TP_CMD_TURN;
+                pc.a = turn;
+            }
+        } else if ((seen == 3 && !turned && !last) || (turned && (seen >= 4 || last))) {
             pc.kind = TP_CMD_TURN;   // at rest a turn is exact: moment = angle
             pc.a = turned ? -180.0f : 180.0f;
             turned = !turned;

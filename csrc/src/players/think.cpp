@@ -206,8 +206,8 @@ void Players::think_player(int i, tp_command &cmd) {
     }
     // Without a neck (rcss-1998: rcssserver 4.x had none, ChangeLog 5.00) a player cannot run one way and
     // watch the ball another: once its ball estimate is no longer known (wm_known_conf) and the ball is
-    // outside its view cone, it turns to look instead of dashing on.
-    if (P.neck_max - P.neck_min < 1.0f && c.kind == TP_CMD_DASH && w.ball.seen >= 0 &&
+    // outside its view cone, it turns to look instead of dashing on or standing.
+    if (P.neck_max - P.neck_min < 1.0f && (c.kind == TP_CMD_DASH || c.kind == TP_CMD_NONE) && w.ball.seen >= 0 &&
         conf(w.ball.seen) < P.wm_known_conf) {
         float ang = norm_deg(angle_deg(w.ball.pos - w.self_pos) - w.self_body);
         if (std::fabs(ang) > view.half_angle[T.sheet.def.view_mode]) {
