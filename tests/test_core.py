@@ -189,6 +189,28 @@ def test_ball_out_of_reach_is_not_kicked():
     assert m.state.ball_vel == pytest.approx((0, 0))
 
 
+def test_box2d_contacts_as_docs_fidelity_describes_them():
+    # docs/fidelity.md, Collisions: Box2D's inelastic contacts, not rcssserver's push-apart and velocity x -0.1
+    # (stadium.cpp Stadium::collisions). A ball rolling into a standing player stops at its edge ...
+    m = commands_match()
+    clear_pitch(m, keep=(1,))
+    m.place_player(1, 0, 0, body=180)
+    m.place_ball(-5, 0, 1.5, 0)
+    m.step(Match.commands(6))
+    assert m.state.ball_pos[0] == pytest.approx(-0.8 - 0.085, abs=0.06) and abs(m.state.ball_vel[0]) < 0.01
+    ev = m.events()
+    contact = ev[ev["kind"] == _core.EVENT["contact"]]
+    assert len(contact) == 1 and contact["a"][0] == pytest.approx(1.5 * 0.96 ** 3, abs=0.01) and contact["b"][0] < 0.05
+    # ... and in rcss-19 a runner at full speed pushes a ball at rest ahead at its own speed.
+    m = commands_match(preset="rcss-19")
+    clear_pitch(m, keep=(1,))
+    m.place_player(1, -20, 0, body=0)
+    m.place_ball(-20 + 0.385 + 3.0, 0)
+    m.step(one(DASH, 100, player=1, n=8))
+    assert m.state.ball_vel[0] / 0.94 == pytest.approx(m.state.player_vel[1][0] / 0.4, abs=0.02)
+    assert m.state.ball_pos[0] > m.state.player_pos[1][0] + 0.3
+
+
 @pytest.mark.parametrize("k", [1, 7, 40])
 def test_ball_decay_over_k_cycles(k):
     m = commands_match()

@@ -66,8 +66,9 @@ class GameCounts:
     catch_commands: int = 0
 
 
-def _resolve(events: np.ndarray, start: int, owner: int, exclude_self_kicks: bool) -> int | None:
-    """Index of the first deciding event after `start` for a kick sequence of player `owner`, or None."""
+def _resolve(events: np.ndarray, start: int, owner: int) -> int | None:
+    """Index of the first deciding event after `start` for a kick sequence of player `owner` (a touch by
+    anyone else, a catch, goal, restart, drop ball or half's end, or the owner's next kick sequence), or None."""
     kinds, players = events["kind"], events["player"]
     for k in range(start + 1, len(events)):
         kind, p = int(kinds[k]), int(players[k])
@@ -75,7 +76,7 @@ def _resolve(events: np.ndarray, start: int, owner: int, exclude_self_kicks: boo
             continue
         if kind in _DECIDING:
             return k
-        if kind == EV["kick"] and p == owner and exclude_self_kicks and (int(events["info"][k]) & _core.KICK_SEQ_MASK) == 1:
+        if kind == EV["kick"] and p == owner and (int(events["info"][k]) & _core.KICK_SEQ_MASK) == 1:
             return k
     return None
 
@@ -131,7 +132,7 @@ def _kick_sequence(events: np.ndarray, k: int, g: GameCounts, half_length_m: flo
             last, seq = j, seq + 1
         elif kind == EV["kick"] or (kind in _DECIDING and not (kind == EV["touch"] and p == player)):
             break
-    decided = _resolve(events, last, player, exclude_self_kicks=True)
+    decided = _resolve(events, last, player)
     d = events[decided] if decided is not None else None
     if info & _core.KICK_SHOT:
         goal_x = half_length_m if float(e["a"]) > 0 else -half_length_m
