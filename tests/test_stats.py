@@ -128,7 +128,8 @@ def test_the_core_reports_kicks_with_aim_sequence_and_speed():
     kicks = e[e["kind"] == EV["kick"]]
     assert len(kicks) > 20
     seq = kicks["info"] & _core.KICK_SEQ_MASK
-    assert seq.min() >= 1 and np.all(kicks["speed"] > 0) and np.all(kicks["speed"] < 2 * 1.6)   # a kick adds up to 1.6 m/cycle to the ball
+    # a kick adds up to 1.6 m/cycle to the ball's speed
+    assert seq.min() >= 1 and np.all(kicks["speed"] > 0) and np.all(kicks["speed"] < 2 * 1.6)
     shots = kicks[(kicks["info"] & _core.KICK_SHOT) != 0]
     assert len(shots) and np.all(np.abs(np.abs(shots["a"]) - HL) < 1e-3)   # aimed at a goal line
     c = m.counters()

@@ -383,8 +383,8 @@ def main_stats(argv) -> int:
     except (ConfigError, ValueError, KeyError, OSError) as e:
         print(f"bench.py stats: {e.args[0] if isinstance(e, KeyError) else e}", file=sys.stderr)
         return 2
-    res = {"benchmark": "stats", "home_team": args.home, "away_team": args.away, "preset": args.preset, "params": params,
-           "seed": args.seed, **res, "seconds": round(time.perf_counter() - t0, 1)}
+    res = {"benchmark": "stats", "home_team": args.home, "away_team": args.away, "preset": args.preset,
+           "params": params, "seed": args.seed, **res, "seconds": round(time.perf_counter() - t0, 1)}
     print(f"stats: {args.home} (home) vs {args.away} (away), {args.games} games, {args.preset}"
           + (f", {params}" if params else "") + f"; score {res['score'][0]}-{res['score'][1]}")
     print(stats.format_table(res))

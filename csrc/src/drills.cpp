@@ -1,17 +1,17 @@
 // drills.cpp -- passing drills: the training data of the pass model (the layer below TPOT-RL).
 //
 // A drill: the passer (team 0) stands with the ball at its feet somewhere in the region; teammates and
-// opponents are placed uniformly within `radius` of it (none on the ball or on another player), facing
-// the ball give or take 90 degrees; in pressure_percent of the drills one opponent instead presses the
-// passer from 1.5..4.5 m. Memories start blank. Everyone holds still for warmup_cycles while
-// perceiving: the passer looks around (left, ahead, right, behind), the others follow the ball with their
-// necks (with their bodies where there is no neck), so that the passer's world model is partial and noisy
-// as in a game. Then the passer kicks toward
-// the drill's target as in a game (plan_kick: a kick that stops the ball at the target, or a shot at the
-// far post), and every player plays on with the game's skills. Success: a teammate gets the ball first
-// (within its kickable area), or the ball comes within reach_radius of the target (a goal, when the
-// target is the opponent goal). Failure: an opponent gets it first, it comes back to the passer, it goes
-// out (or the goalie catches it), or nothing decides within max_cycles.
+// opponents are placed uniformly within `radius` of it (none on the ball or on another player), facing the
+// ball give or take 90 degrees; in pressure_percent of the drills one opponent instead presses the passer
+// from 1.5..4.5 m. Memories start blank. Everyone holds still for warmup_cycles while perceiving: the
+// passer looks around (left, ahead, right, behind; with its body where there is no neck), the others follow
+// the ball with their necks (with their bodies where there is no neck), so that the passer's world model is
+// partial and noisy as in a game. Then the passer kicks toward the drill's target as in a game (plan_kick:
+// a kick that stops the ball at the target, or a shot at the far post), and every player plays on with the
+// game's skills. Success: a teammate gets the ball first (within its kickable area), or the ball comes
+// within reach_radius of the target (a goal, when the target is the opponent goal). Failure: an opponent
+// gets it first, it comes back to the passer, it goes out (or the goalie catches it), or nothing decides
+// within drill_max_cycles.
 //
 // A drill is a client of the match's trainer API (match.hpp): it places the players and the ball, sets
 // the play mode, blanks memories, runs cycles, orders the passer's kick, and judges from the true state.

@@ -17,7 +17,7 @@ struct BodySense {
     Vec2 pos, vel;             // m, m/cycle, field frame: the player's own (exact)
     float body = 0, neck = 0;  // deg: body in the field frame, neck relative to the body
     float stamina = 0, effort = 0, recovery = 0;
-    int32_t catch_ban = 0;     // cycles until the referee allows this goalie a catch again (each of its catch commands starts it)
+    int32_t catch_ban = 0;     // cycles until the referee allows this goalie a catch (each catch command starts it)
 };
 
 // One object in a see message.
