@@ -163,6 +163,28 @@ def test_truncation_at_the_games_end():
         env.step({})
 
 
+def test_infos_carry_the_score_from_each_sides_view():
+    env = parallel_env(params={"half_cycles": 1000}, opponent="forward", side="right")   # home: forward
+    steps = play(env, seed=1)
+    home, away = env.match.score
+    assert home > away                                 # the forward team scores, so the two views differ
+    *_, infos = steps[-1]
+    assert set(infos) == {f"right_{k}" for k in range(11)}
+    assert {infos[a]["score"] for a in infos} == {(away, home)} and {infos[a]["cycle"] for a in infos} == {2000}
+    scores = [inf["right_0"]["score"] for *_, inf in steps]
+    assert scores[0] == (0, 0) and all(a[1] <= b[1] for a, b in zip(scores, scores[1:]))    # goals only add up
+    both = parallel_env(params=SHORT)
+    *_, infos = play(both, seed=1)[-1]
+    h, a = both.match.score
+    assert infos["left_3"]["score"] == (h, a) and infos["right_3"]["score"] == (a, h)
+    gym = gym_env(params=SHORT, opponent="random")
+    gym.reset(seed=2)
+    done, info = False, {}
+    while not done:
+        _, _, _, done, info = gym.step(gym.action_space.sample())
+    assert info["score"] == gym.par.match.score and info["cycle"] == 600
+
+
 def test_bad_actions_are_refused():
     env = parallel_env(params=SHORT)
     _, infos = env.reset(seed=0)

@@ -27,8 +27,9 @@ from tpot.league.results import RESULTS_FILE, ResultsError, load_manifest
 from tpot.league.schedule import pairings, round_robin, runs
 from tpot.league.config import Pairings
 from tpot.league.seeds import game_seed, runtime_seed
-from tpot.league.standings import Row, elo, elo_of, los, standings, to_csv
-from tpot.league.yamlio import display_path
+from tpot.league.standings import Row, elo, elo_of, format_standings, los, ranked_by_score, standings, to_csv
+from tpot.league.tournament import resolved_yaml
+from tpot.league.yamlio import ConfigError, display_path
 from tpot.teams import load_frozen_spec
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -137,6 +138,13 @@ ERRORS = [
     ("--set unknown key in a team given by file", [], None, {}, ["--set", "teams.learner.alpah=0.1"],
      "--set:1: teams.learner: unknown key 'alpah' for a tpot-rl team (did you mean 'alpha'?)"),
     ("--seed negative", [], None, {}, ["--seed", "-1"], "--seed:1: seed: must be within [0, 2^63 - 1], got -1"),
+    ("paper_figure unknown", [("seed: 7\n", "seed: 7\npaper_figure: fig2\n")], None, {}, [],
+     "league.yaml:3: paper_figure: must be one of fig2a, fig2b, got 'fig2' (did you mean 'fig2b'?)"),
+    ("paper_figure fig2b of one pair", [("seed: 7\n", "seed: 7\npaper_figure: fig2b\n")], None, {}, [],
+     "league.yaml:3: paper_figure: fig2b needs pairings.pairs of five [learner, opponent] pairs, (b.1) to (b.5) in "
+     "the paper's order, sides: one"),
+    ("paper_figure fig2a without training",
+     [("  training: {games: 3}\n", ""), ("seed: 7\n", "seed: 7\npaper_figure: fig2a\n")], None, {}, [], "league.yaml:3: paper_figure: fig2a plots training games: the league has no training phase"),
 ]
 
 
@@ -155,6 +163,32 @@ def test_bad_input_is_one_line_and_writes_nothing(league_dir, what, edits, team,
     rc, out, err = run_cli("league.yaml", "--out", "results", *args)
     assert (rc, err, out) == (2, message + "\n", "")
     assert sorted(p.name for p in league_dir.rglob("*")) == before
+
+
+def test_set_paths_start_from_the_league_files_folder(league_dir, monkeypatch):
+    elsewhere = league_dir / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    league = load_league(league_dir / "league.yaml", sets=["teams.other=teams/learner.yaml",
+                                                           "teams.third={include: teams/learner.yaml, alpha: 0.5}"])
+    assert league.teams["other"].source.endswith("teams/learner.yaml") and league.teams["third"].spec.alpha == 0.5
+    with pytest.raises(ConfigError, match=r"^--set:1: teams.other: team file 'learner.yaml' not found"):
+        load_league(league_dir / "league.yaml", sets=["teams.other=learner.yaml"])
+
+
+def test_resolved_league_writes_r_o_as_a_mapping(league_dir):
+    league = load_league("league.yaml", sets=["teams.learner.r_o={corner: 30}"])
+    assert league.resolved()["teams"]["learner"]["r_o"] == {"q_max": 100.0, "corner": 30.0, "goal_kick": 10.0,
+                                                            "kick_in_own_end": -10.0, "kick_in_their_end": 10.0}
+    text = resolved_yaml(league)
+    assert "r_o: {q_max: 100.0, corner: 30.0, goal_kick: 10.0, kick_in_own_end: -10.0, kick_in_their_end: 10.0}" in text
+    Path("resolved.yaml").write_text(text)
+    again = load_league("resolved.yaml")
+    assert again.config_sha256() == league.config_sha256()
+    assert again.teams["learner"].spec.reward_config() == league.teams["learner"].spec.reward_config()
+    # The report's key changes how a league is drawn, not what it plays: the same fingerprint.
+    assert load_league("league.yaml").config_sha256() == \
+        load_league("league.yaml", sets=["paper_figure=fig2a"]).config_sha256()
 
 
 def test_missing_league_file_and_bad_flags(league_dir):
@@ -269,7 +303,8 @@ def test_mutated_shipped_files_fail_in_one_line_or_pass(tournaments_copy, m):
         assert ONE_LINE.fullmatch(err), err
         assert out == ""
     else:
-        assert err == "" and "schedule:" in out
+        assert "schedule:" in out
+        assert all(line.startswith("tpot-tournament: warning: team ") for line in err.splitlines()), err
 
 
 def test_shipped_leagues_validate():
@@ -354,14 +389,23 @@ def test_standings_table_and_csv():
     recs = [g("training", "a", "b", 2, 0), g("training", "b", "a", 1, 1), g("training", "a", "c", 0, 3),
             g("evaluation", "a", "b", 1, 0)]
     rows = standings(recs, "training")
+    # The teams played 3, 1 and 2 games: ranked by score per game (a's 4 points in 3 games rank below c's 3
+    # in its one game), and the printed table says so.
+    assert ranked_by_score(rows)
     assert [(r.team, r.games, r.wins, r.draws, r.losses, r.goals_for, r.goals_against, r.points) for r in rows] == [
-        ("a", 3, 1, 1, 1, 3, 4, 4), ("c", 1, 1, 0, 0, 3, 0, 3), ("b", 2, 0, 1, 1, 1, 3, 1)]
+        ("c", 1, 1, 0, 0, 3, 0, 3), ("a", 3, 1, 1, 1, 3, 4, 4), ("b", 2, 0, 1, 1, 1, 3, 1)]
+    assert format_standings(recs, "training").splitlines()[0] == (
+        "training standings (ranked by score per game (W + D/2) / games: the teams played different numbers of "
+        "games)")
     assert Row("x", 4, 2, 2, 0).score == 0.75
     csv = to_csv(recs).splitlines()
     assert csv[0] == "phase,rank,team,games,wins,draws,losses,goals_for,goals_against,goal_diff,points,score,elo," \
                      "elo_margin,los"
-    assert csv[1] == "training,1,a,3,1,1,1,3,4,-1,4,0.5000,0.0,561.2,0.5000"
+    assert csv[1] == "training,1,c,1,1,0,0,3,0,3,3,1.0000,inf,inf,0.8413"
+    assert csv[2] == "training,2,a,3,1,1,1,3,4,-1,4,0.5000,0.0,561.2,0.5000"
+    # Equal game counts: by points, and no note.
     assert csv[-1] == "evaluation,2,b,1,0,0,1,0,1,-1,0,0.0000,-inf,inf,0.1587"
+    assert format_standings(recs, "evaluation").splitlines()[0] == "evaluation standings"
 
 
 # ---- identical results: serial, processes, Ray; and resume ----------------------------------------
@@ -375,7 +419,8 @@ TWO_RUNS = LEAGUE.replace(
 def _folder(out: Path) -> dict:
     """Everything in a results folder that must not depend on how it was played."""
     files = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*"))
-             if p.is_file() and p.parts[-2] != "checkpoints" and p.name not in ("manifest.json", RESULTS_FILE)}
+             if p.is_file() and p.parts[-2] != "checkpoints" and p.name not in ("manifest.json", RESULTS_FILE)
+             and p.relative_to(out).parts[0] not in ("report.html", "report")}     # the page shows the sessions
     return {"games": load_results(out), **files}
 
 
@@ -538,7 +583,11 @@ def test_quickstart_end_to_end(tmp_path, monkeypatch):
 
 def test_dry_run_prints_the_schedule_and_writes_nothing(league_dir):
     rc, out, err = run_cli("league.yaml", "--dry-run", "--set", "pairings.sides=both", "--set", "repeats=2")
-    assert (rc, err) == (0, "")
+    assert (rc, err) == (0, "tpot-tournament: warning: team learner: its schedule's breakpoints at games 40, 80, 120 "
+                            "lie beyond the league's 3 training games: training ends at 0.9625, not 0.01 (set "
+                            "teams.learner.schedule)\n")
+    assert "  learner  eps (probability of a random action) 1 at game 0 -> 0.5 at game 40 -> 0.1 at game 80 -> " \
+           "0.01 at game 120" in out.splitlines()
     assert out.splitlines()[-5:] == [
         "schedule: 1 pairs, both sides, 2 repeat(s): 4 runs, 20 games",
         "  r000  pairing 0   repeat 0   learner vs random",

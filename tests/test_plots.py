@@ -134,7 +134,7 @@ def test_scores_figure(res, league_dir, tmp_path):
         ys = bands[0].get_paths()[0].vertices[:, 1]
         assert ys.min() == lo.min() and ys.max() == hi.max()
         mean = [f"{m:g}" if m.is_integer() else f"{m:.1f}" for m in (home[:, -1].mean(), away[:, -1].mean())]
-        assert ax.get_title().startswith(f"(b.{k + 1}) {h} {mean[0]} - {mean[1]} {a}")
+        assert ax.get_title().startswith(f"{h} {mean[0]} - {mean[1]} {a}")     # not the paper's: no "(b.k)"
     [png] = save_figure(fig, tmp_path, "fig2b", formats=("png",))
     assert _png_size(png) == (1280, 400)
 

@@ -3,8 +3,6 @@ hand), the GIF, and the HTML page opened in a real headless Chromium whose scree
 and both teams."""
 
 import re
-import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -17,6 +15,8 @@ from tpot import _core
 from tpot.match import Match, Team
 from tpot.replay import Replay, ReplayError, read_rcg, team0_attack_sign, write_rcg
 from tpot.replay_view import DEFAULT_COLORS, PITCH_COLORS, write_gif, write_html
+
+from browser import dump_dom, needs_chromium, screenshot
 
 ROOT = Path(__file__).resolve().parents[1]
 HALF = 200   # cycles per half: a 401-frame game
@@ -91,6 +91,10 @@ def test_rcg_parses_back_in_rcssservers_frame(rep, tmp_path):
     assert all(m in ("play_on", "time_over", "before_kick_off") or m[-2:] in ("_l", "_r") for _, m in log.playmodes)
     assert log.teams[0] == (0, "Randoms", "Switchers", 0, 0)
     assert log.teams[-1][3:] == rep.final_score
+    # rcss-1998 has no speed limit (0 in the core); the header says what the 4.x server said: 32.
+    assert rep.params["player_speed_max"] == 0 and rep.params["ball_speed_max"] == 0
+    assert log.server_param["player_speed_max"] == 32 and log.server_param["ball_speed_max"] == 32
+    assert log.player_types[0]["player_speed_max"] == 32
 
 
 def test_rcg_reader_reports_the_broken_line(rep, tmp_path):
@@ -121,13 +125,6 @@ def _near(rgb: np.ndarray, color: str, tol: int) -> np.ndarray:
     return (np.abs(rgb.astype(int) - target) <= tol).all(axis=-1)
 
 
-def _chromium() -> str | None:
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        if shutil.which(name):
-            return shutil.which(name)
-    return None
-
-
 def test_html_is_one_self_contained_file(rep, tmp_path):
     text = write_html(rep, tmp_path / "g.html").read_text()
     assert "<canvas" in text and "Randoms" in text and "Switchers" in text
@@ -135,20 +132,10 @@ def test_html_is_one_self_contained_file(rep, tmp_path):
         assert ref not in text, ref
 
 
-# Without Chromium the browser checks are skipped, except in CI, where tools/bootstrap.sh test installs it.
-needs_chromium = pytest.mark.skipif(_chromium() is None and not os.environ.get("CI"),
-                                    reason="chromium is not installed (tools/bootstrap.sh test installs it)")
-
-
 @needs_chromium
 def test_html_replay_in_headless_chromium_shows_pitch_and_players(rep, tmp_path):
     page = write_html(rep, tmp_path / "g.html")
-    shot = tmp_path / "shot.png"
-    cmd = [_chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-           "--hide-scrollbars", "--no-first-run", f"--user-data-dir={tmp_path / 'profile'}",
-           "--window-size=1000,700", "--virtual-time-budget=2000", f"--screenshot={shot}",
-           page.as_uri() + "#frame=150&pause"]
-    subprocess.run(cmd, check=True, capture_output=True, timeout=120)
+    shot = screenshot(page.as_uri() + "#frame=150&pause", tmp_path / "shot.png", tmp_path / "profile")
     rgb = np.asarray(Image.open(shot).convert("RGB"))
     assert rgb.shape == (700, 1000, 3)
     grass = _near(rgb, PITCH_COLORS[0], 10) | _near(rgb, PITCH_COLORS[1], 10)
@@ -163,12 +150,8 @@ def test_html_replay_in_headless_chromium_shows_pitch_and_players(rep, tmp_path)
     assert white > 2000                                             # the lines
 
 
-def _dom(page, fragment, tmp_path, budget_ms=3000):
-    """The page's DOM after `budget_ms` of virtual time (timers run, nothing waits for real time)."""
-    cmd = [_chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
-           f"--user-data-dir={tmp_path / 'profile'}", f"--virtual-time-budget={budget_ms}", "--dump-dom",
-           page.as_uri() + "#" + fragment]
-    return subprocess.run(cmd, check=True, capture_output=True, text=True, timeout=120).stdout
+def _dom(page, fragment, tmp_path):
+    return dump_dom(page.as_uri() + "#" + fragment, tmp_path / "profile")
 
 
 @needs_chromium

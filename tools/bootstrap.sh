@@ -5,7 +5,8 @@
 #   bash tools/bootstrap.sh test [PYTEST ARGS...]   the whole test suite, the core's tests also under ASan/UBSan
 #
 # It installs Debian's Box2D (and, for the tests, Chromium), makes a virtual environment in .venv, and
-# builds and installs the package with its native library into it. Run it as root (apt-get), or with
+# builds and installs the package with its native library into it, with the extras the docs use: env
+# (PettingZoo, Gymnasium: tpot.env) for the league, test (pytest, hypothesis, Ray, and env's) for the tests. Run it as root (apt-get), or with
 # those Debian packages already installed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,7 +37,7 @@ pip=(.venv/bin/python -m pip --disable-pip-version-check -q)
 "${pip[@]}" install --upgrade pip >/dev/null
 # The build tools go into the venv once, so that rebuilding after a change is incremental.
 "${pip[@]}" install "scikit-build-core>=0.10" "cmake>=3.18" ninja
-extras=""
+extras="[env]"
 if [ "$mode" = test ]; then extras="[test]"; fi
 echo "bootstrap: building and installing tpot-rl$extras"
 "${pip[@]}" install --no-build-isolation ".$extras"

@@ -15,11 +15,10 @@ the share of action options the filter removed.
 
 from __future__ import annotations
 
-import math
 import sys
 
 import _plotcli
-from tpot.plots import action_summary, actions_figure, learning_teams, q_figure
+from tpot.plots import action_summary, actions_figure, learning_teams, q_figure, summary_line
 
 
 def _figures(res, args):
@@ -39,11 +38,7 @@ def _figures(res, args):
             out.append((f"actions-{stem}", actions_figure(res, info, team)))
             phase = "evaluation" if "evaluation" in info.games else "training"
             s = action_summary(info, team, phase)
-            share = "n/a" if math.isnan(s["forward_share"]) else f"{100 * s['forward_share']:.1f}%"
-            print(f"r{info.run:03d} {team} ({phase}, {s['games']} games): forward actions chosen "
-                  f"{s['forward_chosen']}/{s['forward_available']} = {share} of the times available; "
-                  f"{100 * s['filtered_share']:.1f}% of action options filtered; all filtered in "
-                  f"{s['all_filtered']} of {s['decisions']} decisions")
+            print(f"r{info.run:03d} {team} ({phase}, {s['games']} games): {summary_line(s)}")
     if not out:
         raise ValueError(f"{res.out}: no learning team to plot" + (f" named {', '.join(args.team)}" if args.team
                                                                   else ""))

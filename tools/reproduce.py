@@ -312,8 +312,8 @@ def report(out_root: Path, doc_path: Path) -> None:
     # sensitivity
     w("## Sensitivity to our reconstructions")
     w("")
-    w("Each row changes one thing that shared/research/domain.md section 2 marks as a reconstruction (or a "
-      "choice of ours), 3 runs of 160 + 40 games against the switching team; the reference is Fig. 2(b) "
+    w("Each row changes one thing that [docs/reconstructions.md](reconstructions.md) lists as a reconstruction "
+      "(or a choice of ours), 3 runs of 160 + 40 games against the switching team; the reference is Fig. 2(b) "
       "above.")
     w("")
     w("| reconstruction | variant | team | test score, mean ± sd | goal difference | reference |")

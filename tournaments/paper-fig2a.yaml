@@ -8,6 +8,7 @@ name: paper-fig2a
 seed: 1998
 preset: rcss-1998
 game_cycles: 6000
+paper_figure: fig2a                # the report draws the paper's Fig. 2(a) as it drew it
 
 teams:
   tpot-u1: teams/tpot-u1.yaml

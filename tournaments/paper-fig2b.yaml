@@ -11,6 +11,7 @@ name: paper-fig2b
 seed: 1998
 preset: rcss-1998
 game_cycles: 6000
+paper_figure: fig2b                # the report draws the paper's Fig. 2(b) as it drew it
 
 teams:
   tpot-u1: teams/tpot-u1.yaml            # (b.1)

@@ -34,7 +34,8 @@ agent decides again, so it arrives together with the next decision), t_lim passe
 or the game ended (cut). At every other step an agent's reward is 0. The agent is not told which of its
 actions a reward belongs to except through ``infos[agent]["outcomes"]`` (one entry per closed record:
 the action, the case, its clock t and duration, and R); each agent has at most one open record, since a
-new decision closes the previous one.
+new decision closes the previous one. Every info also holds ``score``, (its own team's goals, the
+other team's), and ``cycle``, the match's clock: at the last step, the final score.
 
 **Episode.** One game: ``truncations`` are all True at the step where it ends (the clock ran out; no
 agent ever terminates), and ``agents`` is then empty. ``reset(seed=s)`` makes the game reproducible: the
@@ -318,10 +319,13 @@ class SoccerParallelEnv(ParallelEnv):
 
     def _infos(self, closed: dict[str, list[dict]]) -> dict[str, dict]:
         deciding = {self._agent_of(int(d["player"])) for d in self._pending}
+        home, away = self.match.score
+        scores = {"left": (int(home), int(away)), "right": (int(away), int(home))}
         infos = {}
         for agent in self.agents:
             on = agent in deciding
-            info = {"deciding": on, "action_mask": (self._mask_on if on else self._mask_off).copy()}
+            info = {"deciding": on, "action_mask": (self._mask_on if on else self._mask_off).copy(),
+                    "score": scores[agent.split("_")[0]], "cycle": int(self.match.cycle)}
             if agent in closed:
                 info["outcomes"] = closed[agent]
             infos[agent] = info
@@ -444,7 +448,9 @@ class SoccerGymEnv(gymnasium.Env):
         return self._last_obs[self._current].copy()
 
     def _emit_info(self) -> dict:
-        return {"agent": self._current, "outcomes": [dict(o) for o in self._outcomes]}
+        info = self._last_infos.get(self._current, {})
+        return {"agent": self._current, "outcomes": [dict(o) for o in self._outcomes], "score": info.get("score"),
+                "cycle": info.get("cycle")}
 
 
 def gym_env(**kwargs) -> SoccerGymEnv:

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _core
-from .learner import TPOTLearner
+from .learner import COUNTERS, TPOTLearner
 from .match import Match
 
 
@@ -25,8 +25,7 @@ def _stats_snapshot(learner):
     if learner is None:
         return None
     s = learner.stats
-    return {k: getattr(s, k).copy() for k in ("decisions", "reinforcements", "all_filtered", "available", "chosen",
-                                               "filtered")}
+    return {k: getattr(s, k).copy() for k in COUNTERS}
 
 
 def _stats_delta(before, learner, rewards):
@@ -41,6 +40,7 @@ def _stats_delta(before, learner, rewards):
         "all_filtered": int(d["all_filtered"].sum()),
         "available": d["available"].sum(axis=0).tolist(),
         "chosen": d["chosen"].sum(axis=0).tolist(),
+        "chosen_empty": d["chosen_empty"].sum(axis=0).tolist(),
         "filtered": d["filtered"].sum(axis=0).tolist(),
         "reinforcements_by_position": d["reinforcements"].tolist(),
         "reward_sum": float(sum(rewards)),

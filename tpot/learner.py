@@ -99,8 +99,16 @@ class LearnerConfig:
             object.__setattr__(self, "schedule", Schedule(tuple(self.schedule)))
 
 
+COUNTERS = ("decisions", "reinforcements", "all_filtered", "available", "chosen", "chosen_empty", "filtered")
+
+
 class Stats:
-    """Per-partition counters: the paper's learning statistics."""
+    """Per-partition counters: the paper's learning statistics.
+
+    A decision either chooses from B(s) (``chosen``) or, when the filter left nothing, from all actions
+    (``chosen_empty``; ``all_filtered`` counts those decisions), so chosen[a] <= available[a] and a share
+    chosen / available never exceeds 1.
+    """
 
     FIELDS = ("decisions", "reinforcements", "all_filtered")
 
@@ -109,12 +117,12 @@ class Stats:
         self.reinforcements = np.zeros(m, np.int64)  # action-reinforcement pairs (updates of eq. 1)
         self.all_filtered = np.zeros(m, np.int64)    # decisions where B(s) was empty
         self.available = np.zeros((m, n), np.int64)  # times a was in B(s)
-        self.chosen = np.zeros((m, n), np.int64)     # times a was chosen
+        self.chosen = np.zeros((m, n), np.int64)     # times a was chosen from B(s): never more than available
+        self.chosen_empty = np.zeros((m, n), np.int64)   # times a was chosen when B(s) was empty (all filtered)
         self.filtered = np.zeros((m, n), np.int64)   # times a was filtered out (e(s, a) not in W)
 
     def to_json(self) -> dict:
-        return {k: getattr(self, k).tolist() for k in
-                ("decisions", "reinforcements", "all_filtered", "available", "chosen", "filtered")}
+        return {k: getattr(self, k).tolist() for k in COUNTERS}
 
     @classmethod
     def from_json(cls, d: dict, m: int, n: int) -> "Stats":
@@ -127,7 +135,7 @@ class Stats:
         return s
 
     def reset(self) -> None:
-        for k in ("decisions", "reinforcements", "all_filtered", "available", "chosen", "filtered"):
+        for k in COUNTERS:
             getattr(self, k)[...] = 0
 
 
@@ -166,11 +174,13 @@ class TPOTLearner:
             else:
                 filt_row[a] += 1
         rng = self._rng
+        counter = st.chosen
         if not B:
             st.all_filtered[partition] += 1
+            counter = st.chosen_empty
             if c.empty == "random":
                 a = rng.randrange(c.n_actions)
-                st.chosen[partition, a] += 1
+                counter[partition, a] += 1
                 return a
             B = list(range(c.n_actions))    # rough estimates: the filtered actions' own Q-values
         x = self.exploration_value()
@@ -181,7 +191,7 @@ class TPOTLearner:
                 a = self._argmax(q, B, features)
         else:
             a = self._boltzmann(q, B, features, x) if x > 0.0 else self._argmax(q, B, features)
-        st.chosen[partition, a] += 1
+        counter[partition, a] += 1
         return a
 
     def _argmax(self, q, B, features) -> int:

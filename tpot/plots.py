@@ -35,10 +35,12 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from .league import ConfigError, ResultsError, load_league, load_manifest, load_results
+from .learner import PAPER_SCHEDULE
 from .match import DEFAULT_TARGETS, make_params
 
 __all__ = ["LeagueResults", "RunInfo", "cumulative_goals", "cumulative_goals_figure", "scores_figure", "q_figure",
-           "actions_figure", "action_summary", "q_over_games", "learning_teams", "breakpoints", "save_figure", "DPI",
+           "actions_figure", "action_summary", "summary_line", "rate", "fig2b_figure", "fig2b_scores", "paper_figure",
+           "game_length_text", "q_over_games", "learning_teams", "breakpoints", "save_figure", "DPI",
            "PANEL_IN"]
 
 DPI = 100
@@ -156,9 +158,33 @@ def _grid(n_panels: int, panel_in=PANEL_IN) -> tuple[Figure, list]:
     return fig, axes
 
 
+def game_length_text(minutes: float) -> str:
+    """A game's simulated length for a label: "10-minute", "200-second", "3.3-minute"."""
+    if abs(minutes - round(minutes)) < 1e-9:
+        return f"{round(minutes)}-minute"
+    seconds = minutes * 60.0
+    if abs(seconds - round(seconds)) < 1e-6 and minutes < 10:
+        return f"{round(seconds)}-second"
+    return f"{minutes:.1f}-minute"
+
+
 def _games_label(res: LeagueResults) -> str:
     minutes = res.game_minutes()
-    return "10-minute games played" if abs(minutes - 10) < 1e-9 else f"games played ({minutes:g}-minute games)"
+    return "10-minute games played" if abs(minutes - 10) < 1e-9 else \
+        f"games played ({game_length_text(minutes)} games)"
+
+
+def paper_figure(res: LeagueResults) -> str | None:
+    """"fig2a" / "fig2b" when the league says (its paper_figure key) that it is that figure of the paper."""
+    return getattr(res.league, "paper_figure", None)
+
+
+def rate(num: float, den: float, digits: int = 1) -> str:
+    """A share with what it is made of: "6437/9967 = 64.6 %" ("0/0: none" without a denominator)."""
+    num, den = int(num), int(den)
+    if den <= 0:
+        return f"{num}/{den}: none"
+    return f"{num}/{den} = {100.0 * num / den:.{digits}f} %"
 
 
 def cumulative_goals_figure(res: LeagueResults, phase: str = "training") -> Figure:
@@ -178,7 +204,10 @@ def cumulative_goals_figure(res: LeagueResults, phase: str = "training") -> Figu
             ax.plot(x, home, color=HOME_COLOR, alpha=alpha, lw=1.6, label=f"{info.home} r{info.run:03d}")
             ax.plot(x, away, color=AWAY_COLOR, alpha=alpha, lw=1.6, ls="--", label=f"{info.away} r{info.run:03d}")
         info = runs[0]
-        _mark_breakpoints(ax, res, (info.home, info.away), n_max)
+        if paper_figure(res) == "fig2a":
+            _mark_paper_breakpoints(ax, n_max)
+        else:
+            _mark_breakpoints(ax, res, (info.home, info.away), n_max)
         totals = np.array([[sum(g["home_goals"] for g in i.games.get(phase, [])),
                             sum(g["away_goals"] for g in i.games.get(phase, []))] for i in runs])
         score = (f"{totals[0, 0]}-{totals[0, 1]}" if len(runs) == 1 else
@@ -191,8 +220,24 @@ def cumulative_goals_figure(res: LeagueResults, phase: str = "training") -> Figu
         _whole_ticks(ax)
         ax.grid(alpha=0.3)
         ax.legend(ax.lines[:2], [f"{info.home} (home)", f"{info.away} (away)"], loc="upper left", fontsize=9)
-    fig.suptitle(f"{res.league.name}: cumulative goals over the {phase} games (Fig. 2(a))")
+    label = " (the paper's Fig. 2(a); dotted: its exploration breakpoints)" if paper_figure(res) == "fig2a" else ""
+    fig.suptitle(f"{res.league.name}: cumulative goals over the {phase} games{label}")
     return fig
+
+
+def _mark_paper_breakpoints(ax, n_max: int) -> None:
+    """The paper's schedule (1 -> .5 at game 40 -> .1 at 80 -> .01 at 120), as Fig. 2(a) describes it."""
+    ticks, labels = [], []
+    for game, value in PAPER_SCHEDULE[1:]:
+        if 0 < game <= n_max:
+            line = ax.axvline(game, color="0.35", ls=":", lw=1.2)
+            line.set_gid(f"breakpoint paper {game:g}")
+            ticks.append(game)
+            labels.append(f"ε={value:g}")
+    if ticks:
+        top = ax.secondary_xaxis("top")
+        top.set_xticks(ticks, labels=labels)
+        top.tick_params(labelsize=8, length=3)
 
 
 def _mark_breakpoints(ax, res: LeagueResults, teams, n_max: int) -> None:
@@ -240,7 +285,8 @@ def scores_figure(res: LeagueResults, phase: str = "evaluation") -> Figure:
         final = np.array([[s[1][-1], s[2][-1]] for s in series], float)
         spread = "" if len(runs) == 1 else (f" (mean of {len(runs)}; {final[:, 0].min():g}-{final[:, 0].max():g} / "
                                             f"{final[:, 1].min():g}-{final[:, 1].max():g})")
-        ax.set_title(f"(b.{k + 1}) {info.home} {_goals(final[:, 0].mean())} - {_goals(final[:, 1].mean())} "
+        panel = f"(b.{k + 1}) " if paper_figure(res) == "fig2b" else ""
+        ax.set_title(f"{panel}{info.home} {_goals(final[:, 0].mean())} - {_goals(final[:, 1].mean())} "
                      f"{info.away}{spread}", fontsize=10)
         ax.set_xlabel(f"{phase} games played")
         ax.set_ylabel("cumulative goals")
@@ -249,7 +295,82 @@ def scores_figure(res: LeagueResults, phase: str = "evaluation") -> Figure:
         _whole_ticks(ax)
         ax.grid(alpha=0.3)
         ax.legend(loc="upper left", fontsize=9)
-    fig.suptitle(f"{res.league.name}: cumulative scores over the {phase} games (Fig. 2(b))")
+    label = " (the paper's Fig. 2(b) configurations)" if paper_figure(res) == "fig2b" else ""
+    fig.suptitle(f"{res.league.name}: cumulative scores over the {phase} games{label}")
+    return fig
+
+
+# The paper's Fig. 2(b): the learner's and the switching team's goals over the 40 test games, where the
+# text gives them (section 4), and what it says of the others.
+PAPER_FIG2B = (
+    ("b.1", "|U| = 1", (127, 139), "loses 139-127"),
+    ("b.2", "e = DT, |W| = 1", (172, 113), "wins 172-113"),
+    ("b.3", "e = DT, W = U", None, "between (b.1) and (b.2)"),
+    ("b.4", "e = rand, |W| = 2", None, "noticeably worse than DT"),
+    ("b.5", "e = heur", None, "worse than DT"),
+)
+
+
+def fig2b_scores(res: LeagueResults, phase: str = "evaluation") -> list[dict]:
+    """Per pairing of a Fig. 2(b) league, (b.1) to (b.5) in its order: the final scores of every repeat
+    over the phase ("for", "against": arrays over repeats), the number of games, and the paper's entry."""
+    out = []
+    for k, runs in enumerate(res.pairings()):
+        n = min(len(i.games.get(phase, [])) for i in runs)
+        scores = np.array([[sum(g["home_goals"] for g in i.games.get(phase, [])[:n]),
+                            sum(g["away_goals"] for g in i.games.get(phase, [])[:n])] for i in runs], float)
+        out.append({"panel": PAPER_FIG2B[k] if k < len(PAPER_FIG2B) else (f"b.{k + 1}", "", None, ""),
+                    "home": runs[0].home, "away": runs[0].away, "games": n, "repeats": len(runs),
+                    "for": scores[:, 0], "against": scores[:, 1]})
+    return out
+
+
+def fig2b_figure(res: LeagueResults, phase: str = "evaluation") -> Figure:
+    """Fig. 2(b) as the paper drew it: per configuration, grouped bars of the learner's and the opponent's
+    goals over the test games, ours (the mean over repeats; whiskers from the lowest to the highest
+    repeat, a dot per repeat) beside the paper's (hatched) where its text gives them. Bars carry gids
+    ``"ours for b.1"``, ``"paper against b.2"``, ..."""
+    rows = fig2b_scores(res, phase)
+    if not rows or not rows[0]["games"]:
+        raise ResultsError(f"{res.out}: no {phase} games (the league has not reached its test games)")
+    fig = _figure(12.8, 4.8, 1, top_in=0.8)
+    ax = fig.add_subplot(1, 1, 1)
+    width = 0.2
+    for k, row in enumerate(rows):
+        label, config, paper, text = row["panel"]
+        for j, (side, color) in enumerate((("for", HOME_COLOR), ("against", AWAY_COLOR))):
+            vals = row[side]
+            x = k + (2 * j - 1.5) * width
+            bar = ax.bar(x, vals.mean(), width, color=color, alpha=0.85,
+                         label=None if k else f"ours: {'learner' if j == 0 else 'opponent'}")[0]
+            bar.set_gid(f"ours {side} {label}")
+            if len(vals) > 1:
+                ax.errorbar(x, vals.mean(), yerr=[[vals.mean() - vals.min()], [vals.max() - vals.mean()]],
+                            color="0.15", capsize=3, lw=1)
+                ax.plot(np.full(len(vals), x), vals, "o", ms=3, color="0.15", alpha=0.6)
+            ax.annotate(_goals(vals.mean()), (x, vals.max() if len(vals) > 1 else vals.mean()), ha="center",
+                        va="bottom", fontsize=8, xytext=(0, 2), textcoords="offset points")
+            xp = k + (2 * j - 0.5) * width
+            if paper is not None:
+                pb = ax.bar(xp, paper[j], width, color="white", edgecolor=color, hatch="///", lw=1.2,
+                            label=None if k else f"paper: {'learner' if j == 0 else 'opponent'}")[0]
+                pb.set_gid(f"paper {side} {label}")
+                ax.annotate(f"{paper[j]}", (xp, paper[j]), ha="center", va="bottom", fontsize=8, xytext=(0, 2),
+                            textcoords="offset points")
+        if paper is None:
+            for j in (0, 1):
+                ax.annotate("paper: no number" if j else f"paper: {text}", (k + (2 * j - 0.5) * width, 0),
+                            xytext=(0, 4), textcoords="offset points", ha="center", va="bottom", fontsize=7,
+                            color="0.35", rotation=90)
+    ax.set_xticks(range(len(rows)), [f"({r['panel'][0]}) {r['panel'][1]}\n{r['home']}" for r in rows], fontsize=9)
+    ax.set_ylabel(f"goals over the {rows[0]['games']} {phase} games")
+    ax.set_ylim(0, max(ax.get_ylim()[1], 1.0) * 1.08)
+    ax.grid(axis="y", alpha=0.3)
+    ax.legend(loc="upper left", fontsize=8, ncol=2)
+    reps = rows[0]["repeats"]
+    spread = f"mean of {reps} runs, whiskers from the lowest to the highest" if reps > 1 else "one run"
+    fig.suptitle(f"{res.league.name}: Fig. 2(b) as the paper drew it: goals over the {rows[0]['games']} test games "
+                 f"after training, against {rows[0]['away']} (ours: {spread}; hatched: the paper's)", fontsize=10)
     return fig
 
 
@@ -350,8 +471,12 @@ def _stat_series(info: RunInfo, team: str, key: str) -> np.ndarray:
 
 
 def action_summary(info: RunInfo, team: str, phase: str = "evaluation") -> dict:
-    """The paper's checks of section 4 over one phase: forward actions chosen / available (after the
-    filter), and the share of action options filtered out; also the decisions where all were."""
+    """The paper's checks of section 4 over one phase: the forward actions chosen from B(s) / the times
+    they were in B(s) (after the filter), and the share of action options filtered out; also the
+    decisions where all were filtered out, and the choices made then (``chosen_empty``: counted apart,
+    never in the forward share, so no share exceeds 1). A folder written before ``chosen_empty``
+    existed counted those choices in ``chosen``: its forward share is then unknown (nan) whenever some
+    B(s) was empty, and ``forward_chosen`` is None."""
     side = _side(info, team)
     games = info.games.get(phase, [])
     if not games:
@@ -362,16 +487,38 @@ def action_summary(info: RunInfo, team: str, phase: str = "evaluation") -> dict:
     avail = np.sum([s["available"] for s in st], axis=0)
     chosen = np.sum([s["chosen"] for s in st], axis=0)
     filtered = np.sum([s["filtered"] for s in st], axis=0)
+    all_filtered = int(sum(s["all_filtered"] for s in st))
+    separate = all("chosen_empty" in s for s in st)
+    empty = np.sum([s["chosen_empty"] for s in st], axis=0) if separate else np.zeros_like(chosen)
     fwd = list(st[0].get("forward_actions", [0, 1, 2]))
     decisions = int(sum(s["decisions"] for s in st))
     options = len(avail) * decisions                  # docs/league.md: sum(filtered) / (|A| decisions)
+    known = separate or all_filtered == 0
+    f_chosen, f_avail = int(chosen[fwd].sum()), int(avail[fwd].sum())
     return {"phase": phase, "games": len(games), "decisions": decisions,
-            "forward_actions": fwd, "forward_chosen": int(chosen[fwd].sum()),
-            "forward_available": int(avail[fwd].sum()),
-            "forward_share": float(chosen[fwd].sum() / avail[fwd].sum()) if avail[fwd].sum() else float("nan"),
+            "reinforcements": int(sum(s.get("reinforcements", 0) for s in st)),
+            "forward_actions": fwd, "forward_chosen": f_chosen if known else None,
+            "forward_available": f_avail,
+            "forward_share": f_chosen / f_avail if known and f_avail else float("nan"),
             "options": options, "filtered": int(filtered.sum()),
             "filtered_share": float(filtered.sum() / options) if options else float("nan"),
-            "all_filtered": int(sum(s["all_filtered"] for s in st))}
+            "all_filtered": all_filtered,
+            "all_filtered_share": all_filtered / decisions if decisions else float("nan"),
+            "chosen_empty": int(empty.sum()) if separate else None,
+            "chosen_empty_forward": int(empty[fwd].sum()) if separate else None}
+
+
+def summary_line(s: dict) -> str:
+    """action_summary as one line, every share with its numerator and denominator."""
+    if s["forward_chosen"] is None:
+        fwd = (f"forward actions chosen from B(s): unknown ({s['forward_available']} times available; this folder "
+               f"counts the {s['all_filtered']} choices from an empty B(s) with them)")
+    else:
+        fwd = f"forward actions chosen {rate(s['forward_chosen'], s['forward_available'])} of the times available"
+    empty = "" if s["chosen_empty"] is None else \
+        f" (then chosen from all: {s['chosen_empty_forward']} of {s['chosen_empty']} forward)"
+    return (f"{fwd}; action options filtered {rate(s['filtered'], s['options'])}; all filtered in "
+            f"{rate(s['all_filtered'], s['decisions'])} of the decisions{empty}")
 
 
 def actions_figure(res: LeagueResults, info: RunInfo, team: str) -> Figure:
@@ -379,6 +526,10 @@ def actions_figure(res: LeagueResults, info: RunInfo, team: str) -> Figure:
     not in W). Line labels: ``"<panel> a<k>"``; evaluation games shaded."""
     series = {k: _stat_series(info, team, k) for k in ("available", "chosen", "filtered")}
     n_games, n_actions = series["available"].shape
+    try:
+        empty = _stat_series(info, team, "chosen_empty")
+    except ValueError:           # a folder written before the count existed
+        empty = None
     spec, _ = _learner_config(res, team)
     labels = _action_labels(spec, n_actions)
     fig = _figure(15.0, 4.2, 1, top_in=0.85)
@@ -387,6 +538,12 @@ def actions_figure(res: LeagueResults, info: RunInfo, team: str) -> Figure:
     for ax, (name, s) in zip(axes, series.items()):
         for a in range(n_actions):
             ax.plot(x, s[:, a], color=f"C{a % 10}", lw=1.2, label=f"{name} a{a}")
+        if name == "chosen" and empty is not None and empty.any():
+            for a in range(n_actions):
+                ax.plot(x, empty[:, a], color=f"C{a % 10}", lw=0.8, ls=":", label=f"chosen_empty a{a}")
+            name = "chosen (dotted: from an empty B(s))"
+        elif name == "chosen":
+            name = "chosen from B(s)"
         ax.set_title(f"{name} per game", fontsize=10)
         ax.set_xlabel("games played")
         ax.grid(alpha=0.3)
@@ -396,11 +553,7 @@ def actions_figure(res: LeagueResults, info: RunInfo, team: str) -> Figure:
     axes[2].legend(axes[2].lines[:n_actions], labels, fontsize=8, loc="upper right")
     title = f"{team} in run r{info.run:03d} ({info.home} vs {info.away}): actions available, chosen, filtered"
     phase = "evaluation" if "evaluation" in info.games else "training"
-    s = action_summary(info, team, phase)
-    if s["forward_available"]:
-        title += (f"\n{phase}: forward actions chosen {s['forward_chosen']}/{s['forward_available']} = "
-                  f"{100 * s['forward_share']:.1f}% of the times available; {100 * s['filtered_share']:.1f}% of "
-                  f"action options filtered; all filtered in {s['all_filtered']} of {s['decisions']} decisions")
+    title += f"\n{phase}: {summary_line(action_summary(info, team, phase))}"
     fig.suptitle(title, fontsize=10)
     return fig
 

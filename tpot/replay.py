@@ -243,6 +243,11 @@ def rcg_frames(rep: Replay) -> dict:
     return {"ball": ball, "pos": pos, "body": body, "neck": neck}
 
 
+# The core's 0 means "no limit"; a monitor reads the header's maxima as limits, so the log writes the 4.x
+# server's value instead: 32 m/cycle for both (server.conf of version 4.06), which no ball or player reaches.
+UNLIMITED_SPEED_MAX = 32.0
+
+
 def write_rcg(rep: Replay, path: str | os.PathLike) -> Path:
     """Writes the replay as an rcssserver text game log (ULG5); see the module's doc for the frame."""
     path = Path(path)
@@ -252,16 +257,18 @@ def write_rcg(rep: Replay, path: str | os.PathLike) -> Path:
     names = [_rcg_name(n) for n in rep.teams]
     goalies = rep.meta.get("goalies", [0, 0])
     half_time_s = p["half_cycles"] * p["cycle_ms"] / 1000.0
+    player_speed_max, ball_speed_max = (float(p[k]) if p[k] > 0 else UNLIMITED_SPEED_MAX
+                                        for k in ("player_speed_max", "ball_speed_max"))
     server = {"goal_width": p["goal_width"], "ball_size": p["ball_size"], "player_size": p["player_size"],
               "kickable_margin": p["kickable_margin"], "catchable_area_l": p["catchable_area_l"],
               "catchable_area_w": p["catchable_area_w"], "ball_decay": p["ball_decay"],
               "player_decay": p["player_decay"], "stamina_max": p["stamina_max"],
-              "stamina_inc_max": p["stamina_inc_max"], "player_speed_max": p["player_speed_max"],
-              "ball_speed_max": p["ball_speed_max"], "visible_angle": p["visible_angle"],
+              "stamina_inc_max": p["stamina_inc_max"], "player_speed_max": player_speed_max,
+              "ball_speed_max": ball_speed_max, "visible_angle": p["visible_angle"],
               "visible_distance": p["visible_distance"], "half_time": half_time_s,
               "nr_normal_halfs": p["halves"], "simulator_step": p["cycle_ms"],
               "offside_active_area_size": 2.5, "use_offside": p["offside"]}
-    player_type = {"id": 0, "player_speed_max": p["player_speed_max"], "stamina_inc_max": p["stamina_inc_max"],
+    player_type = {"id": 0, "player_speed_max": player_speed_max, "stamina_inc_max": p["stamina_inc_max"],
                    "player_decay": p["player_decay"], "inertia_moment": p["inertia_moment"],
                    "dash_power_rate": p["dash_power_rate"], "player_size": p["player_size"],
                    "kickable_margin": p["kickable_margin"], "kick_rand": p["kick_rand"], "extra_stamina": 0,

@@ -25,7 +25,7 @@ GOAL, KICK_IN, CORNER_KICK, GOAL_KICK = (_core.MODE[k] for k in ("goal", "kick_i
 
 @dataclass(frozen=True)
 class RewardConfig:
-    """t_lim (cycles), phi, and r_o of Fig. 1(b) (reconstructed: see shared/research/domain.md section 2).
+    """t_lim (cycles), phi, and r_o of Fig. 1(b) (reconstructed: docs/reconstructions.md).
 
     q_max is the reward of an immediate goal (r_o of a goal for); a goal against gives -q_max. Corner kicks
     and goal kicks give +-corner / +-goal_kick by who gets them; a kick-in gives kick_in_own_end at our end

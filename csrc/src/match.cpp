@@ -7,7 +7,7 @@ namespace tp {
 
 namespace {
 
-// 4-3-3 for the team attacking +x (domain.md section 2): GK; D left..right; M; F.
+// 4-3-3 for the team attacking +x (docs/reconstructions.md): GK; D left..right; M; F.
 const float kFormation433[TP_TEAM_SIZE][2] = {
     {-50, 0}, {-35, 20}, {-35, 7}, {-35, -7}, {-35, -20}, {-10, 20}, {-10, 0}, {-10, -20},
     {20, 20}, {20, 0}, {20, -20}};

@@ -15,7 +15,8 @@ from pathlib import Path
 
 from .config import load_league
 from .executors import EXECUTORS, ExecutorError
-from .tournament import LeagueError, RunFailed, default_out, describe_plan, plan, play_league, report
+from .tournament import (LeagueError, RunFailed, default_out, describe_plan, plan, play_league, report,
+                         schedule_warnings)
 from .yamlio import ConfigError
 
 PROG = "tpot-tournament"
@@ -93,6 +94,8 @@ def main(argv=None) -> int:
         return 2
     if args.dry_run:
         print(describe_plan(league))
+        for line in schedule_warnings(league):
+            print(f"{PROG}: {line}", file=sys.stderr)
         return 0
     n_runs = len(plan(league))
     executor = "ray" if args.address else args.executor

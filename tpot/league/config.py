@@ -36,13 +36,16 @@ from typing import Any, Sequence
 
 from .. import _core
 from ..match import make_params
+from ..reward import RewardConfig
 from ..teams import TEAM_KINDS
 from . import kinds as _kinds  # noqa: F401 - registers the frozen kind and the built-in kinds' rules
 from .fields import RULES, Context, KindRules, coerce, got, required, settable_fields, to_plain
 from .yamlio import ConfigError, Loc, YDict, YList, display_path, parse_yaml, read_yaml, suggest
 
 LEAGUE_KEYS = ("name", "description", "seed", "preset", "game_cycles", "physics", "teams", "phases", "pairings",
-               "repeats", "replays")
+               "repeats", "replays", "paper_figure")
+R_O_DEFAULTS = {k: getattr(RewardConfig(), k) for k in _kinds.R_O_NAMES}   # what an r_o entry left out is
+PAPER_FIGURES = ("fig2a", "fig2b")         # the paper's figures a league reproduces (its report draws them so)
 TEAM_META_KEYS = ("kind", "include", "description")
 PHASES = {"training": True, "evaluation": False}       # phase -> learning on; played in this order
 PHASE_KEYS = ("games",)
@@ -100,6 +103,7 @@ class League:
     inputs: dict = field(default_factory=dict)  # files the league reads (frozen tables): path -> sha256
     replays: dict = field(default_factory=dict)  # games to record: phase -> game indices, "runs" -> run
                                                  # indices or None (every run); {} records nothing
+    paper_figure: str | None = None            # "fig2a" / "fig2b": the league is that figure of the paper
 
     def params_overrides(self) -> dict:
         """The physics overrides a game is played with, game length included."""
@@ -122,8 +126,13 @@ class League:
         else:
             d["pairings"] = {"pairs": [list(p) for p in pr.pairs], "sides": pr.sides}
         d["teams"] = {t.name: {"kind": t.kind, **to_plain(t.fields)} for t in self.teams.values()}
+        for t in d["teams"].values():
+            if "r_o" in t:          # name -> value, every entry (reward.RewardConfig's defaults filled in)
+                t["r_o"] = {**R_O_DEFAULTS, **dict(t["r_o"])}
         if self.replays:            # only when set: the fingerprint of a league without it is unchanged
             d["replays"] = {k: (None if v is None else list(v)) for k, v in self.replays.items()}
+        if self.paper_figure:
+            d["paper_figure"] = self.paper_figure
         return d
 
     def recorded_games(self, run: int) -> dict:
@@ -135,7 +144,9 @@ class League:
 
     def config_sha256(self) -> str:
         """A fingerprint of what decides the results: the resolved league and the files it reads."""
-        blob = json.dumps({"league": self.resolved(), "inputs": self.inputs}, sort_keys=True)
+        league = self.resolved()
+        league.pop("paper_figure", None)   # how the report draws the league, not what it plays
+        blob = json.dumps({"league": league, "inputs": self.inputs}, sort_keys=True)
         return hashlib.sha256(blob.encode()).hexdigest()
 
 
@@ -154,7 +165,7 @@ def load_league(path: str | Path, sets: Sequence[str] = (), seed: int | None = N
         raise ConfigError(Loc(shown, 1), "league", "the league plays no games: the file is empty")
     if not isinstance(doc, YDict):
         raise ConfigError(Loc(shown, 1), "league", f"must be a mapping of {', '.join(LEAGUE_KEYS)}, got {got(doc)}")
-    apply_sets(doc, sets)
+    apply_sets(doc, sets, path.resolve().parent)
     if seed is not None:
         doc["seed"] = seed
         doc.key_locs["seed"] = doc.value_locs["seed"] = Loc("--seed", 1)
@@ -181,9 +192,32 @@ def load_league(path: str | Path, sets: Sequence[str] = (), seed: int | None = N
     if not 1 <= repeats <= MAX_REPEATS:
         raise ConfigError(doc.value_loc("repeats"), "repeats", f"must be within [1, {MAX_REPEATS}], got {repeats}")
     replays = _replays(doc, phases, pairings, repeats)
+    paper_figure = _paper_figure(doc, phases, pairings)
     return League(name=name, description=description, file=shown, seed=league_seed, preset=preset,
                   game_cycles=game_cycles, physics=physics, teams=teams, phases=phases, pairings=pairings,
-                  repeats=repeats, inputs=inputs, replays=replays)
+                  repeats=repeats, inputs=inputs, replays=replays, paper_figure=paper_figure)
+
+
+def _paper_figure(doc: YDict, phases: tuple, pairings: Pairings) -> str | None:
+    """paper_figure: fig2a (the pairs learn in a training phase) or fig2b (five pairs, (b.1) to (b.5) in
+    the paper's order, each with an evaluation phase)."""
+    fig = _take(doc, "paper_figure", str, "league", None)
+    if fig is None:
+        return None
+    loc = doc.value_loc("paper_figure")
+    if fig not in PAPER_FIGURES:
+        raise ConfigError(loc, "paper_figure", f"must be one of {', '.join(PAPER_FIGURES)}, got {got(fig)}"
+                                               f"{suggest(fig, PAPER_FIGURES)}")
+    names = {p.name for p in phases}
+    if fig == "fig2a" and "training" not in names:
+        raise ConfigError(loc, "paper_figure", "fig2a plots training games: the league has no training phase")
+    if fig == "fig2b":
+        if "evaluation" not in names:
+            raise ConfigError(loc, "paper_figure", "fig2b plots the test games: the league has no evaluation phase")
+        if pairings.mode != "pairs" or len(pairings.pairs) != 5 or pairings.sides != "one":
+            raise ConfigError(loc, "paper_figure", "fig2b needs pairings.pairs of five [learner, opponent] pairs, "
+                                                   "(b.1) to (b.5) in the paper's order, sides: one")
+    return fig
 
 
 def _default_name(path: Path) -> str:
@@ -555,12 +589,12 @@ def _pairings(doc: YDict, teams: dict) -> Pairings:
 
 # ---- --set KEY=VALUE -----------------------------------------------------------------------------
 
-def apply_sets(doc: YDict, sets: Sequence[str]) -> None:
+def apply_sets(doc: YDict, sets: Sequence[str], base_dir: Path | None = None) -> None:
     """Applies ``KEY=VALUE`` overrides to a league document before validation. KEY is a dotted path
     (``phases.training.games``, ``teams.learner.alpha``, list items by index); VALUE is YAML. Setting a
     key inside a team given by its file turns it into ``{include: FILE, KEY: VALUE}``. Relative paths in
-    a VALUE start from the working directory."""
-    cwd = Path.cwd()
+    a VALUE start from `base_dir`, the league file's folder, as the paths written in the file do."""
+    cwd = base_dir or doc.base_dir
     for i, item in enumerate(sets, 1):
         loc = Loc("--set", i)
         key, sep, text = item.partition("=")

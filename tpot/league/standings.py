@@ -109,7 +109,9 @@ class Row:
 
 
 def standings(records: Iterable[dict], phase: str) -> list[Row]:
-    """The table of one phase, best first: points, then goal difference, goals for, name."""
+    """The table of one phase, best first: by points, then goal difference, goals for, name, when every
+    team played as many games; otherwise (e.g. one opponent of several learners) by score per game, then
+    goal difference per game, goals for per game, name (see :func:`ranked_by_score`)."""
     rows: dict[str, Row] = {}
     for r in records:
         if r["phase"] != phase:
@@ -117,7 +119,18 @@ def standings(records: Iterable[dict], phase: str) -> list[Row]:
         h, a = r["home"], r["away"]
         rows.setdefault(h, Row(h)).add(r["home_goals"], r["away_goals"])
         rows.setdefault(a, Row(a)).add(r["away_goals"], r["home_goals"])
+    if ranked_by_score(rows.values()):
+        return sorted(rows.values(), key=lambda x: (-x.score, -x.goal_diff / x.games, -x.goals_for / x.games, x.team))
     return sorted(rows.values(), key=lambda x: (-x.points, -x.goal_diff, -x.goals_for, x.team))
+
+
+def ranked_by_score(rows: Iterable[Row]) -> bool:
+    """Whether a table ranks by score per game: its teams played different numbers of games, so points
+    (which grow with games played) would favour the team that played most."""
+    return len({r.games for r in rows}) > 1
+
+
+RANKING_NOTE = "ranked by score per game (W + D/2) / games: the teams played different numbers of games"
 
 
 def phases_played(records: Iterable[dict]) -> list[str]:
@@ -151,7 +164,7 @@ def format_standings(records: list[dict], phase: str) -> str:
     """The printed table of one phase."""
     rows = standings(records, phase)
     width = max([4] + [len(r.team) for r in rows])
-    lines = [f"{phase} standings",
+    lines = [f"{phase} standings" + (f" ({RANKING_NOTE})" if ranked_by_score(rows) else ""),
              f"  {'#':>2}  {'team':<{width}}  {'games':>5}  {'W':>4} {'D':>4} {'L':>4}  {'GF':>5} {'GA':>5}  "
              f"{'pts':>5}  {'score':>5}  {'Elo':>6} {'± 95%':>7}"]
     for rank, r in enumerate(rows, 1):

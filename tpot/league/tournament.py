@@ -19,6 +19,7 @@ Folder layout (docs/league.md):
     manifest.json          package version, seed, command line, counts, status, sessions
     checkpoints/RUN.json   resume state (internal)
     replays/RUN/PHASE-gGAME.replay.npz   the games the league's replays key records (tpot.league.replays)
+    report.html, report/   the report page and its figures, written when the league ends (tpot.report)
 """
 
 from __future__ import annotations
@@ -39,6 +40,7 @@ import numpy as np
 import yaml
 
 from .. import __version__
+from ..learner import Schedule
 from .config import League
 from .executors import execute
 from .results import (MANIFEST_FILE, RESULTS_FILE, RESULTS_SCHEMA, Journal, ResultsError, drop_partial_line,
@@ -130,6 +132,11 @@ def describe_plan(league: League) -> str:
     for t in league.teams.values():
         lines.append(f"  {t.name:<{width}}  {t.kind:<10} {_team_summary(t)}" +
                      (f"  [{t.source}]" if t.source else ""))
+    schedules = [(t.name, t.spec) for t in league.teams.values() if getattr(t.spec, "schedule", None)]
+    if schedules:
+        lines.append("exploration schedules (by training game; piecewise linear, constant after the last point):")
+        for name, spec in schedules:
+            lines.append(f"  {name:<{width}}  {_schedule_text(spec)}")
     pr = league.pairings
     how = (f"round robin of {len(pr.teams)} teams" if pr.mode == "round_robin" else f"{len(pr.pairs)} pairs") + \
           (", both sides" if pr.sides == "both" else "")
@@ -138,6 +145,29 @@ def describe_plan(league: League) -> str:
     for r in runs:
         lines.append(f"  r{r.index:03d}  pairing {r.pairing:<3} repeat {r.repeat:<3} {r.home:>{w2}} vs {r.away}")
     return "\n".join(lines)
+
+
+def _schedule_text(spec) -> str:
+    symbol = "T" if getattr(spec, "exploration", "epsilon") == "boltzmann" else "eps"
+    what = "temperature" if symbol == "T" else "probability of a random action"
+    return f"{symbol} ({what}) " + " -> ".join(f"{v:g} at game {g:g}" for g, v in spec.schedule)
+
+
+def schedule_warnings(league: League) -> list[str]:
+    """One line per learner whose schedule changes after the league's last training game."""
+    training = sum(p.games for p in league.phases if p.learning)
+    out = []
+    for t in league.teams.values():
+        sched = getattr(t.spec, "schedule", None)
+        if not sched or getattr(t.spec, "frozen_from", None):
+            continue
+        beyond = [g for g, _ in sched if g > training]
+        if beyond:
+            reached = Schedule(tuple(sched))(training)
+            out.append(f"warning: team {t.name}: its schedule's breakpoints at game{'s' * (len(beyond) > 1)} "
+                       f"{', '.join(f'{g:g}' for g in beyond)} lie beyond the league's {training} training games: "
+                       f"training ends at {reached:g}, not {sched[-1][1]:g} (set teams.{t.name}.schedule)")
+    return out
 
 
 def _team_summary(t) -> str:
@@ -335,7 +365,18 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
         session.update(status=status, elapsed_s=round(elapsed, 3))
         manifest["status"] = status
         write_atomic(out / MANIFEST_FILE, json.dumps(manifest, indent=1) + "\n")
+    if status in ("complete", "incomplete"):
+        _write_report(out, log)
     return Outcome(out, all_records, played, total, elapsed)
+
+
+def _write_report(out: Path, log: Callable[[str], None]) -> None:
+    """report.html (tpot.report); a page that cannot be drawn costs the league nothing but a line."""
+    from ..report import write_report          # the page draws with tpot.plots, which reads tpot.league
+    try:
+        write_report(out)
+    except Exception as e:  # noqa: BLE001 - the results are written; say why the page is not
+        log(f"report: {out / 'report.html'} not written: {type(e).__name__}: {e} (python tools/report.py {out})")
 
 
 def _progress(total: int, done: int, name: str, enabled: bool):
@@ -351,6 +392,7 @@ def report(outcome: Outcome) -> str:
     parts = [format_standings(recs, phase) for phase in phases_played(recs)]
     parts.append(format_run_scores(recs))
     rate = outcome.played / outcome.elapsed_s if outcome.elapsed_s > 0 else 0.0
+    page = outcome.out / "report.html"
     parts.append(f"{outcome.played} games played in {outcome.elapsed_s:.1f} s ({rate:.2f} games/s); "
-                 f"results in {outcome.out}/")
+                 f"results in {outcome.out}/" + (f", the report in {page}" if page.is_file() else ""))
     return "\n\n".join(parts)

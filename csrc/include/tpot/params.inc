@@ -7,7 +7,7 @@
  * Speed and acceleration maxima of 0 mean "unlimited", as in the servers of the paper's era.
  * The list is included by tpot.h (to lay out tp_params) and by the library (defaults, ranges and the
  * table that the Python binding reads), so a parameter is added in exactly one place.
- * Sources: rcssserver serverparam.cpp / player_param.cpp; see shared/research/domain.md section 3.
+ * Sources: rcssserver serverparam.cpp / player_param.cpp; docs/reconstructions.md lists the main ones.
  */
 
 /* ---- pitch ---- */
