@@ -215,6 +215,15 @@ def test_a_running_league_gets_a_partial_page(league_dir, tmp_path):
     assert (r.returncode, r.stderr) == (2, f"report.py: error: {tmp_path / 'none'}: no such results folder\n")
 
 
+def test_resume_writes_the_page_again(league_dir, tmp_path):
+    out = tmp_path / "again"
+    shutil.copytree(league_dir, out, ignore=shutil.ignore_patterns("report*"))
+    outcome = play_league(load_league(league_dir.parent / "rep.yaml"), out, resume=True, progress=False,
+                          log=lambda s: None)
+    assert outcome.played == 0 and (out / "report.html").is_file()
+    assert 'data-partial="false"' in (out / "report.html").read_text()
+
+
 # ---- statistics that cannot mislead -------------------------------------------------------------------
 
 def test_choices_from_an_empty_B_are_counted_apart(league_dir):
@@ -237,10 +246,11 @@ def test_no_printed_or_plotted_share_exceeds_100_percent(league_dir):
     res = LeagueResults.load(league_dir)
     shares = []
     r = subprocess.run([sys.executable, str(ROOT / "tools" / "plot_learning.py"), str(league_dir), "-o",
-                        str(league_dir.parent / "plots"), "--formats", "png"], capture_output=True, text=True,
-                       timeout=300)
+                        str(league_dir.parent / "plots"), "--formats", "png", "--run", "1"], capture_output=True,
+                       text=True, timeout=300)
     assert r.returncode == 0, r.stderr
-    assert len(r.stdout.strip().splitlines()) == 8 + 4        # 8 figures, a summary line per learner and run
+    lines = r.stdout.strip().splitlines()
+    assert len(lines) == 3 and lines[2].startswith("r001 picky (evaluation, 2 games): forward actions chosen ")
     shares += PERCENT.findall(r.stdout)
     for info in res.runs():
         team = info.home
@@ -297,9 +307,10 @@ def test_fig2b_as_the_paper_drew_it(fig2b_dir):
     for k, team in enumerate(["tpot-u1", "tpot-dt-w1", "tpot-dt-wu", "tpot-rand-w2", "tpot-heur"]):
         ours = [sum(r["home_goals"] for r in records if r["home"] == team and r["phase"] == "evaluation" and
                     r["repeat"] == rep) for rep in (0, 1)]
-        assert bars[f"ours for b.{k + 1}"] == pytest.approx(np.mean(ours))
-    assert (bars["paper for b.1"], bars["paper against b.1"]) == (127, 139)
-    assert (bars["paper for b.2"], bars["paper against b.2"]) == (172, 113)
+        assert bars[f"ours for b.{k + 1}"] == pytest.approx(np.mean(ours) / 2)     # 2 test games: per game
+    # the paper's 40-game totals, per game beside ours
+    assert (bars["paper for b.1"], bars["paper against b.1"]) == (127 / 40, 139 / 40)
+    assert (bars["paper for b.2"], bars["paper against b.2"]) == (172 / 40, 113 / 40)
     assert not any(g.startswith("paper") and g.endswith(("b.3", "b.4", "b.5")) for g in bars)
     assert "Fig. 2(b)" in fig._suptitle.get_text()
     titles = [ax.get_title() for ax in scores_figure(res).axes]

@@ -325,52 +325,61 @@ def fig2b_scores(res: LeagueResults, phase: str = "evaluation") -> list[dict]:
     return out
 
 
+PAPER_TEST_GAMES = 40          # Fig. 2(b)'s scores are over 40 test games after 160 of training
+
+
 def fig2b_figure(res: LeagueResults, phase: str = "evaluation") -> Figure:
     """Fig. 2(b) as the paper drew it: per configuration, grouped bars of the learner's and the opponent's
     goals over the test games, ours (the mean over repeats; whiskers from the lowest to the highest
-    repeat, a dot per repeat) beside the paper's (hatched) where its text gives them. Bars carry gids
-    ``"ours for b.1"``, ``"paper against b.2"``, ..."""
+    repeat, a dot per repeat) beside the paper's (hatched) where its text gives them. With other than
+    the paper's 40 test games both are drawn per test game (the paper's totals / 40), so that the bars
+    compare. Bars carry gids ``"ours for b.1"``, ``"paper against b.2"``, ..."""
     rows = fig2b_scores(res, phase)
     if not rows or not rows[0]["games"]:
         raise ResultsError(f"{res.out}: no {phase} games (the league has not reached its test games)")
-    fig = _figure(12.8, 4.8, 1, top_in=0.8)
+    n = rows[0]["games"]
+    per_game = any(r["games"] != PAPER_TEST_GAMES for r in rows)
+    fig = _figure(12.8, 5.0, 1, top_in=0.95)
     ax = fig.add_subplot(1, 1, 1)
     width = 0.2
     for k, row in enumerate(rows):
         label, config, paper, text = row["panel"]
+        top = 0.0
         for j, (side, color) in enumerate((("for", HOME_COLOR), ("against", AWAY_COLOR))):
-            vals = row[side]
+            vals = row[side] / row["games"] if per_game else row[side]
+            top = max(top, float(vals.max()))
+            who = "learner" if j == 0 else "opponent"
             x = k + (2 * j - 1.5) * width
-            bar = ax.bar(x, vals.mean(), width, color=color, alpha=0.85,
-                         label=None if k else f"ours: {'learner' if j == 0 else 'opponent'}")[0]
+            bar = ax.bar(x, vals.mean(), width, color=color, alpha=0.85, label=None if k else f"ours: {who}")[0]
             bar.set_gid(f"ours {side} {label}")
             if len(vals) > 1:
                 ax.errorbar(x, vals.mean(), yerr=[[vals.mean() - vals.min()], [vals.max() - vals.mean()]],
                             color="0.15", capsize=3, lw=1)
                 ax.plot(np.full(len(vals), x), vals, "o", ms=3, color="0.15", alpha=0.6)
-            ax.annotate(_goals(vals.mean()), (x, vals.max() if len(vals) > 1 else vals.mean()), ha="center",
+            ax.annotate(f"{vals.mean():.2f}" if per_game else _goals(vals.mean()), (x, vals.max()), ha="center",
                         va="bottom", fontsize=8, xytext=(0, 2), textcoords="offset points")
-            xp = k + (2 * j - 0.5) * width
             if paper is not None:
-                pb = ax.bar(xp, paper[j], width, color="white", edgecolor=color, hatch="///", lw=1.2,
-                            label=None if k else f"paper: {'learner' if j == 0 else 'opponent'}")[0]
+                xp = k + (2 * j - 0.5) * width
+                value = paper[j] / PAPER_TEST_GAMES if per_game else paper[j]
+                pb = ax.bar(xp, value, width, color="white", edgecolor=color, hatch="///", lw=1.2,
+                            label=None if k else f"paper: {who}")[0]
                 pb.set_gid(f"paper {side} {label}")
-                ax.annotate(f"{paper[j]}", (xp, paper[j]), ha="center", va="bottom", fontsize=8, xytext=(0, 2),
-                            textcoords="offset points")
+                ax.annotate(f"{value:.2f}" if per_game else f"{paper[j]}", (xp, value), ha="center", va="bottom",
+                            fontsize=8, xytext=(0, 2), textcoords="offset points")
         if paper is None:
-            for j in (0, 1):
-                ax.annotate("paper: no number" if j else f"paper: {text}", (k + (2 * j - 0.5) * width, 0),
-                            xytext=(0, 4), textcoords="offset points", ha="center", va="bottom", fontsize=7,
-                            color="0.35", rotation=90)
+            ax.annotate(f"paper: {text}\n(no score given)", (k, top), xytext=(0, 16), textcoords="offset points",
+                        ha="center", va="bottom", fontsize=7.5, color="0.35")
     ax.set_xticks(range(len(rows)), [f"({r['panel'][0]}) {r['panel'][1]}\n{r['home']}" for r in rows], fontsize=9)
-    ax.set_ylabel(f"goals over the {rows[0]['games']} {phase} games")
-    ax.set_ylim(0, max(ax.get_ylim()[1], 1.0) * 1.08)
+    ax.set_ylabel(f"goals per {phase} game" if per_game else f"goals over the {n} {phase} games")
+    ax.set_ylim(0, max(ax.get_ylim()[1], 1.0) * 1.1)
     ax.grid(axis="y", alpha=0.3)
-    ax.legend(loc="upper left", fontsize=8, ncol=2)
+    ax.legend(loc="upper right", fontsize=8, ncol=2)
     reps = rows[0]["repeats"]
-    spread = f"mean of {reps} runs, whiskers from the lowest to the highest" if reps > 1 else "one run"
-    fig.suptitle(f"{res.league.name}: Fig. 2(b) as the paper drew it: goals over the {rows[0]['games']} test games "
-                 f"after training, against {rows[0]['away']} (ours: {spread}; hatched: the paper's)", fontsize=10)
+    spread = f"the mean of {reps} runs, whiskers from the lowest to the highest" if reps > 1 else "one run"
+    unit = (f"per test game: ours over {n} games, the paper's 40-game totals / 40" if per_game else
+            f"over the {n} test games")
+    fig.suptitle(f"{res.league.name}: Fig. 2(b) as the paper drew it, against {rows[0]['away']}: goals {unit}\n"
+                 f"ours: {spread}; hatched: the paper's (section 4 gives (b.1) and (b.2))", fontsize=10)
     return fig
 
 
@@ -515,7 +524,7 @@ def summary_line(s: dict) -> str:
                f"counts the {s['all_filtered']} choices from an empty B(s) with them)")
     else:
         fwd = f"forward actions chosen {rate(s['forward_chosen'], s['forward_available'])} of the times available"
-    empty = "" if s["chosen_empty"] is None else \
+    empty = "" if not s["chosen_empty"] else \
         f" (then chosen from all: {s['chosen_empty_forward']} of {s['chosen_empty']} forward)"
     return (f"{fwd}; action options filtered {rate(s['filtered'], s['options'])}; all filtered in "
             f"{rate(s['all_filtered'], s['decisions'])} of the decisions{empty}")
