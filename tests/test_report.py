@@ -250,7 +250,7 @@ def test_no_printed_or_plotted_share_exceeds_100_percent(league_dir):
                        text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     lines = r.stdout.strip().splitlines()
-    assert len(lines) == 3 and lines[2].startswith("r001 picky (evaluation, 2 games): forward actions chosen ")
+    assert len(lines) == 3 and lines[0].startswith("r001 picky (evaluation, 2 games): forward actions chosen ")
     shares += PERCENT.findall(r.stdout)
     for info in res.runs():
         team = info.home

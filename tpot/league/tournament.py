@@ -132,7 +132,8 @@ def describe_plan(league: League) -> str:
     for t in league.teams.values():
         lines.append(f"  {t.name:<{width}}  {t.kind:<10} {_team_summary(t)}" +
                      (f"  [{t.source}]" if t.source else ""))
-    schedules = [(t.name, t.spec) for t in league.teams.values() if getattr(t.spec, "schedule", None)]
+    schedules = [(t.name, t.spec) for t in league.teams.values()
+                 if getattr(t.spec, "schedule", None) and not getattr(t.spec, "frozen_from", None)]
     if schedules:
         lines.append("exploration schedules (by training game; piecewise linear, constant after the last point):")
         for name, spec in schedules:
@@ -372,8 +373,8 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
 
 def _write_report(out: Path, log: Callable[[str], None]) -> None:
     """report.html (tpot.report); a page that cannot be drawn costs the league nothing but a line."""
-    from ..report import write_report          # the page draws with tpot.plots, which reads tpot.league
     try:
+        from ..report import write_report      # the page draws with tpot.plots, which reads tpot.league
         write_report(out)
     except Exception as e:  # noqa: BLE001 - the results are written; say why the page is not
         log(f"report: {out / 'report.html'} not written: {type(e).__name__}: {e} (python tools/report.py {out})")
