@@ -58,8 +58,9 @@ a{color:#1f5fbf}
 .meta{color:#555;margin:2px 0}
 .banner{background:#fff4d6;border:1px solid #e0b84c;padding:8px 12px;margin:10px 0;border-radius:4px}
 .warn{background:#fde2e1;border:1px solid #d9534f;padding:8px 12px;margin:10px 0;border-radius:4px}
+.scroll{overflow-x:auto}
 table{border-collapse:collapse;margin:6px 0 12px;background:#fff}
-th,td{border:1px solid #dde1e7;padding:3px 8px;text-align:right;white-space:nowrap}
+th,td{border:1px solid #dde1e7;padding:3px 6px;text-align:right;white-space:nowrap}
 th{white-space:normal;vertical-align:bottom}
 th{background:#eef1f5}
 td.name,th.name{text-align:left}
@@ -110,7 +111,8 @@ def _mean_sd(values) -> str:
 def _table(head: list[str], rows: list[str], cls: str = "") -> str:
     ths = "".join(f'<th class="name">{h}</th>' if i == 0 or h in ("team", "run", "pairing") else f"<th>{h}</th>"
                   for i, h in enumerate(head))
-    return f'<table class="{cls}"><thead><tr>{ths}</tr></thead><tbody>{"".join(rows)}</tbody></table>'
+    return (f'<div class="scroll"><table class="{cls}"><thead><tr>{ths}</tr></thead><tbody>{"".join(rows)}</tbody>'
+            f'</table></div>')
 
 
 # ---- sections --------------------------------------------------------------------------------------
@@ -257,7 +259,7 @@ def _learning_section(res: LeagueResults, figures: dict) -> str:
             fwd = rate(sums["forward_chosen"], sums["forward_available"]) if sums["forward_chosen"] is not None \
                 else "unknown (an old folder: choices from an empty B(s) counted with them)"
             empty = "—" if sums["chosen_empty"] is None else \
-                f"{sums['chosen_empty']} ({sums['chosen_empty_forward']} forward)"
+                f"{sums['chosen_empty']} ({sums['chosen_empty_forward']})"
             body.append(f'<tr data-team="{_e(team)}" data-phase="{_e(phase)}"><td class="name">{_e(team)}</td>'
                         f'<td class="name">{_e(phase)}</td><td>{len([i for i in infos if phase in i.games])}</td>'
                         f'<td>{n}</td><td class="decisions">{sums["decisions"]}</td><td>{per}</td>'
@@ -266,7 +268,7 @@ def _learning_section(res: LeagueResults, figures: dict) -> str:
                         f'<td class="chosen-empty">{empty}</td></tr>')
     parts.append(_table(["team", "phase", "runs", "games", "decisions", "reinforcements per player per game",
                          "forward chosen / available", "options filtered / |A| × decisions",
-                         "empty B(s) / decisions", "chosen from an empty B(s)"], body, "learning"))
+                         "empty B(s) / decisions", "choices from an empty B(s) (forward)"], body, "learning"))
     for team, infos in teams.items():
         parts.append(f"<h3>{_e(team)}</h3>")
         for info in infos[:MAX_RUN_FIGURES]:
