@@ -17,7 +17,8 @@ and every link is relative. Sections:
   a league marked ``paper_figure``, the paper's Fig. 2(a) or Fig. 2(b) as the paper drew it);
 - **learning**: per learning team and phase, the paper's statistics of section 4 (reinforcements per
   player and game, forward actions chosen when available, options filtered, empty B(s)), each as
-  numerator / denominator; per run, its Q-values over games and actions available, chosen, filtered;
+  numerator / denominator; for its first run (:data:`MAX_RUN_FIGURES`), its Q-values over games and its
+  actions available, chosen and filtered;
 - **replays**, the **league as resolved** (``league.resolved.yaml``) and the **manifest**'s sessions.
 
 Numbers come from ``results.jsonl`` through :mod:`tpot.league`'s reading API; table cells carry
@@ -38,6 +39,8 @@ from .league.standings import RANKING_NOTE, ranked_by_score, run_scores, standin
 from .league.tournament import write_atomic
 from .plots import (LeagueResults, action_summary, actions_figure, cumulative_goals_figure, fig2b_figure,
                     fig2b_scores, game_length_text, learning_teams, paper_figure, q_figure, rate, scores_figure)
+from .replay import Replay
+from .replay_view import write_html
 
 __all__ = ["write_report", "REPORT_FILE", "ASSETS_DIR", "MAX_RUN_FIGURES"]
 
@@ -296,7 +299,6 @@ def _sum_summaries(summaries: list[dict]) -> dict | None:
 
 
 def _replays_section(out: Path, res: LeagueResults) -> str:
-    from .replay_view import write_html
     parts = ['<h2 id="replays">Recorded games</h2>']
     try:
         recs = list_recordings(out)
@@ -311,7 +313,6 @@ def _replays_section(out: Path, res: LeagueResults) -> str:
         rel = f"{ASSETS_DIR}/replays/{r['name']}.html"
         page = out / rel
         if not page.is_file() or page.stat().st_mtime < Path(r["path"]).stat().st_mtime:
-            from .replay import Replay
             page.parent.mkdir(parents=True, exist_ok=True)
             write_html(Replay.load(r["path"]), page, title=f"{res.league.name} {r['name']}")
         body.append(f'<tr><td class="name">r{r["run"]:03d}</td><td class="name">{_e(r["phase"])}</td>'
