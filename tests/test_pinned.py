@@ -3,7 +3,10 @@ fields aside), whatever is restructured in the core. The default run plays a sho
 same league file, teams, pairings, seed and phases, with 3 training games and 1 evaluation game of 600
 cycles per run (learning with heur and with |U| = 1, the random and the switching teams, frozen
 evaluation, every decision and outcome record path); `pytest -m slow` plays the full one. The hashes were
-recorded with the core of commit 7e3152f, before the core was split into server, senses and players."""
+recorded with the core of commit 7e3152f, before the core was split into server, senses and players, and
+taken again when the learners' statistics began to count choices from an empty B(s) apart (`chosen_empty`;
+with chosen + chosen_empty put back into `chosen`, the new results hash to the old pins exactly).
+Change them only in a commit that changes play, and say so there."""
 
 import hashlib
 import json
@@ -19,8 +22,8 @@ ROOT = Path(__file__).resolve().parents[1]
 QUICKSTART = ROOT / "tournaments" / "quickstart.yaml"
 TIMING_KEYS = {"seconds", "wall_s", "elapsed_s", "started", "finished", "time"}
 
-SHORT_SHA256 = "142dcc48cf945202c0926fb18990120a4423023337fa5447c2c8dd4cdf2939ce"
-FULL_SHA256 = "0bd51a114c82aeb7a11f79223f2f6eba4392ae3d600a95febdd58be91412b90b"
+SHORT_SHA256 = "b5c92660168bf4c94b570f3f604017dd5ca3568a7f123a614e0a275b6dfa9200"
+FULL_SHA256 = "a68698ce34c9ea2ac70c2253f1216152716bafd91096c05868bac486b2962860"
 
 
 def results_sha256(path: Path) -> str:

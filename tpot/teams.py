@@ -10,7 +10,6 @@ action-outcome records into rewards R and updates eq. (1).
 
 from __future__ import annotations
 
-import json
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import json
 import os
+import tempfile
 from pathlib import Path
 
 RESULTS_FILE = "results.jsonl"
@@ -237,3 +238,31 @@ def load_results(out_dir: str | os.PathLike, allow_partial: bool = False) -> lis
     if not allow_partial and total is not None and len(records) < total:
         raise ResultsError(f"{path}: holds {len(records)} of {total} games: the league is unfinished ({resume})")
     return sorted(records, key=record_key)
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+_FILE_MODE = 0o666 & ~_umask()
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Writes a file by renaming a temporary one over it: a kill leaves the old file or the new one."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    except OSError as e:
+        raise OSError(e.errno, e.strerror, str(path)) from None
+    try:
+        os.fchmod(fd, _FILE_MODE)      # mkstemp makes 0600; results are for everyone who may read the folder
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException as e:
+        Path(tmp).unlink(missing_ok=True)
+        if isinstance(e, OSError):     # a full disk, an I/O error: name the file
+            raise OSError(e.errno, e.strerror, str(path)) from None
+        raise
