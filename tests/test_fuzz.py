@@ -184,7 +184,9 @@ def finished(tmp_path_factory):
     base = tmp_path_factory.mktemp("fuzz-finished")
     (base / "league.yaml").write_text(LEAGUE)
     with chdir(base):
-        assert run_cli("league.yaml", "--out", "done", "--no-progress")[0] == 0
+        # no report page: drawing it imports matplotlib, whose font module cannot throw its C++ exceptions
+        # under AddressSanitizer (the ASan step of tools/bootstrap.sh runs the replay fuzzer on this folder)
+        assert run_cli("league.yaml", "--out", "done", "--no-progress", "--no-report")[0] == 0
     return base
 
 

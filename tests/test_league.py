@@ -609,3 +609,9 @@ def test_validating_a_league_builds_no_runtime(monkeypatch):
     for name in ("quickstart.yaml", "baselines.yaml", "paper-fig2b.yaml"):
         league = load_league(ROOT / "tournaments" / name)
         assert league.teams
+
+
+def test_no_report_leaves_the_page_out(league_dir):
+    assert run_cli("league.yaml", "--out", "bare", "--no-progress", "--no-report")[0] == 0
+    assert (league_dir / "bare" / "results.jsonl").is_file()
+    assert not (league_dir / "bare" / "report.html").exists() and not (league_dir / "bare" / "report").exists()

@@ -14,7 +14,7 @@ mode="${1:-league}"
 shift || true
 
 apt_packages=(libbox2d-dev)
-if [ "$mode" = test ]; then apt_packages+=(chromium); fi
+if [ "$mode" = test ]; then apt_packages+=(chromium patch); fi
 missing=()
 for p in "${apt_packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ "${#missing[@]}" -gt 0 ]; then

@@ -16,16 +16,30 @@ from __future__ import annotations
 
 import random
 
-FEATURES = ("none", "rand", "heur", "dt")
-
 
 class Feature:
+    """e = none: |U| = 1, one value for every action.
+
+    A feature is a class with a ``name``, the |U| it has when a team does not say (``default_n_values``),
+    ``fixed_n_values`` when |U| cannot be chosen (None when it can, with ``values_note`` naming the values
+    in error messages), ``create`` (what a team's spec gives it: |U|, a seed, the heur threshold) and
+    ``values`` (e(s, a) for each of the first n_actions kick targets of a decision). A new feature is a
+    subclass and its row in :data:`FEATURES`; docs/core.md "Extending" works one through.
+    """
+
     name = "none"
+    default_n_values = 1
+    fixed_n_values: int | None = 1
+    values_note = ""
 
     def __init__(self, n_values: int = 1):
         if n_values < 1:
             raise ValueError("a feature needs at least one value")
         self.n_values = n_values
+
+    @classmethod
+    def create(cls, n_values: int, seed: int | None, heur_threshold: float) -> "Feature":
+        return cls(n_values)
 
     def values(self, decision, n_actions: int) -> list[int]:
         return [0] * n_actions
@@ -33,10 +47,16 @@ class Feature:
 
 class RandFeature(Feature):
     name = "rand"
+    default_n_values = 2
+    fixed_n_values = None
 
     def __init__(self, n_values: int = 2, seed: int | None = None):
         super().__init__(n_values)
         self._rng = random.Random(seed)
+
+    @classmethod
+    def create(cls, n_values: int, seed: int | None, heur_threshold: float) -> "RandFeature":
+        return cls(n_values, seed)
 
     def set_seed(self, seed: int) -> None:
         self._rng.seed(seed)
@@ -48,10 +68,17 @@ class RandFeature(Feature):
 
 class HeurFeature(Feature):
     name = "heur"
+    default_n_values = 2
+    fixed_n_values = 2
+    values_note = " (failure, success)"
 
     def __init__(self, threshold: float = 0.5):
         super().__init__(2)
         self.threshold = float(threshold)
+
+    @classmethod
+    def create(cls, n_values: int, seed: int | None, heur_threshold: float) -> "HeurFeature":
+        return cls(heur_threshold)
 
     def values(self, decision, n_actions: int) -> list[int]:
         t = self.threshold
@@ -59,10 +86,11 @@ class HeurFeature(Feature):
 
 
 class DTFeature(Feature):
-    name = "dt"
+    """e = dt needs the team's pass model in the core (the spec's pass_model; tpot.teams loads it)."""
 
-    def __init__(self, n_values: int = 2):
-        super().__init__(n_values)
+    name = "dt"
+    default_n_values = 2
+    fixed_n_values = None
 
     def values(self, decision, n_actions: int) -> list[int]:
         p = decision["dt_success"][:n_actions].tolist()
@@ -73,15 +101,25 @@ class DTFeature(Feature):
         return [min(int(x * n), top) for x in p]
 
 
+# The features a team can name (TPOTSpec.feature, a league's `feature:`), by name.
+FEATURES: dict[str, type[Feature]] = {cls.name: cls for cls in (
+    Feature, RandFeature, HeurFeature, DTFeature)}
+
+
+def n_values_problem(name: str, n_values: int | None) -> str | None:
+    """Why |U| = n_values does not fit feature `name` (None when it does, or when the team leaves it out)."""
+    cls = FEATURES[name]
+    if n_values is None or cls.fixed_n_values is None or n_values == cls.fixed_n_values:
+        return None
+    return f"e = {name} has |U| = {cls.fixed_n_values}{cls.values_note}"
+
+
 def make_feature(name: str, n_values: int | None = None, seed: int | None = None, heur_threshold: float = 0.5):
-    if name == "none":
-        return Feature(1 if n_values is None else n_values)
-    if name == "rand":
-        return RandFeature(2 if n_values is None else n_values, seed)
-    if name == "heur":
-        if n_values not in (None, 2):
-            raise ValueError("e = heur has |U| = 2 (failure, success)")
-        return HeurFeature(heur_threshold)
-    if name == "dt":
-        return DTFeature(2 if n_values is None else n_values)
-    raise ValueError(f"unknown feature {name!r}; choose one of {', '.join(FEATURES)}")
+    """Feature `name` with |U| = n_values (the feature's default when None)."""
+    if name not in FEATURES:
+        raise ValueError(f"unknown feature {name!r}; choose one of {', '.join(FEATURES)}")
+    problem = n_values_problem(name, n_values)
+    if problem:
+        raise ValueError(problem)
+    cls = FEATURES[name]
+    return cls.create(cls.default_n_values if n_values is None else n_values, seed, heur_threshold)

@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from . import _core
-from .features import make_feature
+from .features import FEATURES, make_feature
 from .learner import PAPER_SCHEDULE, LearnerConfig, Schedule, TPOTLearner
 from .match import DEFAULT_TARGETS, Team
 from .reward import RewardConfig
@@ -100,7 +100,7 @@ class TPOTSpec(LearningSpec):
     def resolved_n_values(self) -> int:
         if self.n_values is not None:
             return int(self.n_values)
-        return 1 if self.feature == "none" else 2
+        return FEATURES[self.feature].default_n_values if self.feature in FEATURES else 2
 
     def resolved_W(self) -> tuple[int, ...]:
         if self.W is not None:

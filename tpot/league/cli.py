@@ -76,6 +76,8 @@ def parser() -> argparse.ArgumentParser:
     ap.add_argument("--seed", type=_seed, metavar="N", help="the league's seed (replaces the file's)")
     ap.add_argument("--dry-run", action="store_true", help="validate, print the schedule, play nothing")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar")
+    ap.add_argument("--no-report", action="store_true",
+                    help="do not write DIR/report.html at the end (python tools/report.py DIR writes it later)")
     return ap
 
 
@@ -112,7 +114,8 @@ def main(argv=None) -> int:
     out = Path(args.out) if args.out else default_out(league)
     try:
         outcome = play_league(league, out, executor=executor, jobs=jobs, resume=args.resume, address=args.address,
-                              argv=argv, progress=not args.no_progress, log=lambda line: print(line, file=sys.stderr))
+                              argv=argv, progress=not args.no_progress, log=lambda line: print(line, file=sys.stderr),
+                              report=not args.no_report)
     except LeagueError as e:
         print(f"{PROG}: {e}", file=sys.stderr)
         return 2

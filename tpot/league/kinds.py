@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 from .. import _core, baselines, learner
-from ..features import FEATURES
+from ..features import FEATURES, n_values_problem
 from ..learner import read_table
 from ..teams import SCRIPTED_KINDS, ScriptedSpec, TPOTSpec, load_frozen_spec
 from .fields import Context, KindRules, in_range, non_empty, one_of, points_on_pitch
@@ -85,11 +85,9 @@ def _r_o_names(value, where, loc, ctx, raw=None):
 
 def _tpot_check(spec: TPOTSpec, body: YDict, where: str, ctx: Context) -> None:
     loc = body.value_loc
-    if spec.feature == "none" and spec.n_values not in (None, 1):
-        raise ConfigError(loc("n_values"), f"{where}.n_values", f"e = none has |U| = 1, got {spec.n_values}")
-    if spec.feature == "heur" and spec.n_values not in (None, 2):
-        raise ConfigError(loc("n_values"), f"{where}.n_values",
-                          f"e = heur has |U| = 2 (failure, success), got {spec.n_values}")
+    problem = n_values_problem(spec.feature, spec.n_values)
+    if problem:
+        raise ConfigError(loc("n_values"), f"{where}.n_values", f"{problem}, got {spec.n_values}")
     n = spec.resolved_n_values()
     if spec.W is not None:
         bad = [u for u in spec.W if not 0 <= u < n]
@@ -125,7 +123,7 @@ _PLACES = {
 }
 
 TPOT_RULES = KindRules(fields={
-    "feature": one_of(FEATURES),
+    "feature": one_of(tuple(FEATURES)),
     "n_values": in_range(1, 16),
     "alpha": in_range(0.0, 1.0, lo_open=True),
     "exploration": one_of(("epsilon", "boltzmann")),

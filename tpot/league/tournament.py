@@ -300,10 +300,11 @@ def _fault(e: OSError, out: Path) -> str:
 
 def play_league(league: League, out: str | Path, *, executor: str = "serial", jobs: int = 1, resume: bool = False,
                 address: str | None = None, argv: Sequence[str] = (), progress: bool = True,
-                log: Callable[[str], None] = print) -> Outcome:
+                log: Callable[[str], None] = print, report: bool = True) -> Outcome:
     """Plays (or, with `resume`, finishes) a league into the folder `out`, holding the folder's lock
-    (tpot.league.lock) throughout. LeagueError: a bad request, nothing written; FolderFault: the folder
-    could not be written; RunFailed: a run failed."""
+    (tpot.league.lock) throughout, and then, with `report`, writes its report page (tpot.report).
+    LeagueError: a bad request, nothing written; FolderFault: the folder could not be written; RunFailed: a
+    run failed."""
     out = Path(out)
     if resume and not (out / MANIFEST_FILE).is_file():
         raise LeagueError(f"{out}: nothing to resume (no {MANIFEST_FILE}); leave out --resume to start the league")
@@ -321,7 +322,7 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
         if not resume:
             _check_fresh(out)        # under the lock: two fresh starts at once cannot both pass
         return _play_locked(league, out, executor=executor, jobs=jobs, resume=resume, address=address, argv=argv,
-                            progress=progress, log=log)
+                            progress=progress, log=log, report=report)
     except OSError as e:
         raise FolderFault(_fault(e, out)) from None
     finally:
@@ -329,7 +330,7 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
 
 
 def _play_locked(league: League, out: Path, *, executor: str, jobs: int, resume: bool, address: str | None,
-                 argv: Sequence[str], progress: bool, log: Callable[[str], None]) -> Outcome:
+                 argv: Sequence[str], progress: bool, log: Callable[[str], None], report: bool) -> Outcome:
     t0 = time.perf_counter()
     runs = plan(league)
     per_run = league.games_per_run()
@@ -451,7 +452,7 @@ def _play_locked(league: League, out: Path, *, executor: str, jobs: int, resume:
         except OSError:
             if status in ("complete", "incomplete"):
                 raise
-    if status in ("complete", "incomplete"):
+    if report and status in ("complete", "incomplete"):
         _write_report(out, log)
     return Outcome(out, all_records, played, total, elapsed)
 

@@ -1,6 +1,7 @@
 // teams.cpp -- the scripted teams' policies: what a player of each kind does with the ball, one function
 // per kind, in one table. A new scripted team is a line in tp_team_kind (tpot.h), a function here and
-// its row in kPolicies; everything else (formation, skills, interception, the goalie) is shared.
+// its row in kPolicies; everything else (formation, skills, interception, the goalie, the Python side)
+// is shared. docs/core.md "Extending" works one through (tests/test_extending.py applies it).
 //
 // Each function chooses, from the kicker's own world model in its team frame, a kick target and speed
 // (think_player then carries the kick out; a kick at the opponent goal becomes a shot, plan_kick).
@@ -111,12 +112,12 @@ const TeamPolicy kPolicies[] = {
     forward_kick,    // TP_TEAM_FORWARD
     nullptr,         // TP_TEAM_EXTERNAL
 };
-static_assert(sizeof kPolicies / sizeof kPolicies[0] == TP_TEAM_EXTERNAL + 1, "one row per tp_team_kind");
+static_assert(sizeof kPolicies / sizeof kPolicies[0] == TP_TEAM_KIND_COUNT, "one row per tp_team_kind");
 
 }  // namespace
 
 TeamPolicy team_policy(int kind) {
-    return kind >= 0 && kind <= TP_TEAM_EXTERNAL ? kPolicies[kind] : nullptr;
+    return kind >= 0 && kind < TP_TEAM_KIND_COUNT ? kPolicies[kind] : nullptr;
 }
 
 }  // namespace tp
