@@ -3,7 +3,11 @@ fields aside), whatever is restructured in the core. The default run plays a sho
 same league file, teams, pairings, seed and phases, with 3 training games and 1 evaluation game of 600
 cycles per run (learning with heur and with |U| = 1, the random and the switching teams, frozen
 evaluation, every decision and outcome record path); `pytest -m slow` plays the full one. The hashes were
-recorded with the core of commit 7e3152f, before the core was split into server, senses and players."""
+recorded with the core of commit 7e3152f, before the core was split into server, senses and players, and
+taken again when the learners' statistics began to count choices from an empty B(s) apart (`chosen_empty`;
+with chosen + chosen_empty put back into `chosen`, the new results hash to the old pins exactly), and
+again after issue 13's rule fixes, which change play (the fidelity-port merge of main).
+Change them only in a commit that changes play, and say so there."""
 
 import hashlib
 import json
@@ -19,8 +23,8 @@ ROOT = Path(__file__).resolve().parents[1]
 QUICKSTART = ROOT / "tournaments" / "quickstart.yaml"
 TIMING_KEYS = {"seconds", "wall_s", "elapsed_s", "started", "finished", "time"}
 
-SHORT_SHA256 = "fa2339ddb580311d82edd4840ed8c7fa9f164db59cb9321ad4e3815b2f982f7a"
-FULL_SHA256 = "0bd51a114c82aeb7a11f79223f2f6eba4392ae3d600a95febdd58be91412b90b"
+SHORT_SHA256 = "61bb5db6fe833b7450e5c7c637c7715e6f951bf8a8c72bc1334736fea4ef8500"
+FULL_SHA256 = "52a74e9cccfcf0963e92035cf196d7cc4dcf0854d73fd77ec9744da6c34e13a5"
 
 
 def results_sha256(path: Path) -> str:
