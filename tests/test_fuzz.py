@@ -21,11 +21,12 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from tpot import passmodel
 from tpot.league import load_results
-from tpot.league.cli import main
 from tpot.league.fields import to_plain
 from tpot.league.results import ResultsError
 from tpot.replay import Replay, ReplayError
 from tpot.teams import TPOTSpec
+
+from cli import run_cli, snapshot
 
 ROOT = Path(__file__).resolve().parents[1]
 TOURNAMENTS = ROOT / "tournaments"
@@ -77,16 +78,6 @@ pairings:
 """
 
 
-def run_cli(*args) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        rc = main([str(a) for a in args])
-    return rc, out.getvalue(), err.getvalue()
-
-
-def snapshot(folder: Path) -> dict:
-    return {p.relative_to(folder).as_posix(): p.read_bytes() for p in sorted(folder.rglob("*"))
-            if p.is_file() and p.name != ".lock"}
 
 
 def no_traceback(rc: int, err: str) -> None:

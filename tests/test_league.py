@@ -2,9 +2,7 @@
 schedule and seeds, Elo arithmetic, identical results whatever the executor, resume after kill -9, and
 the tpot-tournament command end to end. Games are tiny (a few hundred cycles) to keep this fast."""
 
-import contextlib
 import importlib.util
-import io
 import json
 import math
 import os
@@ -22,7 +20,6 @@ import yaml
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from tpot.league import load_league, load_results, play_league
-from tpot.league.cli import main
 from tpot.league.results import RESULTS_FILE, ResultsError, load_manifest
 from tpot.league.schedule import pairings, round_robin, runs
 from tpot.league.config import Pairings
@@ -31,6 +28,8 @@ from tpot.league.standings import Row, elo, elo_of, format_standings, los, ranke
 from tpot.league.tournament import resolved_yaml
 from tpot.league.yamlio import ConfigError, display_path
 from tpot.teams import load_frozen_spec
+
+from cli import run_cli
 
 ROOT = Path(__file__).resolve().parents[1]
 TOURNAMENTS = ROOT / "tournaments"
@@ -56,12 +55,6 @@ pairings:
   pairs: [[learner, random]]
 """
 
-
-def run_cli(*args) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        rc = main([str(a) for a in args])
-    return rc, out.getvalue(), err.getvalue()
 
 
 @pytest.fixture

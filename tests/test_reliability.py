@@ -23,12 +23,13 @@ import pytest
 
 from tpot import passmodel
 from tpot.league import load_results
-from tpot.league.cli import main
 from tpot.league.fields import to_plain
 from tpot.league.lock import FolderLock
 from tpot.league.results import RESULTS_FILE, ResultsError, load_manifest
 from tpot.replay import Replay, ReplayError
 from tpot.teams import TPOTSpec
+
+from cli import run_cli, snapshot
 
 ROOT = Path(__file__).resolve().parents[1]
 PROG = "tpot-tournament"
@@ -59,17 +60,6 @@ pairings:
 """
 
 
-def run_cli(*args) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        rc = main([str(a) for a in args])
-    return rc, out.getvalue(), err.getvalue()
-
-
-def snapshot(folder: Path) -> dict:
-    """Every file below `folder` (bytes), but the lock's note of its last holder."""
-    return {p.relative_to(folder).as_posix(): p.read_bytes() for p in sorted(folder.rglob("*"))
-            if p.is_file() and p.name != ".lock"}
 
 
 def table_doc(**spec_fields) -> dict:
