@@ -76,11 +76,18 @@ void Players::predict_world_model(int i) {
         w.ball.pos += w.ball.vel;
         w.ball.vel *= P.ball_decay;
     }
+    // Branch-free (selects, not jumps): whether an estimate moves is as good as random from one to the
+    // next, and mispredicted jumps made this loop a tenth of the world models' time.
+    const float decay = P.player_decay;
     for (auto &e : w.player) {
-        if (e.seen < 0 || (e.vel.x == 0.0f && e.vel.y == 0.0f)) continue;
-        e.pos += e.vel;
-        e.vel *= P.player_decay;
-        if (e.vel.len2() < 1e-4f) e.vel = Vec2();  // below 1 cm per cycle: at rest
+        const bool moving = (e.seen >= 0) & !((e.vel.x == 0.0f) & (e.vel.y == 0.0f));
+        const float vx = e.vel.x * decay, vy = e.vel.y * decay;
+        const bool rest = vx * vx + vy * vy < 1e-4f;   // below 1 cm per cycle: at rest
+        const float px = e.pos.x + e.vel.x, py = e.pos.y + e.vel.y;
+        e.pos.x = moving ? px : e.pos.x;
+        e.pos.y = moving ? py : e.pos.y;
+        e.vel.x = moving ? (rest ? 0.0f : vx) : e.vel.x;
+        e.vel.y = moving ? (rest ? 0.0f : vy) : e.vel.y;
     }
 }
 
@@ -187,11 +194,14 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         const Vec2 pos = see.near[k].pos;
         int entry = -1;
         float best = 1e30f;
+        // Selects, not jumps, as above; an estimate this sight updated, or of a player off the pitch
+        // (who is on the pitch is known to all), is never taken.
         for (int j = 0; j < TP_NUM_PLAYERS; ++j) {
-            if (updated[j] || !brain[j].on_pitch) continue;   // who is on the pitch is known to all
             const Estimate &e = w.player[j];
             float e2 = e.seen < 0 ? 1e12f : dist2(e.pos, pos);   // never seen: last, the first in index order
-            if (e2 < best) { best = e2; entry = j; }
+            bool ok = !updated[j] & brain[j].on_pitch & (e2 < best);
+            best = ok ? e2 : best;
+            entry = ok ? j : entry;
         }
         if (entry < 0) continue;
         updated[entry] = true;
