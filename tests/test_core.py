@@ -513,6 +513,40 @@ GOLDEN_SCRIPTED_HASH = 12003468492588730882
 GOLDEN_GAME = ((0, 3), 8517438272106575769)
 
 
+def test_quiet_cycles_move_the_bodies_as_box2d_steps_them():
+    # docs/core.md, Quiet cycles: a cycle with no bodies touching is moved by the core, not by Box2D's step,
+    # with the same floats. In this script Box2D steps 260 of the 2000 cycles (bodies touch in them); the
+    # states agree in every cycle.
+    rng = np.random.default_rng(3)
+    c = Match.commands(2000)
+    c["kind"] = rng.integers(1, 4, size=c.shape)
+    c["a"] = np.where(c["kind"] == TURN, rng.uniform(-180, 180, c.shape),
+                      np.where(c["kind"] == DASH, rng.uniform(-30, 100, c.shape), rng.uniform(0, 100, c.shape)))
+    c["b"] = rng.uniform(-180, 180, c.shape)
+    quiet, every = (Match(Team("commands"), Team("commands"), seed=3, params=p)
+                    for p in ({}, {"box2d_every_cycle": 1}))
+    for m in (quiet, every):
+        m.set_play_mode("play_on")
+    for k in range(len(c)):
+        quiet.step(c[k:k + 1])
+        every.step(c[k:k + 1])
+        assert quiet.hash == every.hash, f"cycle {k}"
+    stepped = quiet.counters()["box2d_cycles"]
+    assert every.counters()["box2d_cycles"] == 2000
+    assert stepped == 260                         # both kinds of cycles were played
+
+
+def test_box2d_every_cycle_plays_the_games_of_the_core_before_quiet_cycles():
+    # Pinned: the hash of this game from the core before quiet cycles (commit 3025101), and with them. The
+    # two part when one island holds two touching contacts: Box2D solves them in another order.
+    def game(params):
+        m = Match(Team("random"), Team("switching"), seed=0, params=params)
+        m.play()
+        return m.score, m.hash, m.counters()["box2d_cycles"]
+    assert game({"box2d_every_cycle": 1}) == ((0, 5), 15142379420599823676, 6245)
+    assert game({}) == ((0, 5), 18238231072752035955, 1179)
+
+
 # ---- the phase timers and the benchmark floors ----------------------------------------------------
 
 def timed_game(read_timers: bool):

@@ -165,7 +165,7 @@ def test_truncation_at_the_games_end():
 
 def test_infos_carry_the_score_from_each_sides_view():
     env = parallel_env(params={"half_cycles": 1000}, opponent="forward", side="right")   # home: forward
-    steps = play(env, seed=4)
+    steps = play(env, seed=6)                          # a seed in which the forward team scores (2-0)
     home, away = env.match.score
     assert home > away                                 # the forward team scores, so the two views differ
     *_, infos = steps[-1]

@@ -6,8 +6,9 @@ evaluation, every decision and outcome record path); `pytest -m slow` plays the 
 recorded with the core of commit 7e3152f, before the core was split into server, senses and players, and
 taken again when the learners' statistics began to count choices from an empty B(s) apart (`chosen_empty`;
 with chosen + chosen_empty put back into `chosen`, the new results hash to the old pins exactly), and
-again after issue 13's rule fixes, which change play (the fidelity-port merge of main), and after issue 14's
-players (hard kicks, stamina, the switching team, the retrained pass model).
+again after issue 13's rule fixes, which change play (the fidelity-port merge of main), after issue 14's
+players (hard kicks, stamina, the switching team, the retrained pass model), and after issue 17's quiet
+cycles (Box2D solves touching contacts in another order; docs/core.md).
 Change them only in a commit that changes play, and say so there."""
 
 import hashlib
@@ -24,8 +25,8 @@ ROOT = Path(__file__).resolve().parents[1]
 QUICKSTART = ROOT / "tournaments" / "quickstart.yaml"
 TIMING_KEYS = {"seconds", "wall_s", "elapsed_s", "started", "finished", "time"}
 
-SHORT_SHA256 = "459f58c64cafeb2a9154c9d80db89a6d8d8a723f5be43d26c500756c8febda13"
-FULL_SHA256 = "37e91001f3879ce5e7d315a275d13010de0a1f8a96159b69574976a1883daa97"
+SHORT_SHA256 = "5bf31f00458f7ce52095b338951cdee7bad425e9b202567843acec6c83a0b696"
+FULL_SHA256 = "093c782fef9e2575ed1c9d076e8cba8171865465e0946d456136dff9861bf682"
 
 
 def results_sha256(path: Path) -> str:

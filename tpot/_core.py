@@ -26,7 +26,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-ABI_VERSION = 4          # the tpot.h this binding is written for (TP_ABI_VERSION)
+ABI_VERSION = 5          # the tpot.h this binding is written for (TP_ABI_VERSION)
 LIB_NAME = "libtpot_core.so"
 INT32_MIN, INT32_MAX = -2 ** 31, 2 ** 31 - 1
 UINT64_MAX = 2 ** 64 - 1

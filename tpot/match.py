@@ -302,13 +302,15 @@ class Match:
 
     def counters(self) -> dict:
         """The game's counters so far (tp_counters): cycles by play mode, the play_on player-speed histogram
-        (0.01 m/cycle bins), the ball's nearest player's dashes, the goalies' catch commands."""
+        (0.01 m/cycle bins), the ball's nearest player's dashes, the goalies' catch commands, the cycles Box2D
+        stepped (in the others no bodies touched: box2d_every_cycle)."""
         c = self._handle.counters()
         return {
             "cycles_by_mode": {name: int(c.cycles_by_mode[k]) for k, name in enumerate(_core.MODE_NAMES)},
             "player_speed": np.ctypeslib.as_array(c.player_speed).copy(),
             "nearest_cycles": int(c.nearest_cycles), "nearest_dash": int(c.nearest_dash),
             "nearest_reduced_dash": int(c.nearest_reduced_dash), "catch_commands": int(c.catch_commands),
+            "box2d_cycles": int(c.box2d_cycles),
         }
 
     def timers(self) -> dict:

@@ -101,7 +101,8 @@ constexpr int32_t extent_of(M S::*, int dim) {
 #define TP_FIELDS_tp_counters(F)                                                                           \
     F(tp_counters, cycles_by_mode, "cycles") F(tp_counters, player_speed, "player-cycles")                 \
     F(tp_counters, nearest_cycles, "cycles") F(tp_counters, nearest_dash, "cycles")                        \
-    F(tp_counters, nearest_reduced_dash, "cycles") F(tp_counters, catch_commands, "")
+    F(tp_counters, nearest_reduced_dash, "cycles") F(tp_counters, catch_commands, "")                      \
+    F(tp_counters, box2d_cycles, "cycles")
 
 #define TP_FIELDS_tp_timers(F) F(tp_timers, seconds, "s")
 

@@ -49,6 +49,7 @@ TP_PARAM(F, neck_min,                0.0f,   -90.0f, -180.0f,    0.0f, "deg", "s
 TP_PARAM(F, neck_max,                0.0f,    90.0f,    0.0f,  180.0f, "deg", "largest neck angle relative to the body (0 in rcss-1998)")
 TP_PARAM(F, inertia_moment,          5.0f,    5.0f,    0.0f,   100.0f, "", "turn = moment / (1 + inertia_moment * speed)")
 TP_PARAM(I, motion_noise_polar,      0,       1,       0,        1,    "", "1: noise as a random polar vector (new servers); 0: uniform per axis (old servers)")
+TP_PARAM(I, box2d_every_cycle,       0,       0,       0,        1,    "", "1: Box2D steps every cycle; 0: a cycle in which no bodies touch is integrated without it, as its step would (docs/core.md, Quiet cycles)")
 /* ---- stamina ---- */
 TP_PARAM(F, stamina_max,          2000.0f,  8000.0f,    1.0f, 1.0e6f, "", "stamina capacity of one player")
 TP_PARAM(F, stamina_inc_max,        20.0f,    45.0f,    0.0f, 1.0e5f, "1/cycle", "stamina recovered per cycle at full recovery")

@@ -29,7 +29,7 @@
 extern "C" {
 #endif
 
-#define TP_ABI_VERSION 4        /* bumped whenever a struct layout or a signature changes */
+#define TP_ABI_VERSION 5        /* bumped whenever a struct layout or a signature changes */
 #define TP_TEAM_SIZE 11         /* players per team; also m, the number of formation positions */
 #define TP_NUM_PLAYERS 22       /* players in a match */
 #define TP_MAX_TARGETS 16       /* most kick targets (actions) a team may have */
@@ -369,6 +369,8 @@ typedef struct tp_counters {
     int32_t nearest_dash;          /* ... in which that player dashed */
     int32_t nearest_reduced_dash;  /* ... in which its dash had |power| below power_max (its choice or its stamina) */
     int32_t catch_commands;        /* catch commands of goalies in play_on */
+    int32_t box2d_cycles;          /* cycles Box2D stepped; in the others no bodies touched, and the core moved
+                                      them as Box2D's step would (box2d_every_cycle; docs/core.md) */
 } tp_counters;
 
 /* Copies the match's counters into out. */

@@ -199,21 +199,65 @@ void Server::apply_command(int i, const tp_command &c) {
     if (c.neck != 0) st.player_neck[i] = clampf(st.player_neck[i] + c.neck, P.neck_min, P.neck_max);
 }
 
+// Whether this cycle's Box2D step would be a plain integration: no two bodies (goal posts included)
+// touch now, and Box2D holds no contact still marked touching from an earlier step. Box2D judges
+// contacts at the start of a step, from the positions the last one left (b2World::Step: Collide, then
+// Solve), so then nothing in the step pushes, and no contact begins or ends in it.
+bool Server::quiet() const {
+    if (P.box2d_every_cycle) return false;
+    float x[TP_NUM_PLAYERS + 1], y[TP_NUM_PLAYERS + 1], r[TP_NUM_PLAYERS + 1];
+    int n = 0;
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
+        if (!st.player_active[i]) continue;
+        x[n] = st.player_pos[i][0], y[n] = st.player_pos[i][1], r[n++] = P.player_size;
+    }
+    x[n] = st.ball_pos[0], y[n] = st.ball_pos[1], r[n++] = P.ball_size;
+    // A centimetre to spare: the test reads metres, Box2D works in its own units.
+    constexpr float kSpare = 0.01f;
+    int touching = 0;
+    for (int a = 0; a < n; ++a)
+        for (int b = a + 1; b < n; ++b) {
+            const float dx = x[a] - x[b], dy = y[a] - y[b], l = r[a] + r[b] + kSpare;
+            touching |= int(dx * dx + dy * dy <= l * l);
+        }
+    if (P.goal_post_radius > 0) {
+        const float px = pitch.half_len, py = P.goal_width / 2 + P.goal_post_radius;
+        for (int a = 0; a < n; ++a) {
+            const float dx = std::fabs(x[a]) - px, dy = std::fabs(y[a]) - py, l = r[a] + P.goal_post_radius + kSpare;
+            touching |= int(dx * dx + dy * dy <= l * l);
+        }
+    }
+    if (touching) return false;
+    for (const b2Contact *c = world->GetContactList(); c; c = c->GetNext())
+        if (c->IsTouching()) return false;
+    return true;
+}
+
+void Server::sync_bodies() {
+    if (!bodies_stale) return;
+    for (int i = 0; i < TP_NUM_PLAYERS; ++i)
+        if (st.player_active[i]) body_player[i]->SetTransform(body_pos[i], 0);
+    body_ball->SetTransform(body_pos[TP_NUM_PLAYERS], 0);
+    bodies_stale = false;
+}
+
 void Server::physics_step() {
     const bool polar_noise = P.motion_noise_polar != 0;
     float vmax = 0;
+    // The velocities handed to Box2D, in its units: [22 players, the ball].
+    b2Vec2 vel[TP_NUM_PLAYERS + 1];
     Vec2 vb = clip_len(bvel() + clip_len(accel_ball, P.ball_accel_max), P.ball_speed_max);
     vb = noisy(vb, P.ball_rand, polar_noise, rng_motion);
     // Beyond any server's reach, but keeps Box2D's inputs finite whatever the parameters.
     vb = clip_len(vb, 200.0f);
     vmax = vb.len();
-    body_ball->SetLinearVelocity(b2Vec2(vb.x * kBox2dScale, vb.y * kBox2dScale));
+    vel[TP_NUM_PLAYERS] = b2Vec2(vb.x * kBox2dScale, vb.y * kBox2dScale);
     for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
         if (!st.player_active[i]) continue;
         Vec2 v = clip_len(pvel(i) + clip_len(accel_player[i], P.player_accel_max), P.player_speed_max);
         v = clip_len(noisy(v, P.player_rand, polar_noise, rng_motion), 200.0f);
         vmax = std::max(vmax, v.len());
-        body_player[i]->SetLinearVelocity(b2Vec2(v.x * kBox2dScale, v.y * kBox2dScale));
+        vel[i] = b2Vec2(v.x * kBox2dScale, v.y * kBox2dScale);
         accel_player[i] = Vec2();
     }
     accel_ball = Vec2();
@@ -222,21 +266,53 @@ void Server::physics_step() {
     int n = vmax <= per_step ? 1 : std::min(kMaxSubsteps, int(std::ceil(vmax / per_step)));
     const Vec2 ball_before = vb;
     TouchListener listener;
-    world->SetContactListener(&listener);
-    for (int s = 0; s < n; ++s) world->Step(1.0f / float(n), kVelocityIterations, kPositionIterations);
-    world->SetContactListener(nullptr);
+    b2Vec2 pos_after[TP_NUM_PLAYERS + 1], vel_after[TP_NUM_PLAYERS + 1];
+    if (n == 1 && quiet()) {
+        // What b2Island::Solve does to a body alone in its island with no gravity, force or damping,
+        // operation by operation (h = 1): v += h * invMass * (0, 0); v *= 1 / (1 + h * 0); c += h * v;
+        // its transform is then c (a circle centred on its body, no rotation).
+        if (!bodies_stale) {
+            for (int i = 0; i < TP_NUM_PLAYERS; ++i)
+                if (st.player_active[i]) body_pos[i] = body_player[i]->GetPosition();
+            body_pos[TP_NUM_PLAYERS] = body_ball->GetPosition();
+            bodies_stale = true;
+        }
+        for (int k = 0; k <= TP_NUM_PLAYERS; ++k) {
+            if (k < TP_NUM_PLAYERS && !st.player_active[k]) continue;
+            const b2Vec2 v(vel[k].x + 0.0f, vel[k].y + 0.0f);
+            body_pos[k] = b2Vec2(body_pos[k].x + 1.0f * v.x, body_pos[k].y + 1.0f * v.y);
+            pos_after[k] = body_pos[k];
+            vel_after[k] = v;
+        }
+    } else {
+        sync_bodies();
+        body_ball->SetLinearVelocity(vel[TP_NUM_PLAYERS]);
+        for (int i = 0; i < TP_NUM_PLAYERS; ++i)
+            if (st.player_active[i]) body_player[i]->SetLinearVelocity(vel[i]);
+        world->SetContactListener(&listener);
+        for (int s = 0; s < n; ++s) world->Step(1.0f / float(n), kVelocityIterations, kPositionIterations);
+        world->SetContactListener(nullptr);
+        for (int i = 0; i < TP_NUM_PLAYERS; ++i)
+            if (st.player_active[i])
+                pos_after[i] = body_player[i]->GetPosition(), vel_after[i] = body_player[i]->GetLinearVelocity();
+        pos_after[TP_NUM_PLAYERS] = body_ball->GetPosition();
+        vel_after[TP_NUM_PLAYERS] = body_ball->GetLinearVelocity();
+        counters.box2d_cycles += 1;
+    }
     st.substeps = n;
 
     const float inv = 1.0f / kBox2dScale;
     for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
         if (!st.player_active[i]) continue;
-        b2Vec2 p = body_player[i]->GetPosition(), v = body_player[i]->GetLinearVelocity();
+        const b2Vec2 p = pos_after[i], v = vel_after[i];
         float x = p.x * inv, y = p.y * inv;
         if (!pitch.in_area(x, y)) {
             const Vec2 q = pitch.clamp_to_area(Vec2(x, y));
             x = q.x;
             y = q.y;
-            body_player[i]->SetTransform(b2Vec2(x * kBox2dScale, y * kBox2dScale), 0);
+            const b2Vec2 at(x * kBox2dScale, y * kBox2dScale);
+            if (bodies_stale) body_pos[i] = at;
+            else body_player[i]->SetTransform(at, 0);
         }
         st.player_pos[i][0] = x;
         st.player_pos[i][1] = y;
@@ -244,7 +320,7 @@ void Server::physics_step() {
         st.player_vel[i][1] = v.y * inv * P.player_decay;
     }
     prev_ball = bpos();
-    b2Vec2 p = body_ball->GetPosition(), v = body_ball->GetLinearVelocity();
+    const b2Vec2 p = pos_after[TP_NUM_PLAYERS], v = vel_after[TP_NUM_PLAYERS];
     st.ball_pos[0] = p.x * inv;
     st.ball_pos[1] = p.y * inv;
     st.ball_vel[0] = v.x * inv * P.ball_decay;

@@ -135,6 +135,7 @@ void Server::clear_opponents() {
                 p.x = clampf(b.x + (e.x >= 0 ? dx : -dx), -px, px);
                 if (dist2(p, b) < r * r) p.x = clampf(b.x - (e.x >= 0 ? dx : -dx), -px, px);
             }
+            sync_bodies();
             body_player[i]->SetTransform(b2Vec2(p.x * kBox2dScale, p.y * kBox2dScale), 0);
             body_player[i]->SetLinearVelocity(b2Vec2(0, 0));
             st.player_pos[i][0] = p.x;

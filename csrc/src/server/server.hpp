@@ -92,6 +92,14 @@ struct Server {
     b2Body *body_player[TP_NUM_PLAYERS] = {};
     b2Body *body_ball = nullptr;
     Vec2 accel_player[TP_NUM_PLAYERS], accel_ball;
+    // A cycle in which no two bodies touch is integrated without Box2D's step (physics.cpp: the same
+    // floats as its island solver). The bodies' positions then live here, in Box2D units, and Box2D's
+    // own bodies lag behind until sync_bodies hands the positions back, before Box2D steps again or
+    // anything moves a body.
+    bool bodies_stale = false;
+    b2Vec2 body_pos[TP_NUM_PLAYERS + 1];   // [22 players, the ball], Box2D units; valid while bodies_stale
+    bool quiet() const;
+    void sync_bodies();
 
     // ---- one cycle (physics.cpp, referee.cpp) ----
     void build_world();

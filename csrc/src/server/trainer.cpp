@@ -7,6 +7,7 @@
 namespace tp {
 
 void Server::place_player(int i, Vec2 pos, float body_deg) {
+    sync_bodies();
     body_player[i]->SetTransform(b2Vec2(pos.x * kBox2dScale, pos.y * kBox2dScale), 0);
     body_player[i]->SetLinearVelocity(b2Vec2(0, 0));
     st.player_pos[i][0] = pos.x;
@@ -17,6 +18,7 @@ void Server::place_player(int i, Vec2 pos, float body_deg) {
 }
 
 void Server::place_ball(Vec2 pos, Vec2 vel) {
+    sync_bodies();
     body_ball->SetTransform(b2Vec2(pos.x * kBox2dScale, pos.y * kBox2dScale), 0);
     body_ball->SetLinearVelocity(b2Vec2(vel.x * kBox2dScale, vel.y * kBox2dScale));
     st.ball_pos[0] = pos.x;
@@ -29,6 +31,7 @@ void Server::place_ball(Vec2 pos, Vec2 vel) {
 
 // Removed players wait far outside the pitch, out of every collision.
 void Server::remove_player(int i) {
+    sync_bodies();
     st.player_active[i] = 0;
     body_player[i]->SetEnabled(false);
     place_player(i, {0, pitch.half_wid + P.pitch_margin + 10.0f + float(i)}, 0);
@@ -40,7 +43,7 @@ void Server::trainer_ball(Vec2 pos, Vec2 vel) {
 }
 
 void Server::trainer_player(int i, Vec2 pos, Vec2 vel, float body_deg) {
-    place_player(i, pos, body_deg);
+    place_player(i, pos, body_deg);   // synchronises the bodies
     body_player[i]->SetLinearVelocity(b2Vec2(vel.x * kBox2dScale, vel.y * kBox2dScale));
     st.player_vel[i][0] = vel.x;
     st.player_vel[i][1] = vel.y;
