@@ -76,8 +76,14 @@ def play(name: str, file: str, sets: list[str], out_root: Path, jobs: int) -> Pa
         cmd += ["--set", s]
     if (out / "manifest.json").is_file():
         cmd.append("--resume")
+    t0 = time.time()
     run(cmd, out_root / f"{name}.log")
+    WALL[name] = time.time() - t0
+    print(f"= {name}: {WALL[name] / 60:.1f} minutes", flush=True)
     return out
+
+
+WALL: dict[str, float] = {}   # seconds each league played in this call (a finished one plays nothing)
 
 
 # ---- statistics ----------------------------------------------------------------------------------
@@ -478,6 +484,9 @@ def main(argv=None) -> int:
             play(name, file, sets, out_root, args.jobs)
     report(out_root, ROOT / args.doc)
     if not args.report_only:
+        fig2 = [WALL[n] for n in ("fig2a", "fig2b") if n in WALL]
+        if fig2:
+            print(f"reproduce: Fig. 2 (a and b) played in {sum(fig2) / 60:.1f} minutes")
         print(f"reproduce: done in {(time.time() - t0) / 60:.0f} minutes")
     return 0
 
