@@ -145,8 +145,9 @@ bool Match::pass_attrs(int k, float *out, int capacity) {
         return fail("capacity %d is less than n_targets * TP_NUM_PASS_ATTRS = %d", capacity,
                     d.n_targets * TP_NUM_PASS_ATTRS);
     const tp_team_def &td = players.team[d.team].sheet.def;
-    for (int a = 0; a < d.n_targets; ++a)
-        players.pass_attributes(d.player, Vec2(td.targets[a][0], td.targets[a][1]), out + a * TP_NUM_PASS_ATTRS);
+    Vec2 targets[TP_MAX_TARGETS];
+    for (int a = 0; a < d.n_targets; ++a) targets[a] = Vec2(td.targets[a][0], td.targets[a][1]);
+    players.pass_attributes_all(d.player, targets, d.n_targets, out);
     return true;
 }
 

@@ -61,6 +61,15 @@ namespace {
 
 constexpr float kNever = 100.0f;   // cycles: "cannot get there" (beyond the kMaxPredict-cycle horizon)
 
+// One kick of a decision: where it goes and how the ball runs.
+struct KickLine {
+    Vec2 T;           // m, team frame: the target
+    KickPlan kick;    // what the kick skill will do (plan_kick)
+    float L, dir;     // m, deg: length and direction of B -> T
+    Vec2 u, ua;       // unit vectors of B -> T and of the ball's actual line (differs for a shot)
+    float La;         // m: length of the ball's actual line
+};
+
 // The kicked ball's distance along its line after k cycles, k = 0..kMaxPredict (kick in the first cycle).
 struct BallRun {
     float s[kMaxPredict + 1];   // m, valid for k = 0..k_end
@@ -70,33 +79,47 @@ struct BallRun {
     float t_target;   // cycles until it has travelled the distance to the target, kNever if it stops short
 };
 
-void run_ball(const Players &m, Vec2 B, Vec2 u, float v0, float L, BallRun &r) {
-    // Where the line leaves the pitch, as a distance along it from B.
+// The runs of a decision's n kicks, all together: each run's sums are a chain of dependent additions,
+// and n independent chains side by side let the processor overlap them (the numbers are those of one
+// run at a time, added in the same order).
+void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, BallRun *r) {
     const float hl = m.pitch.half_len, hw = m.pitch.half_wid, d = m.P.ball_decay;
-    float s_out = 1e30f;
-    if (u.x > 1e-6f) s_out = std::min(s_out, (hl - B.x) / u.x);
-    if (u.x < -1e-6f) s_out = std::min(s_out, (-hl - B.x) / u.x);
-    if (u.y > 1e-6f) s_out = std::min(s_out, (hw - B.y) / u.y);
-    if (u.y < -1e-6f) s_out = std::min(s_out, (-hw - B.y) / u.y);
-    s_out = std::max(0.0f, s_out);
-    float s = 0, v = v0;
-    r.k_end = kMaxPredict;
-    r.t_out = kNever;
-    r.t_target = kNever;
-    for (int k = 0; k <= kMaxPredict; ++k) {
-        r.s[k] = s;
-        // A target on a line is reached in the cycle the ball crosses it.
-        if (r.t_target == kNever && s >= L) r.t_target = float(k);
-        if (k > 0 && s > s_out) {
-            r.k_end = k - 1;
-            r.t_out = float(k);
-            break;
+    float s[TP_MAX_TARGETS], v[TP_MAX_TARGETS];
+    for (int a = 0; a < n; ++a) s[a] = 0, v[a] = ln[a].kick.speed;
+    for (int k = 0; k <= kMaxPredict; ++k)
+        for (int a = 0; a < n; ++a) {
+            r[a].s[k] = s[a];
+            s[a] += v[a];
+            v[a] *= d;
         }
-        s += v;
-        v *= d;
+    for (int a = 0; a < n; ++a) {
+        // Where the line leaves the pitch, as a distance along it from B.
+        const Vec2 u = ln[a].ua;
+        float s_out = 1e30f;
+        if (u.x > 1e-6f) s_out = std::min(s_out, (hl - B.x) / u.x);
+        if (u.x < -1e-6f) s_out = std::min(s_out, (-hl - B.x) / u.x);
+        if (u.y > 1e-6f) s_out = std::min(s_out, (hw - B.y) / u.y);
+        if (u.y < -1e-6f) s_out = std::min(s_out, (-hw - B.y) / u.y);
+        s_out = std::max(0.0f, s_out);
+        BallRun &q = r[a];
+        q.k_end = kMaxPredict;
+        q.t_out = kNever;
+        q.t_target = kNever;
+        for (int k = 0; k <= kMaxPredict; ++k) {
+            // A target on a line is reached in the cycle the ball crosses it.
+            if (q.t_target == kNever && q.s[k] >= ln[a].La) q.t_target = float(k);
+            if (k > 0 && q.s[k] > s_out) {
+                q.k_end = k - 1;
+                q.t_out = float(k);
+                break;
+            }
+        }
     }
-    float lead = -1e30f;
-    for (int k = r.k_end; k >= 0; --k) r.lead[k] = lead = std::max(lead, m.reach[k] - r.s[k]);
+    float lead[TP_MAX_TARGETS];
+    for (int a = 0; a < n; ++a) lead[a] = -1e30f;
+    for (int k = kMaxPredict; k >= 0; --k)
+        for (int a = 0; a < n; ++a)
+            if (k <= r[a].k_end) r[a].lead[k] = lead[a] = std::max(lead[a], m.reach[k] - r[a].s[k]);
 }
 
 // The first cycle at which a fresh player at along-line position a and offset h from the line (from the
@@ -121,6 +144,16 @@ float intercept_cycle(const Players &m, const BallRun &r, float a, float h, floa
     }
     return kNever;
 }
+
+// A player the kicker knows about, relative to the ball (B) in the kicker's team frame.
+struct Known {
+    Vec2 r;      // m: position - B
+    float dk;    // m: |r|
+    float c;     // confidence of the estimate
+};
+
+// A known player's geometry with respect to one kick.
+struct Other { float icpt, dk, ang_k, dt, ang_t, seg, s, off, c; };
 
 }  // namespace
 
@@ -149,48 +182,47 @@ float intercept_cycle(const Players &m, const BallRun &r, float a, float h, floa
 // it ran at once at full speed (the brains' own reach table; 100: not while the ball is on the pitch);
 // confidence of the estimate. Unknown players (confidence below wm_min_conf) get 150, 180, 150, 180, 150,
 // -100, 100, 0. Ties of the interception cycle go to the nearer player.
-void Players::pass_attributes(int i, Vec2 T, float *out) const {
+//
+// A decision's kicks share the kicker, the ball and everyone the kicker knows about: that part is worked
+// out once for all n targets (n <= TP_MAX_TARGETS), the balls are run together, and what is left per
+// target is the kick line's geometry, the interceptions and their order.
+void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out) const {
     const int t = team_of(i);
     const WorldModel &w = brain[i].wm;
     const Vec2 S = to_team(t, w.self_pos), B = to_team(t, w.ball.pos);
-    const KickPlan kick = plan_kick(i, T);
     const Vec2 goal_o(pitch.half_len, 0), goal_l(-pitch.half_len, 0);
-    const Vec2 d = T - B;
-    const float L = d.len();
-    const float dir = L > 1e-3f ? angle_deg(d) : 0.0f;
-    const Vec2 u = L > 1e-3f ? d * (1.0f / L) : Vec2(1, 0);
-    const Vec2 da = kick.aim - B;
-    const float La = da.len();
-    const Vec2 ua = La > 1e-3f ? da * (1.0f / La) : u;   // the ball's actual line (differs for a shot)
     const float body_team = w.self_body + (now.attack_sign[t] > 0 ? 0.0f : 180.0f);
 
-    BallRun run;
-    run_ball(*this, B, ua, kick.speed, La, run);
-
-    // Everyone the kicker knows about, with the geometry of the kick line.
-    struct Other { float icpt, dk, ang_k, dt, ang_t, seg, s, off, c; };
-    Other opps[TP_TEAM_SIZE], mates[TP_TEAM_SIZE];
+    // Everyone the kicker knows about, opponents and teammates apart, each in shirt order.
+    Known opp_known[TP_TEAM_SIZE], mate_known[TP_TEAM_SIZE];
     int no = 0, nm = 0;
     for (int k = 0; k < TP_NUM_PLAYERS; ++k) {
         if (k == i) continue;
         const Estimate &e = w.player[k];
-        float c = conf(e.seen);
+        const float c = conf(e.seen);
         if (c < P.wm_min_conf) continue;
-        const Vec2 p = to_team(t, e.pos), r = p - B;
-        Other o;
-        o.s = r.dot(u);
-        o.off = std::fabs(r.cross(u));
-        o.dk = r.len();
-        const float to_t = L - o.s;   // along the line, from the player's foot point on it to T
-        o.dt = std::sqrt(o.off * o.off + to_t * to_t);
-        o.ang_k = fast_atan2_deg(o.off, o.s);   // [0, 180]: the angle at B between the line and the player
-        o.ang_t = fast_atan2_deg(o.off, to_t);  // the same at T, from the line's back toward B
-        o.seg = o.s < 0 ? o.dk : (o.s > L ? o.dt : o.off);
-        o.icpt = kick.shot ? intercept_cycle(*this, run, r.dot(ua), std::fabs(r.cross(ua)), pitch.kickable_area)
-                           : intercept_cycle(*this, run, o.s, o.off, pitch.kickable_area);
-        o.c = c;
-        if (team_of(k) == t) mates[nm++] = o; else opps[no++] = o;
+        const Vec2 r = to_team(t, e.pos) - B;
+        (team_of(k) == t ? mate_known[nm++] : opp_known[no++]) = Known{r, r.len(), c};
     }
+    // The kick skill's power factor of the ball's place relative to the body (the server's kick model).
+    const float eff = P.power_max * P.kick_power_rate * kick_power_factor(P, B - S, body_team);
+
+    KickLine ln[TP_MAX_TARGETS];
+    for (int a = 0; a < n; ++a) {
+        KickLine &q = ln[a];
+        q.T = targets[a];
+        q.kick = plan_kick(i, q.T);
+        const Vec2 d = q.T - B;
+        q.L = d.len();
+        q.dir = q.L > 1e-3f ? angle_deg(d) : 0.0f;
+        q.u = q.L > 1e-3f ? d * (1.0f / q.L) : Vec2(1, 0);
+        const Vec2 da = q.kick.aim - B;
+        q.La = da.len();
+        q.ua = q.La > 1e-3f ? da * (1.0f / q.La) : q.u;
+    }
+    BallRun run[TP_MAX_TARGETS];
+    run_balls(*this, B, ln, n, run);
+
     // Insertion sort (at most 11 entries), the one who gets to the ball first first.
     auto sort_by_interception = [](Other *o, int n) {
         for (int a = 1; a < n; ++a) {
@@ -200,67 +232,92 @@ void Players::pass_attributes(int i, Vec2 T, float *out) const {
             o[b] = x;
         }
     };
-    sort_by_interception(opps, no);
-    sort_by_interception(mates, nm);
-
-    float *g = out;
-    g[0] = S.x; g[1] = S.y; g[2] = T.x; g[3] = T.y; g[4] = L;
-    g[5] = dir;
-    g[6] = std::fabs(norm_deg(dir - body_team));
-    g[7] = dist(T, goal_o); g[8] = dist(T, goal_l); g[9] = dist(S, goal_o);
-    g[10] = conf(w.ball.seen);
-    g[11] = brain[i].body.stamina / P.stamina_max;
-    g[12] = float(no); g[13] = float(nm);
-    g[14] = pitch.half_wid - std::fabs(T.y); g[15] = pitch.half_len - std::fabs(T.x);
-
     const float tan_cone[3] = {0.17632698f, 0.36397022f, 0.57735026f};   // tan 10, 20, 30 deg
-    float cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}}, min_seg_opp = 150.0f;
-    auto block = [&](float *b, const Other *o, int side) {
-        if (!o) {
-            const float sentinel[8] = {150, 180, 150, 180, 150, -100, kNever, 0};
-            std::memcpy(b, sentinel, sizeof sentinel);
-            return;
-        }
-        b[0] = o->dk; b[1] = o->ang_k; b[2] = o->dt; b[3] = o->ang_t; b[4] = o->seg; b[5] = o->s;
-        b[6] = o->icpt; b[7] = o->c;
-        const bool ahead = o->s > 0 && o->s < L + 5.0f;
-        if (side == 0) {
-            for (int c = 0; c < 3; ++c)
-                if (ahead && o->off <= o->s * tan_cone[c]) cone_opp[c] += 1;
-            min_seg_opp = std::min(min_seg_opp, o->seg);
-        } else if (ahead && o->off <= o->s * tan_cone[1]) {
-            cone_mate += 1;
-        }
-        if (o->dt <= 5.0f) near_t[side][0] += 1;
-        if (o->dt <= 10.0f) near_t[side][1] += 1;
-    };
-    for (int k = 0; k < TP_TEAM_SIZE; ++k) block(out + 16 + 8 * k, k < no ? &opps[k] : nullptr, 0);
-    for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) block(out + 104 + 8 * k, k < nm ? &mates[k] : nullptr, 1);
+    for (int a = 0; a < n; ++a) {
+        const KickLine &q = ln[a];
+        const BallRun &rn = run[a];
+        const Vec2 T = q.T, u = q.u, ua = q.ua;
+        const float L = q.L;
+        // The known players' geometry of this kick line.
+        Other opps[TP_TEAM_SIZE], mates[TP_TEAM_SIZE];
+        auto place = [&](const Known &e) {
+            const Vec2 r = e.r;
+            Other o;
+            o.s = r.dot(u);
+            o.off = std::fabs(r.cross(u));
+            o.dk = e.dk;
+            const float to_t = L - o.s;   // along the line, from the player's foot point on it to T
+            o.dt = std::sqrt(o.off * o.off + to_t * to_t);
+            o.ang_k = fast_atan2_deg(o.off, o.s);   // [0, 180]: the angle at B between the line and the player
+            o.ang_t = fast_atan2_deg(o.off, to_t);  // the same at T, from the line's back toward B
+            o.seg = o.s < 0 ? o.dk : (o.s > L ? o.dt : o.off);
+            o.icpt = q.kick.shot ? intercept_cycle(*this, rn, r.dot(ua), std::fabs(r.cross(ua)), pitch.kickable_area)
+                                 : intercept_cycle(*this, rn, o.s, o.off, pitch.kickable_area);
+            o.c = e.c;
+            return o;
+        };
+        for (int k = 0; k < no; ++k) opps[k] = place(opp_known[k]);
+        for (int k = 0; k < nm; ++k) mates[k] = place(mate_known[k]);
+        sort_by_interception(opps, no);
+        sort_by_interception(mates, nm);
 
-    // The kick skill's cost: the power factor of the ball's place relative to the body (the server's kick
-    // model), and one extra kick when the line from the ball runs through the kicker.
-    const float eff = P.power_max * P.kick_power_rate * kick_power_factor(P, B - S, body_team);
-    const bool through_body = path_through_body(P, S, B, ua);
-    const float kicks = (eff > 1e-6f ? std::ceil(kick.speed / eff - 1e-4f) : 10.0f) + (through_body ? 1.0f : 0.0f);
+        float *g = out + a * TP_NUM_PASS_ATTRS;
+        g[0] = S.x; g[1] = S.y; g[2] = T.x; g[3] = T.y; g[4] = L;
+        g[5] = q.dir;
+        g[6] = std::fabs(norm_deg(q.dir - body_team));
+        g[7] = dist(T, goal_o); g[8] = dist(T, goal_l); g[9] = dist(S, goal_o);
+        g[10] = conf(w.ball.seen);
+        g[11] = brain[i].body.stamina / P.stamina_max;
+        g[12] = float(no); g[13] = float(nm);
+        g[14] = pitch.half_wid - std::fabs(T.y); g[15] = pitch.half_len - std::fabs(T.x);
 
-    const float t_opp = no > 0 ? opps[0].icpt : kNever, t_mate = nm > 0 ? mates[0].icpt : kNever;
-    float opp_before_target = 0, mates_before_opp = 0;
-    for (int k = 0; k < no; ++k) opp_before_target += opps[k].icpt < run.t_target ? 1.0f : 0.0f;
-    for (int k = 0; k < nm; ++k) mates_before_opp += mates[k].icpt < t_opp ? 1.0f : 0.0f;
+        float cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}}, min_seg_opp = 150.0f;
+        auto block = [&](float *b, const Other *o, int side) {
+            if (!o) {
+                const float sentinel[8] = {150, 180, 150, 180, 150, -100, kNever, 0};
+                std::memcpy(b, sentinel, sizeof sentinel);
+                return;
+            }
+            b[0] = o->dk; b[1] = o->ang_k; b[2] = o->dt; b[3] = o->ang_t; b[4] = o->seg; b[5] = o->s;
+            b[6] = o->icpt; b[7] = o->c;
+            const bool ahead = o->s > 0 && o->s < L + 5.0f;
+            if (side == 0) {
+                for (int c = 0; c < 3; ++c)
+                    if (ahead && o->off <= o->s * tan_cone[c]) cone_opp[c] += 1;
+                min_seg_opp = std::min(min_seg_opp, o->seg);
+            } else if (ahead && o->off <= o->s * tan_cone[1]) {
+                cone_mate += 1;
+            }
+            if (o->dt <= 5.0f) near_t[side][0] += 1;
+            if (o->dt <= 10.0f) near_t[side][1] += 1;
+        };
+        for (int k = 0; k < TP_TEAM_SIZE; ++k) block(g + 16 + 8 * k, k < no ? &opps[k] : nullptr, 0);
+        for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) block(g + 104 + 8 * k, k < nm ? &mates[k] : nullptr, 1);
 
-    float *c = out + 184;
-    *c++ = cone_opp[0]; *c++ = cone_opp[1]; *c++ = cone_opp[2];
-    *c++ = cone_mate;
-    *c++ = near_t[0][0]; *c++ = near_t[0][1];
-    *c++ = near_t[1][0]; *c++ = near_t[1][1];
-    *c++ = min_seg_opp;
-    *c++ = kick.speed;
-    *c++ = kicks;
-    *c++ = run.t_target;
-    *c++ = run.t_out;
-    *c++ = t_opp - std::min(t_mate, run.t_target);
-    *c++ = opp_before_target;
-    *c++ = mates_before_opp;
+        // The kick skill's cost: the kicks at the power factor above, and one extra kick when the line from
+        // the ball runs through the kicker.
+        const bool through_body = path_through_body(P, S, B, ua);
+        const float kicks = (eff > 1e-6f ? std::ceil(q.kick.speed / eff - 1e-4f) : 10.0f) + (through_body ? 1.0f : 0.0f);
+
+        const float t_opp = no > 0 ? opps[0].icpt : kNever, t_mate = nm > 0 ? mates[0].icpt : kNever;
+        float opp_before_target = 0, mates_before_opp = 0;
+        for (int k = 0; k < no; ++k) opp_before_target += opps[k].icpt < rn.t_target ? 1.0f : 0.0f;
+        for (int k = 0; k < nm; ++k) mates_before_opp += mates[k].icpt < t_opp ? 1.0f : 0.0f;
+
+        float *c = g + 184;
+        *c++ = cone_opp[0]; *c++ = cone_opp[1]; *c++ = cone_opp[2];
+        *c++ = cone_mate;
+        *c++ = near_t[0][0]; *c++ = near_t[0][1];
+        *c++ = near_t[1][0]; *c++ = near_t[1][1];
+        *c++ = min_seg_opp;
+        *c++ = q.kick.speed;
+        *c++ = kicks;
+        *c++ = rn.t_target;
+        *c++ = rn.t_out;
+        *c++ = t_opp - std::min(t_mate, rn.t_target);
+        *c++ = opp_before_target;
+        *c++ = mates_before_opp;
+    }
 }
 
 float Players::pass_model_eval(int t, const float *attrs) const {

@@ -145,7 +145,9 @@ struct Players {
 
     // ---- features (features.cpp) ----
     float heur_index(int i, Vec2 from_team, Vec2 to_team) const;
-    void pass_attributes(int i, Vec2 target_team, float *out) const;
+    // The pass attributes of n kicks (n <= TP_MAX_TARGETS) toward targets_team[0..n): out[n][TP_NUM_PASS_ATTRS].
+    void pass_attributes_all(int i, const Vec2 *targets_team, int n, float *out) const;
+    void pass_attributes(int i, Vec2 target_team, float *out) const { pass_attributes_all(i, &target_team, 1, out); }
     float pass_model_eval(int t, const float *attrs) const;
     KickPlan plan_kick(int i, Vec2 target_team) const;
 

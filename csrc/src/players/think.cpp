@@ -38,17 +38,18 @@ void Players::fill_decision(int i, tp_decision &d) {
         d.mate_pos[k][0] = mp.x; d.mate_pos[k][1] = mp.y; d.mate_conf[k] = conf(m.seen);
         d.opp_pos[k][0] = op.x; d.opp_pos[k][1] = op.y; d.opp_conf[k] = conf(o.seen);
     }
-    float attrs[TP_NUM_PASS_ATTRS];
-    for (int a = 0; a < T.sheet.def.n_targets; ++a) {
-        Vec2 q(T.sheet.def.targets[a][0], T.sheet.def.targets[a][1]);
-        d.target_pos[a][0] = q.x; d.target_pos[a][1] = q.y;
-        d.heur[a] = heur_index(i, b, q);
-        if (!T.pass_model.empty()) {
-            pass_attributes(i, q, attrs);
-            d.dt_success[a] = pass_model_eval(t, attrs);
-        } else {
-            d.dt_success[a] = -1.0f;
-        }
+    const int n = T.sheet.def.n_targets;
+    Vec2 q[TP_MAX_TARGETS];
+    for (int a = 0; a < n; ++a) {
+        q[a] = Vec2(T.sheet.def.targets[a][0], T.sheet.def.targets[a][1]);
+        d.target_pos[a][0] = q[a].x; d.target_pos[a][1] = q[a].y;
+        d.heur[a] = heur_index(i, b, q[a]);
+        d.dt_success[a] = -1.0f;
+    }
+    if (!T.pass_model.empty()) {
+        float attrs[TP_MAX_TARGETS][TP_NUM_PASS_ATTRS];
+        pass_attributes_all(i, q, n, attrs[0]);
+        for (int a = 0; a < n; ++a) d.dt_success[a] = pass_model_eval(t, attrs[a]);
     }
 }
 
