@@ -70,20 +70,36 @@ struct KickLine {
     float La;         // m: length of the ball's actual line
 };
 
-// The kicked ball's distance along its line after k cycles, k = 0..kMaxPredict (kick in the first cycle).
+// The kicked ball's distance along its line after k cycles, k = 0..kMaxPredict (kick in the first cycle),
+// and what an interception search reads of it.
 struct BallRun {
-    float s[kMaxPredict + 1];   // m, valid for k = 0..k_end
-    float lead[kMaxPredict + 1];    // max over j >= k of reach[j] - s[j]: how far behind B a player may start
+    float s[kMaxPredict + 1];        // m, valid for k = 0..k_end (and computed on, for the searches' bounds)
+    float lead[kMaxPredict + 1];     // max over k_end >= j >= k of reach[j] - s[j]: how far behind B a player may start
+    float gap_min[kMaxPredict + 1];  // min over j <= k of s[j] - reach[j]: how far behind the ball a chasing
+                                     // player has fallen, at best
+    float margin;     // m: more than the rounding of an interception test can move it, besides 1e-4 of |a|
     int k_end;        // last cycle the ball is still on the pitch (<= kMaxPredict)
     float t_out;      // cycles until it leaves the pitch, kNever if it stays on within the horizon
     float t_target;   // cycles until it has travelled the distance to the target, kNever if it stops short
 };
 
+// How far from the ball a player may start to be within radius (the kickable area) of it after k cycles.
+struct ReachTable {
+    const float *reach;              // Players::reach
+    float radius;                    // m
+    float lim[kMaxPredict + 1];      // reach[k] + radius
+    explicit ReachTable(const Players &m) : reach(m.reach), radius(m.pitch.kickable_area) {
+        for (int k = 0; k <= kMaxPredict; ++k) lim[k] = reach[k] + radius;
+    }
+};
+
 // The runs of a decision's n kicks, all together: each run's sums are a chain of dependent additions,
 // and n independent chains side by side let the processor overlap them (the numbers are those of one
-// run at a time, added in the same order).
-void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, BallRun *r) {
+// run at a time, added in the same order). s[] never decreases (kick speeds and the decay are >= 0), so
+// the cycles at which it passes a distance are binary searches.
+void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachTable &rt, BallRun *r) {
     const float hl = m.pitch.half_len, hw = m.pitch.half_wid, d = m.P.ball_decay;
+    const float *reach = rt.reach;
     float s[TP_MAX_TARGETS], v[TP_MAX_TARGETS];
     for (int a = 0; a < n; ++a) s[a] = 0, v[a] = ln[a].kick.speed;
     for (int k = 0; k <= kMaxPredict; ++k)
@@ -92,6 +108,14 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, BallRun *r) 
             s[a] += v[a];
             v[a] *= d;
         }
+    // The first k in [lo, hi) whose s[k] passes a distance (strictly or not), hi if none.
+    auto first = [](const float *s, int lo, int hi, float x, bool strict) {
+        while (lo < hi) {
+            const int mid = (lo + hi) / 2;
+            if (strict ? s[mid] > x : s[mid] >= x) hi = mid; else lo = mid + 1;
+        }
+        return lo;
+    };
     for (int a = 0; a < n; ++a) {
         // Where the line leaves the pitch, as a distance along it from B.
         const Vec2 u = ln[a].ua;
@@ -102,44 +126,52 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, BallRun *r) 
         if (u.y < -1e-6f) s_out = std::min(s_out, (-hw - B.y) / u.y);
         s_out = std::max(0.0f, s_out);
         BallRun &q = r[a];
-        q.k_end = kMaxPredict;
-        q.t_out = kNever;
-        q.t_target = kNever;
-        for (int k = 0; k <= kMaxPredict; ++k) {
-            // A target on a line is reached in the cycle the ball crosses it.
-            if (q.t_target == kNever && q.s[k] >= ln[a].La) q.t_target = float(k);
-            if (k > 0 && q.s[k] > s_out) {
-                q.k_end = k - 1;
-                q.t_out = float(k);
-                break;
-            }
-        }
+        // The ball is out in the first cycle (after the kick's) it is past s_out.
+        const int k_out = first(q.s, 1, kMaxPredict + 1, s_out, true);
+        q.k_end = k_out - 1;
+        q.t_out = k_out <= kMaxPredict ? float(k_out) : kNever;
+        // A target on a line is reached in the cycle the ball crosses it, the cycle it goes out included.
+        const int last = std::min(k_out, kMaxPredict), k_target = first(q.s, 0, last + 1, ln[a].La, false);
+        q.t_target = k_target <= last ? float(k_target) : kNever;
+        float gap = 1e30f, lead = -1e30f;
+        for (int k = 0; k <= q.k_end; ++k) q.gap_min[k] = gap = std::min(gap, q.s[k] - reach[k]);
+        for (int k = q.k_end; k >= 0; --k) q.lead[k] = lead = std::max(lead, reach[k] - q.s[k]);
+        // Float rounding moves a test by a few parts in 10^7 of the distances in it (s, reach + radius and
+        // a, each at most its largest): 1e-4 of them is far more than that.
+        q.margin = 1e-4f * (1.0f + q.s[q.k_end] + rt.lim[kMaxPredict]);
     }
-    float lead[TP_MAX_TARGETS];
-    for (int a = 0; a < n; ++a) lead[a] = -1e30f;
-    for (int k = kMaxPredict; k >= 0; --k)
-        for (int a = 0; a < n; ++a)
-            if (k <= r[a].k_end) r[a].lead[k] = lead[a] = std::max(lead[a], m.reach[k] - r[a].s[k]);
 }
 
 // The first cycle at which a fresh player at along-line position a and offset h from the line (from the
-// ball) can be within `radius` of the running ball, kNever if not while it is on the pitch. reach[k] is
+// ball) can be within radius of the running ball, kNever if not while it is on the pitch. reach[k] is
 // the distance a player covers in k cycles (one lost to turning), the same table the brains use.
-float intercept_cycle(const Players &m, const BallRun &r, float a, float h, float radius) {
-    const float *reach = m.reach;
+float intercept_cycle(const ReachTable &rt, const BallRun &r, float a, float h) {
+    const float radius = rt.radius;
     // Two bounds on k cut the search short. Both reach[k] and s[k] + reach[k] grow with k, and a player
     // needs reach[k] + radius >= h (its offset) and s[k] + reach[k] + radius >= a (to meet a ball that has
     // not passed it yet): the first k that meets both is where the search starts.
     int lo = 0, hi = r.k_end + 1;
     while (lo < hi) {
         int mid = (lo + hi) / 2;
-        if (reach[mid] + radius >= h && r.s[mid] + reach[mid] + radius >= a) hi = mid; else lo = mid + 1;
+        if (rt.lim[mid] >= h && r.s[mid] + rt.reach[mid] + radius >= a) hi = mid; else lo = mid + 1;
+    }
+    // A player the ball has passed must catch up with it first: it needs s[k] - reach[k] <= a + radius
+    // (give or take the rounding of the test below: the margin), and gap_min[], which never grows, finds
+    // the first cycle that allows it. Nothing before it meets the ball.
+    const float catch_up = a + radius + r.margin + 1e-4f * std::fabs(a);
+    if (catch_up < 0) {
+        int lo2 = lo, hi2 = r.k_end + 1;
+        while (lo2 < hi2) {
+            int mid = (lo2 + hi2) / 2;
+            if (r.gap_min[mid] <= catch_up) hi2 = mid; else lo2 = mid + 1;
+        }
+        lo = lo2;
     }
     // And a player behind the ball needs reach[k] - s[k] >= -a - radius at some k to come: lead[] says
     // whether any later cycle still allows that.
     const float behind = -a - radius, h2 = h * h;
     for (int k = lo; k <= r.k_end && r.lead[k] >= behind; ++k) {
-        float ds = r.s[k] - a, lim = reach[k] + radius;
+        float ds = r.s[k] - a, lim = rt.lim[k];
         if (ds * ds + h2 <= lim * lim) return float(k);
     }
     return kNever;
@@ -220,8 +252,9 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         q.La = da.len();
         q.ua = q.La > 1e-3f ? da * (1.0f / q.La) : q.u;
     }
+    const ReachTable rt(*this);
     BallRun run[TP_MAX_TARGETS];
-    run_balls(*this, B, ln, n, run);
+    run_balls(*this, B, ln, n, rt, run);
 
     // Insertion sort (at most 11 entries), the one who gets to the ball first first.
     auto sort_by_interception = [](Other *o, int n) {
@@ -251,8 +284,8 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
             o.ang_k = fast_atan2_deg(o.off, o.s);   // [0, 180]: the angle at B between the line and the player
             o.ang_t = fast_atan2_deg(o.off, to_t);  // the same at T, from the line's back toward B
             o.seg = o.s < 0 ? o.dk : (o.s > L ? o.dt : o.off);
-            o.icpt = q.kick.shot ? intercept_cycle(*this, rn, r.dot(ua), std::fabs(r.cross(ua)), pitch.kickable_area)
-                                 : intercept_cycle(*this, rn, o.s, o.off, pitch.kickable_area);
+            o.icpt = q.kick.shot ? intercept_cycle(rt, rn, r.dot(ua), std::fabs(r.cross(ua)))
+                                 : intercept_cycle(rt, rn, o.s, o.off);
             o.c = e.c;
             return o;
         };
