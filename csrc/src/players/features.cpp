@@ -74,7 +74,6 @@ struct KickLine {
 // and what an interception search reads of it.
 struct BallRun {
     float s[kMaxPredict + 1];        // m, valid for k = 0..k_end (and computed on, for the searches' bounds)
-    float lead[kMaxPredict + 1];     // max over k_end >= j >= k of reach[j] - s[j]: how far behind B a player may start
     float gap_min[kMaxPredict + 1];  // min over j <= k of s[j] - reach[j]: how far behind the ball a chasing
                                      // player has fallen, at best
     float margin;     // m: more than the rounding of an interception test can move it, besides 1e-4 of |a|
@@ -133,9 +132,8 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
         // A target on a line is reached in the cycle the ball crosses it, the cycle it goes out included.
         const int last = std::min(k_out, kMaxPredict), k_target = first(q.s, 0, last + 1, ln[a].La, false);
         q.t_target = k_target <= last ? float(k_target) : kNever;
-        float gap = 1e30f, lead = -1e30f;
+        float gap = 1e30f;
         for (int k = 0; k <= q.k_end; ++k) q.gap_min[k] = gap = std::min(gap, q.s[k] - reach[k]);
-        for (int k = q.k_end; k >= 0; --k) q.lead[k] = lead = std::max(lead, reach[k] - q.s[k]);
         // Float rounding moves a test by a few parts in 10^7 of the distances in it (s, reach + radius and
         // a, each at most its largest): 1e-4 of them is far more than that.
         q.margin = 1e-4f * (1.0f + q.s[q.k_end] + rt.lim[kMaxPredict]);
@@ -167,13 +165,19 @@ float intercept_cycle(const ReachTable &rt, const BallRun &r, float a, float h) 
         }
         lo = lo2;
     }
-    // And a player behind the ball needs reach[k] - s[k] >= -a - radius at some k to come: lead[] says
-    // whether any later cycle still allows that.
-    const float behind = -a - radius, h2 = h * h;
-    for (int k = lo; k <= r.k_end && r.lead[k] >= behind; ++k) {
+    const float h2 = h * h;
+    int k = lo;
+    for (; k <= r.k_end; ++k) {
         float ds = r.s[k] - a, lim = rt.lim[k];
-        if (ds * ds + h2 <= lim * lim) return float(k);
+        if (ds * ds + h2 <= lim * lim) break;
     }
+    if (k > r.k_end) return kNever;
+    // And a player behind the ball needs reach[j] - s[j] >= -a - radius at some j >= k to come: the
+    // search gives up at the first cycle after which no j allows that. Such a j is nearly always k itself
+    // (meeting the ball needs it but for rounding), so it is looked for only here, from k on.
+    const float behind = -a - radius;
+    for (int j = k; j <= r.k_end; ++j)
+        if (rt.reach[j] - r.s[j] >= behind) return float(k);
     return kNever;
 }
 
