@@ -181,15 +181,41 @@ float intercept_cycle(const ReachTable &rt, const BallRun &r, float a, float h) 
     return kNever;
 }
 
-// A player the kicker knows about, relative to the ball (B) in the kicker's team frame.
+// Everyone the kicker knows about, relative to the ball (B) in its team frame: the opponents at
+// [0, no), then the teammates at [no, no + nm), each in shirt order; one array a quantity, so that the
+// geometry of a kick line is worked out for all of them in loops the compiler vectorizes.
 struct Known {
-    Vec2 r;      // m: position - B
-    float dk;    // m: |r|
-    float c;     // confidence of the estimate
+    float rx[TP_NUM_PLAYERS], ry[TP_NUM_PLAYERS];   // m: position - B
+    float dk[TP_NUM_PLAYERS];                        // m: distance to B
+    float c[TP_NUM_PLAYERS];                         // confidence of the estimate
+    int no = 0, nm = 0;
 };
 
-// A known player's geometry with respect to one kick.
-struct Other { float icpt, dk, ang_k, dt, ang_t, seg, s, off, c; };
+// The known players' geometry with respect to one kick line (the names of the attributes they become).
+struct Geometry {
+    float s[TP_NUM_PLAYERS], off[TP_NUM_PLAYERS], to_t[TP_NUM_PLAYERS], dt[TP_NUM_PLAYERS];
+    float ang_k[TP_NUM_PLAYERS], ang_t[TP_NUM_PLAYERS], seg[TP_NUM_PLAYERS], icpt[TP_NUM_PLAYERS];
+};
+
+// Known players k0..k1-1 in the order of who gets to the ball first (ties: the nearer first, then shirt
+// order): an insertion sort of keys that hold the interception cycle (a whole number up to kNever), the
+// distance's bits (a float >= 0 orders as its bits do) and the index.
+void order_by_interception(const Geometry &g, const Known &kn, int k0, int k1, int *order) {
+    uint64_t key[TP_NUM_PLAYERS];
+    const int n = k1 - k0;
+    for (int j = 0; j < n; ++j) {
+        uint32_t bits;
+        std::memcpy(&bits, &kn.dk[k0 + j], sizeof bits);
+        key[j] = (uint64_t(g.icpt[k0 + j]) << 40) | (uint64_t(bits) << 8) | uint64_t(k0 + j);
+    }
+    for (int j = 1; j < n; ++j) {
+        const uint64_t x = key[j];
+        int b = j;
+        for (; b > 0 && x < key[b - 1]; --b) key[b] = key[b - 1];
+        key[b] = x;
+    }
+    for (int j = 0; j < n; ++j) order[j] = int(key[j] & 0xff);
+}
 
 }  // namespace
 
@@ -229,17 +255,22 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
     const Vec2 goal_o(pitch.half_len, 0), goal_l(-pitch.half_len, 0);
     const float body_team = w.self_body + (now.attack_sign[t] > 0 ? 0.0f : 180.0f);
 
-    // Everyone the kicker knows about, opponents and teammates apart, each in shirt order.
-    Known opp_known[TP_TEAM_SIZE], mate_known[TP_TEAM_SIZE];
-    int no = 0, nm = 0;
-    for (int k = 0; k < TP_NUM_PLAYERS; ++k) {
-        if (k == i) continue;
-        const Estimate &e = w.player[k];
-        const float c = conf(e.seen);
-        if (c < P.wm_min_conf) continue;
-        const Vec2 r = to_team(t, e.pos) - B;
-        (team_of(k) == t ? mate_known[nm++] : opp_known[no++]) = Known{r, r.len(), c};
+    // Everyone the kicker knows about: the opponents first, then the teammates.
+    Known kn;
+    for (int side = 0; side < 2; ++side) {
+        const int team = side == 0 ? 1 - t : t;
+        for (int k = team * TP_TEAM_SIZE; k < (team + 1) * TP_TEAM_SIZE; ++k) {
+            if (k == i) continue;
+            const Estimate &e = w.player[k];
+            const float c = conf(e.seen);
+            if (c < P.wm_min_conf) continue;
+            const Vec2 r = to_team(t, e.pos) - B;
+            const int j = kn.no + kn.nm;
+            kn.rx[j] = r.x; kn.ry[j] = r.y; kn.dk[j] = r.len(); kn.c[j] = c;
+            (side == 0 ? kn.no : kn.nm) += 1;
+        }
     }
+    const int no = kn.no, nm = kn.nm, nk = no + nm;
     // The kick skill's power factor of the ball's place relative to the body (the server's kick model).
     const float eff = P.power_max * P.kick_power_rate * kick_power_factor(P, B - S, body_team);
 
@@ -260,15 +291,6 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
     BallRun run[TP_MAX_TARGETS];
     run_balls(*this, B, ln, n, rt, run);
 
-    // Insertion sort (at most 11 entries), the one who gets to the ball first first.
-    auto sort_by_interception = [](Other *o, int n) {
-        for (int a = 1; a < n; ++a) {
-            Other x = o[a];
-            int b = a;
-            for (; b > 0 && (x.icpt < o[b - 1].icpt || (x.icpt == o[b - 1].icpt && x.dk < o[b - 1].dk)); --b) o[b] = o[b - 1];
-            o[b] = x;
-        }
-    };
     const float tan_cone[3] = {0.17632698f, 0.36397022f, 0.57735026f};   // tan 10, 20, 30 deg
     for (int a = 0; a < n; ++a) {
         const KickLine &q = ln[a];
@@ -276,27 +298,25 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         const Vec2 T = q.T, u = q.u, ua = q.ua;
         const float L = q.L;
         // The known players' geometry of this kick line.
-        Other opps[TP_TEAM_SIZE], mates[TP_TEAM_SIZE];
-        auto place = [&](const Known &e) {
-            const Vec2 r = e.r;
-            Other o;
-            o.s = r.dot(u);
-            o.off = std::fabs(r.cross(u));
-            o.dk = e.dk;
-            const float to_t = L - o.s;   // along the line, from the player's foot point on it to T
-            o.dt = std::sqrt(o.off * o.off + to_t * to_t);
-            o.ang_k = fast_atan2_deg(o.off, o.s);   // [0, 180]: the angle at B between the line and the player
-            o.ang_t = fast_atan2_deg(o.off, to_t);  // the same at T, from the line's back toward B
-            o.seg = o.s < 0 ? o.dk : (o.s > L ? o.dt : o.off);
-            o.icpt = q.kick.shot ? intercept_cycle(rt, rn, r.dot(ua), std::fabs(r.cross(ua)))
-                                 : intercept_cycle(rt, rn, o.s, o.off);
-            o.c = e.c;
-            return o;
-        };
-        for (int k = 0; k < no; ++k) opps[k] = place(opp_known[k]);
-        for (int k = 0; k < nm; ++k) mates[k] = place(mate_known[k]);
-        sort_by_interception(opps, no);
-        sort_by_interception(mates, nm);
+        Geometry G;
+        for (int k = 0; k < nk; ++k) {
+            const float s = kn.rx[k] * u.x + kn.ry[k] * u.y, off = std::fabs(kn.rx[k] * u.y - kn.ry[k] * u.x);
+            const float to_t = L - s;   // along the line, from the player's foot point on it to T
+            const float dt = std::sqrt(off * off + to_t * to_t);
+            G.s[k] = s; G.off[k] = off; G.to_t[k] = to_t; G.dt[k] = dt;
+            G.seg[k] = s < 0 ? kn.dk[k] : (s > L ? dt : off);
+        }
+        for (int k = 0; k < nk; ++k) {
+            G.ang_k[k] = fast_atan2_deg(G.off[k], G.s[k]);    // [0, 180]: the angle at B between the line and the player
+            G.ang_t[k] = fast_atan2_deg(G.off[k], G.to_t[k]); // the same at T, from the line's back toward B
+        }
+        for (int k = 0; k < nk; ++k)
+            G.icpt[k] = q.kick.shot ? intercept_cycle(rt, rn, kn.rx[k] * ua.x + kn.ry[k] * ua.y,
+                                                      std::fabs(kn.rx[k] * ua.y - kn.ry[k] * ua.x))
+                                    : intercept_cycle(rt, rn, G.s[k], G.off[k]);
+        int order[TP_NUM_PLAYERS];
+        order_by_interception(G, kn, 0, no, order);
+        order_by_interception(G, kn, no, nk, order + no);
 
         float *g = out + a * TP_NUM_PASS_ATTRS;
         g[0] = S.x; g[1] = S.y; g[2] = T.x; g[3] = T.y; g[4] = L;
@@ -309,37 +329,38 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         g[14] = pitch.half_wid - std::fabs(T.y); g[15] = pitch.half_len - std::fabs(T.x);
 
         float cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}}, min_seg_opp = 150.0f;
-        auto block = [&](float *b, const Other *o, int side) {
-            if (!o) {
+        auto block = [&](float *b, int k, int side) {
+            if (k < 0) {
                 const float sentinel[8] = {150, 180, 150, 180, 150, -100, kNever, 0};
                 std::memcpy(b, sentinel, sizeof sentinel);
                 return;
             }
-            b[0] = o->dk; b[1] = o->ang_k; b[2] = o->dt; b[3] = o->ang_t; b[4] = o->seg; b[5] = o->s;
-            b[6] = o->icpt; b[7] = o->c;
-            const bool ahead = o->s > 0 && o->s < L + 5.0f;
+            const float s = G.s[k], off = G.off[k], dt = G.dt[k];
+            b[0] = kn.dk[k]; b[1] = G.ang_k[k]; b[2] = dt; b[3] = G.ang_t[k]; b[4] = G.seg[k]; b[5] = s;
+            b[6] = G.icpt[k]; b[7] = kn.c[k];
+            const bool ahead = s > 0 && s < L + 5.0f;
             if (side == 0) {
                 for (int c = 0; c < 3; ++c)
-                    if (ahead && o->off <= o->s * tan_cone[c]) cone_opp[c] += 1;
-                min_seg_opp = std::min(min_seg_opp, o->seg);
-            } else if (ahead && o->off <= o->s * tan_cone[1]) {
+                    if (ahead && off <= s * tan_cone[c]) cone_opp[c] += 1;
+                min_seg_opp = std::min(min_seg_opp, G.seg[k]);
+            } else if (ahead && off <= s * tan_cone[1]) {
                 cone_mate += 1;
             }
-            if (o->dt <= 5.0f) near_t[side][0] += 1;
-            if (o->dt <= 10.0f) near_t[side][1] += 1;
+            if (dt <= 5.0f) near_t[side][0] += 1;
+            if (dt <= 10.0f) near_t[side][1] += 1;
         };
-        for (int k = 0; k < TP_TEAM_SIZE; ++k) block(g + 16 + 8 * k, k < no ? &opps[k] : nullptr, 0);
-        for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) block(g + 104 + 8 * k, k < nm ? &mates[k] : nullptr, 1);
+        for (int k = 0; k < TP_TEAM_SIZE; ++k) block(g + 16 + 8 * k, k < no ? order[k] : -1, 0);
+        for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) block(g + 104 + 8 * k, k < nm ? order[no + k] : -1, 1);
 
         // The kick skill's cost: the kicks at the power factor above, and one extra kick when the line from
         // the ball runs through the kicker.
         const bool through_body = path_through_body(P, S, B, ua);
         const float kicks = (eff > 1e-6f ? std::ceil(q.kick.speed / eff - 1e-4f) : 10.0f) + (through_body ? 1.0f : 0.0f);
 
-        const float t_opp = no > 0 ? opps[0].icpt : kNever, t_mate = nm > 0 ? mates[0].icpt : kNever;
+        const float t_opp = no > 0 ? G.icpt[order[0]] : kNever, t_mate = nm > 0 ? G.icpt[order[no]] : kNever;
         float opp_before_target = 0, mates_before_opp = 0;
-        for (int k = 0; k < no; ++k) opp_before_target += opps[k].icpt < rn.t_target ? 1.0f : 0.0f;
-        for (int k = 0; k < nm; ++k) mates_before_opp += mates[k].icpt < t_opp ? 1.0f : 0.0f;
+        for (int k = 0; k < no; ++k) opp_before_target += G.icpt[k] < rn.t_target ? 1.0f : 0.0f;
+        for (int k = no; k < nk; ++k) mates_before_opp += G.icpt[k] < t_opp ? 1.0f : 0.0f;
 
         float *c = g + 184;
         *c++ = cone_opp[0]; *c++ = cone_opp[1]; *c++ = cone_opp[2];
