@@ -82,13 +82,31 @@ struct BallRun {
     float t_target;   // cycles until it has travelled the distance to the target, kNever if it stops short
 };
 
-// How far from the ball a player may start to be within radius (the kickable area) of it after k cycles.
+// How far from the ball a player may start to be within radius (the kickable area) of it after k cycles,
+// and an index into that table by distance.
+constexpr int kReachBuckets = 128;
 struct ReachTable {
     const float *reach;              // Players::reach
     float radius;                    // m
-    float lim[kMaxPredict + 1];      // reach[k] + radius
+    float lim[kMaxPredict + 1];      // reach[k] + radius (never decreases)
+    float per_bucket;                // buckets per m: lim[kMaxPredict] / kReachBuckets m each
+    uint8_t first[kReachBuckets + 1];   // the first k with lim[k] >= (bucket b's lower end), kMaxPredict + 1 if none
     explicit ReachTable(const Players &m) : reach(m.reach), radius(m.pitch.kickable_area) {
         for (int k = 0; k <= kMaxPredict; ++k) lim[k] = reach[k] + radius;
+        per_bucket = kReachBuckets / std::max(lim[kMaxPredict], 1e-3f);
+        int k = 0;
+        for (int b = 0; b <= kReachBuckets; ++b) {
+            while (k <= kMaxPredict && lim[k] < float(b) / per_bucket) ++k;
+            first[b] = uint8_t(k);
+        }
+    }
+    // The first k with lim[k] >= h, kMaxPredict + 1 if none: a step or two from its bucket's first (any
+    // start gives the same k, the table only shortens the walk).
+    int first_within(float h) const {
+        int k = first[int(std::min(std::max(h, 0.0f) * per_bucket, float(kReachBuckets)))];
+        while (k > 0 && lim[k - 1] >= h) --k;
+        while (k <= kMaxPredict && lim[k] < h) ++k;
+        return k;
     }
 };
 
@@ -147,11 +165,17 @@ float intercept_cycle(const ReachTable &rt, const BallRun &r, float a, float h) 
     const float radius = rt.radius;
     // Two bounds on k cut the search short. Both reach[k] and s[k] + reach[k] grow with k, and a player
     // needs reach[k] + radius >= h (its offset) and s[k] + reach[k] + radius >= a (to meet a ball that has
-    // not passed it yet): the first k that meets both is where the search starts.
-    int lo = 0, hi = r.k_end + 1;
-    while (lo < hi) {
-        int mid = (lo + hi) / 2;
-        if (rt.lim[mid] >= h && r.s[mid] + rt.reach[mid] + radius >= a) hi = mid; else lo = mid + 1;
+    // not passed it yet): the first k that meets both (or k_end + 1) is where the search starts. The
+    // first bound is the reach table's; the second, when the first does not already meet it, a binary
+    // search from there.
+    int lo = std::min(rt.first_within(h), r.k_end + 1);
+    if (lo <= r.k_end && !(r.s[lo] + rt.reach[lo] + radius >= a)) {
+        int hi = r.k_end + 1;
+        lo += 1;
+        while (lo < hi) {
+            int mid = (lo + hi) / 2;
+            if (r.s[mid] + rt.reach[mid] + radius >= a) hi = mid; else lo = mid + 1;
+        }
     }
     // A player the ball has passed must catch up with it first: it needs s[k] - reach[k] <= a + radius
     // (give or take the rounding of the test below: the margin), and gap_min[], which never grows, finds
