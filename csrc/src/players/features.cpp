@@ -84,19 +84,21 @@ struct BallRun {
 
 // How far from the ball a player may start to be within radius (the kickable area) of it after k cycles,
 // and an index into that table by distance.
-constexpr int kReachBuckets = 128;
+constexpr int kReachBuckets = 64;
 struct ReachTable {
     const float *reach;              // Players::reach
     float radius;                    // m
     float lim[kMaxPredict + 1];      // reach[k] + radius (never decreases)
-    float per_bucket;                // buckets per m: lim[kMaxPredict] / kReachBuckets m each
+    float per_bucket;                // buckets per m: lim[kMaxPredict] / kReachBuckets m each (~1.3 m)
     uint8_t first[kReachBuckets + 1];   // the first k with lim[k] >= (bucket b's lower end), kMaxPredict + 1 if none
     explicit ReachTable(const Players &m) : reach(m.reach), radius(m.pitch.kickable_area) {
         for (int k = 0; k <= kMaxPredict; ++k) lim[k] = reach[k] + radius;
-        per_bucket = kReachBuckets / std::max(lim[kMaxPredict], 1e-3f);
+        const float bucket = std::max(lim[kMaxPredict], 1e-3f) / kReachBuckets;
+        per_bucket = 1.0f / bucket;
         int k = 0;
         for (int b = 0; b <= kReachBuckets; ++b) {
-            while (k <= kMaxPredict && lim[k] < float(b) / per_bucket) ++k;
+            const float lower = float(b) * bucket;
+            while (k <= kMaxPredict && lim[k] < lower) ++k;
             first[b] = uint8_t(k);
         }
     }
@@ -150,12 +152,15 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
         // A target on a line is reached in the cycle the ball crosses it, the cycle it goes out included.
         const int last = std::min(k_out, kMaxPredict), k_target = first(q.s, 0, last + 1, ln[a].La, false);
         q.t_target = k_target <= last ? float(k_target) : kNever;
-        float gap = 1e30f;
-        for (int k = 0; k <= q.k_end; ++k) q.gap_min[k] = gap = std::min(gap, q.s[k] - reach[k]);
         // Float rounding moves a test by a few parts in 10^7 of the distances in it (s, reach + radius and
         // a, each at most its largest): 1e-4 of them is far more than that.
         q.margin = 1e-4f * (1.0f + q.s[q.k_end] + rt.lim[kMaxPredict]);
     }
+    // The running minima side by side too (a chain of dependent minima each).
+    float gap[TP_MAX_TARGETS];
+    for (int a = 0; a < n; ++a) gap[a] = 1e30f;
+    for (int k = 0; k <= kMaxPredict; ++k)
+        for (int a = 0; a < n; ++a) r[a].gap_min[k] = gap[a] = std::min(gap[a], r[a].s[k] - reach[k]);
 }
 
 // The first cycle at which a fresh player at along-line position a and offset h from the line (from the
