@@ -3,6 +3,7 @@
 //
 // All of it is computed from the kicker's own world model, in its team frame.
 #include <algorithm>
+#include <limits>
 
 #include "players.hpp"
 
@@ -210,6 +211,34 @@ float intercept_cycle(const ReachTable &rt, const BallRun &r, float a, float h) 
     return kNever;
 }
 
+// b where c is false, a where it is true, chosen by bits: a select the compiler keeps as one (it would
+// turn `c ? x - r : r` back into a branch, which stops a loop from vectorizing).
+inline float pick(bool c, float a, float b) {
+    uint32_t ua, ub;
+    std::memcpy(&ua, &a, sizeof ua);
+    std::memcpy(&ub, &b, sizeof ub);
+    const uint32_t m = 0u - uint32_t(c), u = (ua & m) | (ub & ~m);
+    float r;
+    std::memcpy(&r, &u, sizeof r);
+    return r;
+}
+
+// out[k] = fast_atan2_deg(y[k], x[k]) for y[k] >= 0 (an offset from a line), k < n: the same arithmetic,
+// bit for bit (its last step, the sign of y, has nothing to do), without branches, so that it vectorizes.
+// Dividing by max(mx, the least positive float) instead of returning early gives atan2(0, 0) = 0.
+void atan2_deg_offsets(const float *y, const float *x, float *out, int n) {
+    for (int k = 0; k < n; ++k) {
+        const float ax = std::fabs(x[k]), ay = y[k];
+        const float mx = std::max(ax, ay), mn = std::min(ax, ay);
+        const float a = mn / std::max(mx, std::numeric_limits<float>::denorm_min()), s = a * a;
+        float r = ((((-0.0117212f * s + 0.05265332f) * s - 0.11643287f) * s + 0.19354346f) * s - 0.33262347f) * s *
+                      a + 0.99997726f * a;
+        r = pick(ay > ax, 1.57079637f - r, r);
+        r = pick(x[k] < 0, 3.14159274f - r, r);
+        out[k] = r * (180.0f / kPi);
+    }
+}
+
 // Everyone the kicker knows about, relative to the ball (B) in its team frame: the opponents at
 // [0, no), then the teammates at [no, no + nm), each in shirt order; one array a quantity, so that the
 // geometry of a kick line is worked out for all of them in loops the compiler vectorizes.
@@ -335,10 +364,8 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
             G.s[k] = s; G.off[k] = off; G.to_t[k] = to_t; G.dt[k] = dt;
             G.seg[k] = s < 0 ? kn.dk[k] : (s > L ? dt : off);
         }
-        for (int k = 0; k < nk; ++k) {
-            G.ang_k[k] = fast_atan2_deg(G.off[k], G.s[k]);    // [0, 180]: the angle at B between the line and the player
-            G.ang_t[k] = fast_atan2_deg(G.off[k], G.to_t[k]); // the same at T, from the line's back toward B
-        }
+        atan2_deg_offsets(G.off, G.s, G.ang_k, nk);      // [0, 180]: the angle at B between the line and the player
+        atan2_deg_offsets(G.off, G.to_t, G.ang_t, nk);   // the same at T, from the line's back toward B
         for (int k = 0; k < nk; ++k)
             G.icpt[k] = q.kick.shot ? intercept_cycle(rt, rn, kn.rx[k] * ua.x + kn.ry[k] * ua.y,
                                                       std::fabs(kn.rx[k] * ua.y - kn.ry[k] * ua.x))
