@@ -1,6 +1,7 @@
 """The learned pass-evaluation feature (e = dt): drills, attributes, the tree's file and its evaluation in
 the core, the training command."""
 
+import hashlib
 import json
 import subprocess
 import sys
@@ -17,6 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 BLOCK = 8                       # numbers per player in the attributes
 OPP0, MATE0, SUMMARY = 16, 104, 184
 NAME = {n: k for k, n in enumerate(passmodel.ATTRIBUTE_NAMES)}
+PASS_FEATURES_SHA256 = "d7b8c0f1e413462fbc62814e16b3e925989df53acdb3bed281effeb48d0fcb9f"
 
 
 @pytest.fixture(scope="module")
@@ -178,6 +180,34 @@ def test_attributes_at_a_decision_describe_the_kick():
     assert np.all(np.diff(icpt, axis=1) >= 0)
     assert np.all(a[:, NAME["race_margin"]] == icpt[:, 0] - np.minimum(a[:, MATE0 + 6],
                                                                        a[:, NAME["ball_cycles_to_target"]]))
+
+
+def _pass_features_sha256(decisions: int = 300) -> str:
+    """sha256 of the pass attributes (Match.pass_attributes) and the core's dt_success at the first
+    `decisions` decision points of a game of an external team (the shipped model, random targets) against
+    the switching team, then of the attributes of 40 drills (one target each)."""
+    m = Match(Team("external"), Team("switching"), seed=3)
+    m.set_pass_model(0, passmodel.load_nodes("default"))
+    rng = np.random.default_rng(3)
+    h = hashlib.sha256()
+    seen = 0
+    while seen < decisions:
+        info = m.run()
+        assert info.reason == "decision"
+        for k, d in enumerate(info.decisions):
+            h.update(m.pass_attributes(k).tobytes())
+            h.update(np.asarray(d["dt_success"][:d["n_targets"]], np.float32).tobytes())
+        seen += info.n_decisions
+        m.decide([int(rng.integers(0, 8)) for _ in info.decisions])
+    h.update(passdt.run_drills(passdt.DrillConfig(seed=5), 40, workers=1, chunk=40).attrs.tobytes())
+    return h.hexdigest()
+
+
+def test_pass_features_at_real_decisions_are_pinned():
+    # Recorded with the target-by-target code before Players::pass_attributes_all (commit 3025101): the
+    # batched attributes are the same floats, bit for bit. Change it only in a commit that changes them,
+    # and say so there.
+    assert _pass_features_sha256() == PASS_FEATURES_SHA256
 
 
 # ---- the model file -------------------------------------------------------------------------------
