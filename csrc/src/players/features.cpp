@@ -13,27 +13,38 @@ namespace tp {
 // opponent within heur_base_width + heur_width_slope * s of the line (s = its distance along the line
 // from the kicker, over the first heur_max_length m) multiplies it by (its distance to the line) /
 // (that width), a factor that grows as the opponent is farther from the line and shrinks as it is
-// farther along it. 1 = clear, near 0 = blocked.
-float Players::heur_index(int i, Vec2 from, Vec2 to) const {
+// farther along it. 1 = clear, near 0 = blocked. The opponents the kicker knows about are found once for
+// all n lines from `from` (n <= TP_MAX_TARGETS).
+void Players::heur_index_all(int i, Vec2 from, const Vec2 *to, int n, float *out) const {
     const int t = team_of(i), o = 1 - t;
     const WorldModel &w = brain[i].wm;
-    Vec2 d = to - from;
-    float l = d.len();
-    if (l < 1e-3f) return 1.0f;
-    Vec2 u = d * (1.0f / l);
-    float lmax = std::min(l, P.heur_max_length);
-    float index = 1.0f;
+    Vec2 rel[TP_TEAM_SIZE];   // the known opponents, relative to `from`
+    int no = 0;
     for (int k = 0; k < TP_TEAM_SIZE; ++k) {
         const Estimate &e = w.player[o * TP_TEAM_SIZE + k];
         if (conf(e.seen) < P.wm_min_conf) continue;
-        Vec2 r = to_team(t, e.pos) - from;
-        float s = r.dot(u);
-        if (s < 0 || s > lmax) continue;
-        float off = std::fabs(r.cross(u));
-        float width = P.heur_base_width + P.heur_width_slope * s;
-        if (off < width) index *= off / width;
+        rel[no++] = to_team(t, e.pos) - from;
     }
-    return index;
+    for (int a = 0; a < n; ++a) {
+        Vec2 d = to[a] - from;
+        float l = d.len();
+        if (l < 1e-3f) {
+            out[a] = 1.0f;
+            continue;
+        }
+        Vec2 u = d * (1.0f / l);
+        float lmax = std::min(l, P.heur_max_length);
+        float index = 1.0f;
+        for (int k = 0; k < no; ++k) {
+            const Vec2 r = rel[k];
+            float s = r.dot(u);
+            if (s < 0 || s > lmax) continue;
+            float off = std::fabs(r.cross(u));
+            float width = P.heur_base_width + P.heur_width_slope * s;
+            if (off < width) index *= off / width;
+        }
+        out[a] = index;
+    }
 }
 
 // A kick at the opponent goal is a shot as hard as the kick skill kicks (hard_kick_speed) at the far

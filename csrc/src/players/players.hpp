@@ -144,7 +144,13 @@ struct Players {
     void update_records();
 
     // ---- features (features.cpp) ----
-    float heur_index(int i, Vec2 from_team, Vec2 to_team) const;
+    // The obstruction-free indices of n kick lines (n <= TP_MAX_TARGETS) from from_team to to_team[0..n).
+    void heur_index_all(int i, Vec2 from_team, const Vec2 *to_team, int n, float *out) const;
+    float heur_index(int i, Vec2 from_team, Vec2 to_team) const {
+        float h;
+        heur_index_all(i, from_team, &to_team, 1, &h);
+        return h;
+    }
     // The pass attributes of n kicks (n <= TP_MAX_TARGETS) toward targets_team[0..n): out[n][TP_NUM_PASS_ATTRS].
     void pass_attributes_all(int i, const Vec2 *targets_team, int n, float *out) const;
     void pass_attributes(int i, Vec2 target_team, float *out) const { pass_attributes_all(i, &target_team, 1, out); }

@@ -43,9 +43,9 @@ void Players::fill_decision(int i, tp_decision &d) {
     for (int a = 0; a < n; ++a) {
         q[a] = Vec2(T.sheet.def.targets[a][0], T.sheet.def.targets[a][1]);
         d.target_pos[a][0] = q[a].x; d.target_pos[a][1] = q[a].y;
-        d.heur[a] = heur_index(i, b, q[a]);
         d.dt_success[a] = -1.0f;
     }
+    heur_index_all(i, b, q, n, d.heur);
     if (!T.pass_model.empty()) {
         float attrs[TP_MAX_TARGETS][TP_NUM_PASS_ATTRS];
         pass_attributes_all(i, q, n, attrs[0]);
