@@ -395,29 +395,31 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         g[12] = float(no); g[13] = float(nm);
         g[14] = pitch.half_wid - std::fabs(T.y); g[15] = pitch.half_len - std::fabs(T.x);
 
-        float cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}}, min_seg_opp = 150.0f;
-        auto block = [&](float *b, int k, int side) {
+        auto block = [&](float *b, int k) {
             if (k < 0) {
                 const float sentinel[8] = {150, 180, 150, 180, 150, -100, kNever, 0};
                 std::memcpy(b, sentinel, sizeof sentinel);
                 return;
             }
-            const float s = G.s[k], off = G.off[k], dt = G.dt[k];
-            b[0] = kn.dk[k]; b[1] = G.ang_k[k]; b[2] = dt; b[3] = G.ang_t[k]; b[4] = G.seg[k]; b[5] = s;
+            b[0] = kn.dk[k]; b[1] = G.ang_k[k]; b[2] = G.dt[k]; b[3] = G.ang_t[k]; b[4] = G.seg[k]; b[5] = G.s[k];
             b[6] = G.icpt[k]; b[7] = kn.c[k];
-            const bool ahead = s > 0 && s < L + 5.0f;
-            if (side == 0) {
-                for (int c = 0; c < 3; ++c)
-                    if (ahead && off <= s * tan_cone[c]) cone_opp[c] += 1;
-                min_seg_opp = std::min(min_seg_opp, G.seg[k]);
-            } else if (ahead && off <= s * tan_cone[1]) {
-                cone_mate += 1;
-            }
-            if (dt <= 5.0f) near_t[side][0] += 1;
-            if (dt <= 10.0f) near_t[side][1] += 1;
         };
-        for (int k = 0; k < TP_TEAM_SIZE; ++k) block(g + 16 + 8 * k, k < no ? order[k] : -1, 0);
-        for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) block(g + 104 + 8 * k, k < nm ? order[no + k] : -1, 1);
+        for (int k = 0; k < TP_TEAM_SIZE; ++k) block(g + 16 + 8 * k, k < no ? order[k] : -1);
+        for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) block(g + 104 + 8 * k, k < nm ? order[no + k] : -1);
+
+        // Counts over the known players, in whole numbers (the same in any order), and the opponents'
+        // nearest approach to the kick segment.
+        int cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}};
+        float min_seg_opp = 150.0f;
+        for (int k = 0; k < nk; ++k) {
+            const float s = G.s[k], off = G.off[k], dt = G.dt[k];
+            const bool ahead = s > 0 && s < L + 5.0f, opp = k < no;
+            for (int c = 0; c < 3; ++c) cone_opp[c] += int(opp && ahead && off <= s * tan_cone[c]);
+            cone_mate += int(!opp && ahead && off <= s * tan_cone[1]);
+            near_t[opp ? 0 : 1][0] += int(dt <= 5.0f);
+            near_t[opp ? 0 : 1][1] += int(dt <= 10.0f);
+        }
+        for (int k = 0; k < no; ++k) min_seg_opp = std::min(min_seg_opp, G.seg[k]);
 
         // The kick skill's cost: the kicks at the power factor above, and one extra kick when the line from
         // the ball runs through the kicker.
@@ -430,10 +432,10 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         for (int k = no; k < nk; ++k) mates_before_opp += G.icpt[k] < t_opp ? 1.0f : 0.0f;
 
         float *c = g + 184;
-        *c++ = cone_opp[0]; *c++ = cone_opp[1]; *c++ = cone_opp[2];
-        *c++ = cone_mate;
-        *c++ = near_t[0][0]; *c++ = near_t[0][1];
-        *c++ = near_t[1][0]; *c++ = near_t[1][1];
+        *c++ = float(cone_opp[0]); *c++ = float(cone_opp[1]); *c++ = float(cone_opp[2]);
+        *c++ = float(cone_mate);
+        *c++ = float(near_t[0][0]); *c++ = float(near_t[0][1]);
+        *c++ = float(near_t[1][0]); *c++ = float(near_t[1][1]);
         *c++ = min_seg_opp;
         *c++ = q.kick.speed;
         *c++ = kicks;
