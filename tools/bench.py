@@ -231,7 +231,7 @@ def bench_pass_dt(repeats: int) -> dict:
     parallel_s = time.perf_counter() - t0
 
     # The core's work per decision for the pass model: the 200 attributes of every kick target
-    # (Match::pass_attributes, the code fill_decision runs) timed through the raw binding call at real
+    # (Players::pass_attributes_all, the code fill_decision runs) timed through the raw binding call at real
     # decision points, ctypes overhead included. Per decision: `repeats` timings of `loops` calls; the
     # fastest is the cost when nothing else wants the CPU (these machines are shared), the mean what it
     # cost under the load of the moment. The tree's walk comes on top: the Python evaluator counts its
@@ -284,7 +284,7 @@ def bench_pass_dt(repeats: int) -> dict:
     print(f"  decision    {decision_us:8.2f} us median over {len(best)} decisions (p90 {res['decision_eval_p90_us']:.2f}; "
           f"{loaded_us:.2f} under the load of the moment) for the attributes of all 8 targets, a ctypes call "
           f"(~{call_overhead_us:.2f} us bare) included; the tree adds {tests:.1f} tests per target "
-          f"(target <= 20 us)")
+          f"(target <= 10 us)")
     return res
 
 
