@@ -239,7 +239,7 @@ def bench_pass_dt(repeats: int) -> dict:
     nodes = passmodel.load_nodes("default")
     buf = np.zeros((_core.MAX_TARGETS, _core.NUM_PASS_ATTRS), np.float32)
     call, addr, cap = _core.lib.tp_match_pass_attrs, buf.ctypes.data, buf.size
-    best, mean, attrs_seen, loops = [], [], [], 40
+    best, mean, attrs_seen, dt_seen, loops = [], [], [], [], 40
     for m, k in _decision_points(nodes, seed=3, wanted=300):
         ptr, targets = m._handle.ptr, int(m.decisions[k]["n_targets"])
         runs = []
@@ -251,10 +251,12 @@ def bench_pass_dt(repeats: int) -> dict:
         best.append(min(runs))
         mean.append(sum(runs) / len(runs))
         attrs_seen.append(buf[:targets].copy())
-        dt = m.decisions[k]["dt_success"][:targets]
-        if not np.array_equal(dt, passmodel.evaluate(nodes, buf[:targets])):
-            raise AssertionError("the core's dt_success differs from the model evaluated on its attributes")
+        dt_seen.append(m.decisions[k]["dt_success"][:targets].copy())
+    # Checked after the timings: the tree's evaluation in numpy between them slowed the next decision's
+    # calls by about a quarter on this machine (cause not found; the calls themselves are the same).
     attrs = np.concatenate(attrs_seen)
+    if not np.array_equal(np.concatenate(dt_seen), passmodel.evaluate(nodes, attrs)):
+        raise AssertionError("the core's dt_success differs from the model evaluated on its attributes")
     t0 = time.perf_counter()
     for _ in range(loops):
         _core.lib.tp_abi_version()
