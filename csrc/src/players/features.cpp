@@ -124,18 +124,19 @@ struct ReachTable {
     }
 };
 
-// The runs of a decision's n kicks, all together: each run's sums are a chain of dependent additions,
-// and n independent chains side by side let the processor overlap them (the numbers are those of one
-// run at a time, added in the same order). s[] never decreases (kick speeds and the decay are >= 0), so
+// The runs of a decision's n kicks, all together: each run's sums (and its running minimum of s - reach)
+// are a chain of dependent operations, and n independent chains side by side let the processor overlap
+// them (the numbers are those of one run at a time, in the same order). s[] never decreases (kick speeds and the decay are >= 0), so
 // the cycles at which it passes a distance are binary searches.
 void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachTable &rt, BallRun *r) {
     const float hl = m.pitch.half_len, hw = m.pitch.half_wid, d = m.P.ball_decay;
     const float *reach = rt.reach;
-    float s[TP_MAX_TARGETS], v[TP_MAX_TARGETS];
-    for (int a = 0; a < n; ++a) s[a] = 0, v[a] = ln[a].kick.speed;
+    float s[TP_MAX_TARGETS], v[TP_MAX_TARGETS], gap[TP_MAX_TARGETS];
+    for (int a = 0; a < n; ++a) s[a] = 0, v[a] = ln[a].kick.speed, gap[a] = 1e30f;
     for (int k = 0; k <= kMaxPredict; ++k)
         for (int a = 0; a < n; ++a) {
             r[a].s[k] = s[a];
+            r[a].gap_min[k] = gap[a] = std::min(gap[a], s[a] - reach[k]);
             s[a] += v[a];
             v[a] *= d;
         }
@@ -168,11 +169,6 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
         // a, each at most its largest): 1e-4 of them is far more than that.
         q.margin = 1e-4f * (1.0f + q.s[q.k_end] + rt.lim[kMaxPredict]);
     }
-    // The running minima side by side too (a chain of dependent minima each).
-    float gap[TP_MAX_TARGETS];
-    for (int a = 0; a < n; ++a) gap[a] = 1e30f;
-    for (int k = 0; k <= kMaxPredict; ++k)
-        for (int a = 0; a < n; ++a) r[a].gap_min[k] = gap[a] = std::min(gap[a], r[a].s[k] - reach[k]);
 }
 
 // The first cycle at which a fresh player at along-line position a and offset h from the line (from the
