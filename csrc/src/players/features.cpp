@@ -73,7 +73,7 @@ namespace {
 
 constexpr float kNever = 100.0f;   // cycles: "cannot get there" (beyond the kMaxPredict-cycle horizon)
 
-// One kick of a decision: where it goes and how the ball runs.
+// One kick of a decision: where it goes, and the ball's line.
 struct KickLine {
     Vec2 T;           // m, team frame: the target
     KickPlan kick;    // what the kick skill will do (plan_kick)
@@ -85,7 +85,7 @@ struct KickLine {
 // The kicked ball's distance along its line after k cycles, k = 0..kMaxPredict (kick in the first cycle),
 // and what an interception search reads of it.
 struct BallRun {
-    float s[kMaxPredict + 1];        // m, valid for k = 0..k_end (and computed on, for the searches' bounds)
+    float s[kMaxPredict + 1];        // m, k = 0..kMaxPredict (the ball is on the pitch up to k_end)
     float gap_min[kMaxPredict + 1];  // min over j <= k of s[j] - reach[j]: how far behind the ball a chasing
                                      // player has fallen, at best
     float margin;     // m: more than the rounding of an interception test can move it, besides 1e-4 of |a|
@@ -126,8 +126,8 @@ struct ReachTable {
 
 // The runs of a decision's n kicks, all together: each run's sums (and its running minimum of s - reach)
 // are a chain of dependent operations, and n independent chains side by side let the processor overlap
-// them (the numbers are those of one run at a time, in the same order). s[] never decreases (kick speeds and the decay are >= 0), so
-// the cycles at which it passes a distance are binary searches.
+// them (the numbers are those of one run at a time, in the same order). s[] never decreases (kick speeds
+// and the decay are >= 0), so the cycles at which it passes a distance are binary searches.
 void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachTable &rt, BallRun *r) {
     const float hl = m.pitch.half_len, hw = m.pitch.half_wid, d = m.P.ball_decay;
     const float *reach = rt.reach;
@@ -256,7 +256,7 @@ struct Known {
     int no = 0, nm = 0;
 };
 
-// The known players' geometry with respect to one kick line (the names of the attributes they become).
+// The known players' geometry with respect to one kick line, indexed as in Known (m; the angles in deg).
 struct Geometry {
     float s[TP_NUM_PLAYERS], off[TP_NUM_PLAYERS], to_t[TP_NUM_PLAYERS], dt[TP_NUM_PLAYERS];
     float ang_k[TP_NUM_PLAYERS], ang_t[TP_NUM_PLAYERS], seg[TP_NUM_PLAYERS], icpt[TP_NUM_PLAYERS];
