@@ -231,7 +231,7 @@ def bench_pass_dt(repeats: int) -> dict:
     parallel_s = time.perf_counter() - t0
 
     # The core's work per decision for the pass model: the 200 attributes of every kick target
-    # (Match::pass_attributes, the code fill_decision runs) timed through the raw binding call at real
+    # (Players::pass_attributes_all, the code fill_decision runs) timed through the raw binding call at real
     # decision points, ctypes overhead included. Per decision: `repeats` timings of `loops` calls; the
     # fastest is the cost when nothing else wants the CPU (these machines are shared), the mean what it
     # cost under the load of the moment. The tree's walk comes on top: the Python evaluator counts its
@@ -239,7 +239,7 @@ def bench_pass_dt(repeats: int) -> dict:
     nodes = passmodel.load_nodes("default")
     buf = np.zeros((_core.MAX_TARGETS, _core.NUM_PASS_ATTRS), np.float32)
     call, addr, cap = _core.lib.tp_match_pass_attrs, buf.ctypes.data, buf.size
-    best, mean, attrs_seen, loops = [], [], [], 40
+    best, mean, attrs_seen, dt_seen, loops = [], [], [], [], 40
     for m, k in _decision_points(nodes, seed=3, wanted=300):
         ptr, targets = m._handle.ptr, int(m.decisions[k]["n_targets"])
         runs = []
@@ -251,10 +251,12 @@ def bench_pass_dt(repeats: int) -> dict:
         best.append(min(runs))
         mean.append(sum(runs) / len(runs))
         attrs_seen.append(buf[:targets].copy())
-        dt = m.decisions[k]["dt_success"][:targets]
-        if not np.array_equal(dt, passmodel.evaluate(nodes, buf[:targets])):
-            raise AssertionError("the core's dt_success differs from the model evaluated on its attributes")
+        dt_seen.append(m.decisions[k]["dt_success"][:targets].copy())
+    # Checked after the timings: the tree's evaluation in numpy between them slowed the next decision's
+    # calls by about a quarter on this machine (cause not found; the calls themselves are the same).
     attrs = np.concatenate(attrs_seen)
+    if not np.array_equal(np.concatenate(dt_seen), passmodel.evaluate(nodes, attrs)):
+        raise AssertionError("the core's dt_success differs from the model evaluated on its attributes")
     t0 = time.perf_counter()
     for _ in range(loops):
         _core.lib.tp_abi_version()
@@ -284,7 +286,7 @@ def bench_pass_dt(repeats: int) -> dict:
     print(f"  decision    {decision_us:8.2f} us median over {len(best)} decisions (p90 {res['decision_eval_p90_us']:.2f}; "
           f"{loaded_us:.2f} under the load of the moment) for the attributes of all 8 targets, a ctypes call "
           f"(~{call_overhead_us:.2f} us bare) included; the tree adds {tests:.1f} tests per target "
-          f"(target <= 20 us)")
+          f"(target <= 10 us)")
     return res
 
 

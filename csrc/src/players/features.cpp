@@ -3,6 +3,7 @@
 //
 // All of it is computed from the kicker's own world model, in its team frame.
 #include <algorithm>
+#include <limits>
 
 #include "players.hpp"
 
@@ -12,27 +13,38 @@ namespace tp {
 // opponent within heur_base_width + heur_width_slope * s of the line (s = its distance along the line
 // from the kicker, over the first heur_max_length m) multiplies it by (its distance to the line) /
 // (that width), a factor that grows as the opponent is farther from the line and shrinks as it is
-// farther along it. 1 = clear, near 0 = blocked.
-float Players::heur_index(int i, Vec2 from, Vec2 to) const {
+// farther along it. 1 = clear, near 0 = blocked. The opponents the kicker knows about are found once for
+// all n lines from `from` (n <= TP_MAX_TARGETS).
+void Players::heur_index_all(int i, Vec2 from, const Vec2 *to, int n, float *out) const {
     const int t = team_of(i), o = 1 - t;
     const WorldModel &w = brain[i].wm;
-    Vec2 d = to - from;
-    float l = d.len();
-    if (l < 1e-3f) return 1.0f;
-    Vec2 u = d * (1.0f / l);
-    float lmax = std::min(l, P.heur_max_length);
-    float index = 1.0f;
+    Vec2 rel[TP_TEAM_SIZE];   // the known opponents, relative to `from`
+    int no = 0;
     for (int k = 0; k < TP_TEAM_SIZE; ++k) {
         const Estimate &e = w.player[o * TP_TEAM_SIZE + k];
         if (conf(e.seen) < P.wm_min_conf) continue;
-        Vec2 r = to_team(t, e.pos) - from;
-        float s = r.dot(u);
-        if (s < 0 || s > lmax) continue;
-        float off = std::fabs(r.cross(u));
-        float width = P.heur_base_width + P.heur_width_slope * s;
-        if (off < width) index *= off / width;
+        rel[no++] = to_team(t, e.pos) - from;
     }
-    return index;
+    for (int a = 0; a < n; ++a) {
+        Vec2 d = to[a] - from;
+        float l = d.len();
+        if (l < 1e-3f) {
+            out[a] = 1.0f;
+            continue;
+        }
+        Vec2 u = d * (1.0f / l);
+        float lmax = std::min(l, P.heur_max_length);
+        float index = 1.0f;
+        for (int k = 0; k < no; ++k) {
+            const Vec2 r = rel[k];
+            float s = r.dot(u);
+            if (s < 0 || s > lmax) continue;
+            float off = std::fabs(r.cross(u));
+            float width = P.heur_base_width + P.heur_width_slope * s;
+            if (off < width) index *= off / width;
+        }
+        out[a] = index;
+    }
 }
 
 // A kick at the opponent goal is a shot as hard as the kick skill kicks (hard_kick_speed) at the far
@@ -61,65 +73,213 @@ namespace {
 
 constexpr float kNever = 100.0f;   // cycles: "cannot get there" (beyond the kMaxPredict-cycle horizon)
 
-// The kicked ball's distance along its line after k cycles, k = 0..kMaxPredict (kick in the first cycle).
+// One kick of a decision: where it goes, and the ball's line.
+struct KickLine {
+    Vec2 T;           // m, team frame: the target
+    KickPlan kick;    // what the kick skill will do (plan_kick)
+    float L, dir;     // m, deg: length and direction of B -> T
+    Vec2 u, ua;       // unit vectors of B -> T and of the ball's actual line (differs for a shot)
+    float La;         // m: length of the ball's actual line
+};
+
+// The kicked ball's distance along its line after k cycles, k = 0..kMaxPredict (kick in the first cycle),
+// and what an interception search reads of it.
 struct BallRun {
-    float s[kMaxPredict + 1];   // m, valid for k = 0..k_end
-    float lead[kMaxPredict + 1];    // max over j >= k of reach[j] - s[j]: how far behind B a player may start
+    float s[kMaxPredict + 1];        // m, k = 0..kMaxPredict (the ball is on the pitch up to k_end)
+    float gap_min[kMaxPredict + 1];  // min over j <= k of s[j] - reach[j]: how far behind the ball a chasing
+                                     // player has fallen, at best
+    float margin;     // m: more than the rounding of an interception test can move it, besides 1e-4 of |a|
     int k_end;        // last cycle the ball is still on the pitch (<= kMaxPredict)
     float t_out;      // cycles until it leaves the pitch, kNever if it stays on within the horizon
     float t_target;   // cycles until it has travelled the distance to the target, kNever if it stops short
 };
 
-void run_ball(const Players &m, Vec2 B, Vec2 u, float v0, float L, BallRun &r) {
-    // Where the line leaves the pitch, as a distance along it from B.
-    const float hl = m.pitch.half_len, hw = m.pitch.half_wid, d = m.P.ball_decay;
-    float s_out = 1e30f;
-    if (u.x > 1e-6f) s_out = std::min(s_out, (hl - B.x) / u.x);
-    if (u.x < -1e-6f) s_out = std::min(s_out, (-hl - B.x) / u.x);
-    if (u.y > 1e-6f) s_out = std::min(s_out, (hw - B.y) / u.y);
-    if (u.y < -1e-6f) s_out = std::min(s_out, (-hw - B.y) / u.y);
-    s_out = std::max(0.0f, s_out);
-    float s = 0, v = v0;
-    r.k_end = kMaxPredict;
-    r.t_out = kNever;
-    r.t_target = kNever;
-    for (int k = 0; k <= kMaxPredict; ++k) {
-        r.s[k] = s;
-        // A target on a line is reached in the cycle the ball crosses it.
-        if (r.t_target == kNever && s >= L) r.t_target = float(k);
-        if (k > 0 && s > s_out) {
-            r.k_end = k - 1;
-            r.t_out = float(k);
-            break;
+// How far from the ball a player may start to be within radius (the kickable area) of it after k cycles,
+// and an index into that table by distance.
+constexpr int kReachBuckets = 64;
+struct ReachTable {
+    const float *reach;              // Players::reach
+    float radius;                    // m
+    float lim[kMaxPredict + 1];      // reach[k] + radius (never decreases)
+    float per_bucket;                // buckets per m: lim[kMaxPredict] / kReachBuckets m each (~1.3 m)
+    uint8_t first[kReachBuckets + 1];   // the first k with lim[k] >= (bucket b's lower end), kMaxPredict + 1 if none
+    explicit ReachTable(const Players &m) : reach(m.reach), radius(m.pitch.kickable_area) {
+        for (int k = 0; k <= kMaxPredict; ++k) lim[k] = reach[k] + radius;
+        const float bucket = std::max(lim[kMaxPredict], 1e-3f) / kReachBuckets;
+        per_bucket = 1.0f / bucket;
+        int k = 0;
+        for (int b = 0; b <= kReachBuckets; ++b) {
+            const float lower = float(b) * bucket;
+            while (k <= kMaxPredict && lim[k] < lower) ++k;
+            first[b] = uint8_t(k);
         }
-        s += v;
-        v *= d;
     }
-    float lead = -1e30f;
-    for (int k = r.k_end; k >= 0; --k) r.lead[k] = lead = std::max(lead, m.reach[k] - r.s[k]);
+    // The first k with lim[k] >= h, kMaxPredict + 1 if none: a step or two from its bucket's first (any
+    // start gives the same k, the table only shortens the walk).
+    int first_within(float h) const {
+        int k = first[int(std::min(std::max(h, 0.0f) * per_bucket, float(kReachBuckets)))];
+        while (k > 0 && lim[k - 1] >= h) --k;
+        while (k <= kMaxPredict && lim[k] < h) ++k;
+        return k;
+    }
+};
+
+// The runs of a decision's n kicks, all together: each run's sums (and its running minimum of s - reach)
+// are a chain of dependent operations, and n independent chains side by side let the processor overlap
+// them (the numbers are those of one run at a time, in the same order). s[] never decreases (kick speeds
+// and the decay are >= 0), so the cycles at which it passes a distance are binary searches.
+void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachTable &rt, BallRun *r) {
+    const float hl = m.pitch.half_len, hw = m.pitch.half_wid, d = m.P.ball_decay;
+    const float *reach = rt.reach;
+    float s[TP_MAX_TARGETS], v[TP_MAX_TARGETS], gap[TP_MAX_TARGETS];
+    for (int a = 0; a < n; ++a) s[a] = 0, v[a] = ln[a].kick.speed, gap[a] = 1e30f;
+    for (int k = 0; k <= kMaxPredict; ++k)
+        for (int a = 0; a < n; ++a) {
+            r[a].s[k] = s[a];
+            r[a].gap_min[k] = gap[a] = std::min(gap[a], s[a] - reach[k]);
+            s[a] += v[a];
+            v[a] *= d;
+        }
+    // The first k in [lo, hi) whose s[k] passes a distance (strictly or not), hi if none.
+    auto first = [](const float *s, int lo, int hi, float x, bool strict) {
+        while (lo < hi) {
+            const int mid = (lo + hi) / 2;
+            if (strict ? s[mid] > x : s[mid] >= x) hi = mid; else lo = mid + 1;
+        }
+        return lo;
+    };
+    for (int a = 0; a < n; ++a) {
+        // Where the line leaves the pitch, as a distance along it from B.
+        const Vec2 u = ln[a].ua;
+        float s_out = 1e30f;
+        if (u.x > 1e-6f) s_out = std::min(s_out, (hl - B.x) / u.x);
+        if (u.x < -1e-6f) s_out = std::min(s_out, (-hl - B.x) / u.x);
+        if (u.y > 1e-6f) s_out = std::min(s_out, (hw - B.y) / u.y);
+        if (u.y < -1e-6f) s_out = std::min(s_out, (-hw - B.y) / u.y);
+        s_out = std::max(0.0f, s_out);
+        BallRun &q = r[a];
+        // The ball is out in the first cycle (after the kick's) it is past s_out.
+        const int k_out = first(q.s, 1, kMaxPredict + 1, s_out, true);
+        q.k_end = k_out - 1;
+        q.t_out = k_out <= kMaxPredict ? float(k_out) : kNever;
+        // A target on a line is reached in the cycle the ball crosses it, the cycle it goes out included.
+        const int last = std::min(k_out, kMaxPredict), k_target = first(q.s, 0, last + 1, ln[a].La, false);
+        q.t_target = k_target <= last ? float(k_target) : kNever;
+        // Float rounding moves a test by a few parts in 10^7 of the distances in it (s, reach + radius and
+        // a, each at most its largest): 1e-4 of them is far more than that.
+        q.margin = 1e-4f * (1.0f + q.s[q.k_end] + rt.lim[kMaxPredict]);
+    }
 }
 
 // The first cycle at which a fresh player at along-line position a and offset h from the line (from the
-// ball) can be within `radius` of the running ball, kNever if not while it is on the pitch. reach[k] is
+// ball) can be within radius of the running ball, kNever if not while it is on the pitch. reach[k] is
 // the distance a player covers in k cycles (one lost to turning), the same table the brains use.
-float intercept_cycle(const Players &m, const BallRun &r, float a, float h, float radius) {
-    const float *reach = m.reach;
+float intercept_cycle(const ReachTable &rt, const BallRun &r, float a, float h) {
+    const float radius = rt.radius;
     // Two bounds on k cut the search short. Both reach[k] and s[k] + reach[k] grow with k, and a player
     // needs reach[k] + radius >= h (its offset) and s[k] + reach[k] + radius >= a (to meet a ball that has
-    // not passed it yet): the first k that meets both is where the search starts.
-    int lo = 0, hi = r.k_end + 1;
-    while (lo < hi) {
-        int mid = (lo + hi) / 2;
-        if (reach[mid] + radius >= h && r.s[mid] + reach[mid] + radius >= a) hi = mid; else lo = mid + 1;
+    // not passed it yet): the first k that meets both (or k_end + 1) is where the search starts. The
+    // first bound is the reach table's; the second, when the first does not already meet it, a binary
+    // search from there.
+    int lo = std::min(rt.first_within(h), r.k_end + 1);
+    if (lo <= r.k_end && !(r.s[lo] + rt.reach[lo] + radius >= a)) {
+        int hi = r.k_end + 1;
+        lo += 1;
+        while (lo < hi) {
+            int mid = (lo + hi) / 2;
+            if (r.s[mid] + rt.reach[mid] + radius >= a) hi = mid; else lo = mid + 1;
+        }
     }
-    // And a player behind the ball needs reach[k] - s[k] >= -a - radius at some k to come: lead[] says
-    // whether any later cycle still allows that.
-    const float behind = -a - radius, h2 = h * h;
-    for (int k = lo; k <= r.k_end && r.lead[k] >= behind; ++k) {
-        float ds = r.s[k] - a, lim = reach[k] + radius;
-        if (ds * ds + h2 <= lim * lim) return float(k);
+    // A player the ball has passed must catch up with it first: it needs s[k] - reach[k] <= a + radius
+    // (give or take the rounding of the test below: the margin), and gap_min[], which never grows, finds
+    // the first cycle that allows it. Nothing before it meets the ball.
+    const float catch_up = a + radius + r.margin + 1e-4f * std::fabs(a);
+    if (catch_up < 0) {
+        int lo2 = lo, hi2 = r.k_end + 1;
+        while (lo2 < hi2) {
+            int mid = (lo2 + hi2) / 2;
+            if (r.gap_min[mid] <= catch_up) hi2 = mid; else lo2 = mid + 1;
+        }
+        lo = lo2;
     }
+    const float h2 = h * h;
+    int k = lo;
+    for (; k <= r.k_end; ++k) {
+        float ds = r.s[k] - a, lim = rt.lim[k];
+        if (ds * ds + h2 <= lim * lim) break;
+    }
+    if (k > r.k_end) return kNever;
+    // And a player behind the ball needs reach[j] - s[j] >= -a - radius at some j >= k to come: the
+    // search gives up at the first cycle after which no j allows that. Such a j is nearly always k itself
+    // (meeting the ball needs it but for rounding), so it is looked for only here, from k on.
+    const float behind = -a - radius;
+    for (int j = k; j <= r.k_end; ++j)
+        if (rt.reach[j] - r.s[j] >= behind) return float(k);
     return kNever;
+}
+
+// b where c is false, a where it is true, chosen by bits: a select the compiler keeps as one (it would
+// turn `c ? x - r : r` back into a branch, which stops a loop from vectorizing).
+inline float pick(bool c, float a, float b) {
+    uint32_t ua, ub;
+    std::memcpy(&ua, &a, sizeof ua);
+    std::memcpy(&ub, &b, sizeof ub);
+    const uint32_t m = 0u - uint32_t(c), u = (ua & m) | (ub & ~m);
+    float r;
+    std::memcpy(&r, &u, sizeof r);
+    return r;
+}
+
+// out[k] = fast_atan2_deg(y[k], x[k]) for y[k] >= 0 (an offset from a line), k < n: the same arithmetic,
+// bit for bit (its last step, the sign of y, has nothing to do), without branches, so that it vectorizes.
+// Dividing by max(mx, the least positive float) instead of returning early gives atan2(0, 0) = 0.
+void atan2_deg_offsets(const float *y, const float *x, float *out, int n) {
+    for (int k = 0; k < n; ++k) {
+        const float ax = std::fabs(x[k]), ay = y[k];
+        const float mx = std::max(ax, ay), mn = std::min(ax, ay);
+        const float a = mn / std::max(mx, std::numeric_limits<float>::denorm_min()), s = a * a;
+        float r = ((((-0.0117212f * s + 0.05265332f) * s - 0.11643287f) * s + 0.19354346f) * s - 0.33262347f) * s *
+                      a + 0.99997726f * a;
+        r = pick(ay > ax, 1.57079637f - r, r);
+        r = pick(x[k] < 0, 3.14159274f - r, r);
+        out[k] = r * (180.0f / kPi);
+    }
+}
+
+// Everyone the kicker knows about, relative to the ball (B) in its team frame: the opponents at
+// [0, no), then the teammates at [no, no + nm), each in shirt order; one array a quantity, so that the
+// geometry of a kick line is worked out for all of them in loops the compiler vectorizes.
+struct Known {
+    float rx[TP_NUM_PLAYERS], ry[TP_NUM_PLAYERS];   // m: position - B
+    float dk[TP_NUM_PLAYERS];                        // m: distance to B
+    float c[TP_NUM_PLAYERS];                         // confidence of the estimate
+    int no = 0, nm = 0;
+};
+
+// The known players' geometry with respect to one kick line, indexed as in Known (m; the angles in deg).
+struct Geometry {
+    float s[TP_NUM_PLAYERS], off[TP_NUM_PLAYERS], to_t[TP_NUM_PLAYERS], dt[TP_NUM_PLAYERS];
+    float ang_k[TP_NUM_PLAYERS], ang_t[TP_NUM_PLAYERS], seg[TP_NUM_PLAYERS], icpt[TP_NUM_PLAYERS];
+};
+
+// Known players k0..k1-1 in the order of who gets to the ball first (ties: the nearer first, then shirt
+// order): an insertion sort of keys that hold the interception cycle (a whole number up to kNever), the
+// distance's bits (a float >= 0 orders as its bits do) and the index.
+void order_by_interception(const Geometry &g, const Known &kn, int k0, int k1, int *order) {
+    uint64_t key[TP_NUM_PLAYERS];
+    const int n = k1 - k0;
+    for (int j = 0; j < n; ++j) {
+        uint32_t bits;
+        std::memcpy(&bits, &kn.dk[k0 + j], sizeof bits);
+        key[j] = (uint64_t(g.icpt[k0 + j]) << 40) | (uint64_t(bits) << 8) | uint64_t(k0 + j);
+    }
+    for (int j = 1; j < n; ++j) {
+        const uint64_t x = key[j];
+        int b = j;
+        for (; b > 0 && x < key[b - 1]; --b) key[b] = key[b - 1];
+        key[b] = x;
+    }
+    for (int j = 0; j < n; ++j) order[j] = int(key[j] & 0xff);
 }
 
 }  // namespace
@@ -149,118 +309,138 @@ float intercept_cycle(const Players &m, const BallRun &r, float a, float h, floa
 // it ran at once at full speed (the brains' own reach table; 100: not while the ball is on the pitch);
 // confidence of the estimate. Unknown players (confidence below wm_min_conf) get 150, 180, 150, 180, 150,
 // -100, 100, 0. Ties of the interception cycle go to the nearer player.
-void Players::pass_attributes(int i, Vec2 T, float *out) const {
+//
+// A decision's kicks share the kicker, the ball and everyone the kicker knows about: that part is worked
+// out once for all n targets (n <= TP_MAX_TARGETS), the balls are run together, and what is left per
+// target is the kick line's geometry, the interceptions and their order.
+void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out) const {
     const int t = team_of(i);
     const WorldModel &w = brain[i].wm;
     const Vec2 S = to_team(t, w.self_pos), B = to_team(t, w.ball.pos);
-    const KickPlan kick = plan_kick(i, T);
     const Vec2 goal_o(pitch.half_len, 0), goal_l(-pitch.half_len, 0);
-    const Vec2 d = T - B;
-    const float L = d.len();
-    const float dir = L > 1e-3f ? angle_deg(d) : 0.0f;
-    const Vec2 u = L > 1e-3f ? d * (1.0f / L) : Vec2(1, 0);
-    const Vec2 da = kick.aim - B;
-    const float La = da.len();
-    const Vec2 ua = La > 1e-3f ? da * (1.0f / La) : u;   // the ball's actual line (differs for a shot)
     const float body_team = w.self_body + (now.attack_sign[t] > 0 ? 0.0f : 180.0f);
 
-    BallRun run;
-    run_ball(*this, B, ua, kick.speed, La, run);
-
-    // Everyone the kicker knows about, with the geometry of the kick line.
-    struct Other { float icpt, dk, ang_k, dt, ang_t, seg, s, off, c; };
-    Other opps[TP_TEAM_SIZE], mates[TP_TEAM_SIZE];
-    int no = 0, nm = 0;
-    for (int k = 0; k < TP_NUM_PLAYERS; ++k) {
-        if (k == i) continue;
-        const Estimate &e = w.player[k];
-        float c = conf(e.seen);
-        if (c < P.wm_min_conf) continue;
-        const Vec2 p = to_team(t, e.pos), r = p - B;
-        Other o;
-        o.s = r.dot(u);
-        o.off = std::fabs(r.cross(u));
-        o.dk = r.len();
-        const float to_t = L - o.s;   // along the line, from the player's foot point on it to T
-        o.dt = std::sqrt(o.off * o.off + to_t * to_t);
-        o.ang_k = fast_atan2_deg(o.off, o.s);   // [0, 180]: the angle at B between the line and the player
-        o.ang_t = fast_atan2_deg(o.off, to_t);  // the same at T, from the line's back toward B
-        o.seg = o.s < 0 ? o.dk : (o.s > L ? o.dt : o.off);
-        o.icpt = kick.shot ? intercept_cycle(*this, run, r.dot(ua), std::fabs(r.cross(ua)), pitch.kickable_area)
-                           : intercept_cycle(*this, run, o.s, o.off, pitch.kickable_area);
-        o.c = c;
-        if (team_of(k) == t) mates[nm++] = o; else opps[no++] = o;
-    }
-    // Insertion sort (at most 11 entries), the one who gets to the ball first first.
-    auto sort_by_interception = [](Other *o, int n) {
-        for (int a = 1; a < n; ++a) {
-            Other x = o[a];
-            int b = a;
-            for (; b > 0 && (x.icpt < o[b - 1].icpt || (x.icpt == o[b - 1].icpt && x.dk < o[b - 1].dk)); --b) o[b] = o[b - 1];
-            o[b] = x;
+    // Everyone the kicker knows about: the opponents first, then the teammates.
+    Known kn;
+    for (int side = 0; side < 2; ++side) {
+        const int team = side == 0 ? 1 - t : t;
+        for (int k = team * TP_TEAM_SIZE; k < (team + 1) * TP_TEAM_SIZE; ++k) {
+            if (k == i) continue;
+            const Estimate &e = w.player[k];
+            const float c = conf(e.seen);
+            if (c < P.wm_min_conf) continue;
+            const Vec2 r = to_team(t, e.pos) - B;
+            const int j = kn.no + kn.nm;
+            kn.rx[j] = r.x; kn.ry[j] = r.y; kn.dk[j] = r.len(); kn.c[j] = c;
+            (side == 0 ? kn.no : kn.nm) += 1;
         }
-    };
-    sort_by_interception(opps, no);
-    sort_by_interception(mates, nm);
+    }
+    const int no = kn.no, nm = kn.nm, nk = no + nm;
+    // The kick skill's power factor of the ball's place relative to the body (the server's kick model).
+    const float eff = P.power_max * P.kick_power_rate * kick_power_factor(P, B - S, body_team);
 
-    float *g = out;
-    g[0] = S.x; g[1] = S.y; g[2] = T.x; g[3] = T.y; g[4] = L;
-    g[5] = dir;
-    g[6] = std::fabs(norm_deg(dir - body_team));
-    g[7] = dist(T, goal_o); g[8] = dist(T, goal_l); g[9] = dist(S, goal_o);
-    g[10] = conf(w.ball.seen);
-    g[11] = brain[i].body.stamina / P.stamina_max;
-    g[12] = float(no); g[13] = float(nm);
-    g[14] = pitch.half_wid - std::fabs(T.y); g[15] = pitch.half_len - std::fabs(T.x);
+    KickLine ln[TP_MAX_TARGETS];
+    for (int a = 0; a < n; ++a) {
+        KickLine &q = ln[a];
+        q.T = targets[a];
+        q.kick = plan_kick(i, q.T);
+        const Vec2 d = q.T - B;
+        q.L = d.len();
+        q.dir = q.L > 1e-3f ? angle_deg(d) : 0.0f;
+        q.u = q.L > 1e-3f ? d * (1.0f / q.L) : Vec2(1, 0);
+        const Vec2 da = q.kick.aim - B;
+        q.La = da.len();
+        q.ua = q.La > 1e-3f ? da * (1.0f / q.La) : q.u;
+    }
+    const ReachTable rt(*this);
+    BallRun run[TP_MAX_TARGETS];
+    run_balls(*this, B, ln, n, rt, run);
 
     const float tan_cone[3] = {0.17632698f, 0.36397022f, 0.57735026f};   // tan 10, 20, 30 deg
-    float cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}}, min_seg_opp = 150.0f;
-    auto block = [&](float *b, const Other *o, int side) {
-        if (!o) {
-            const float sentinel[8] = {150, 180, 150, 180, 150, -100, kNever, 0};
-            std::memcpy(b, sentinel, sizeof sentinel);
-            return;
+    for (int a = 0; a < n; ++a) {
+        const KickLine &q = ln[a];
+        const BallRun &rn = run[a];
+        const Vec2 T = q.T, u = q.u, ua = q.ua;
+        const float L = q.L;
+        // The known players' geometry of this kick line.
+        Geometry G;
+        for (int k = 0; k < nk; ++k) {
+            const float s = kn.rx[k] * u.x + kn.ry[k] * u.y, off = std::fabs(kn.rx[k] * u.y - kn.ry[k] * u.x);
+            const float to_t = L - s;   // along the line, from the player's foot point on it to T
+            const float dt = std::sqrt(off * off + to_t * to_t);
+            G.s[k] = s; G.off[k] = off; G.to_t[k] = to_t; G.dt[k] = dt;
+            G.seg[k] = s < 0 ? kn.dk[k] : (s > L ? dt : off);
         }
-        b[0] = o->dk; b[1] = o->ang_k; b[2] = o->dt; b[3] = o->ang_t; b[4] = o->seg; b[5] = o->s;
-        b[6] = o->icpt; b[7] = o->c;
-        const bool ahead = o->s > 0 && o->s < L + 5.0f;
-        if (side == 0) {
-            for (int c = 0; c < 3; ++c)
-                if (ahead && o->off <= o->s * tan_cone[c]) cone_opp[c] += 1;
-            min_seg_opp = std::min(min_seg_opp, o->seg);
-        } else if (ahead && o->off <= o->s * tan_cone[1]) {
-            cone_mate += 1;
+        atan2_deg_offsets(G.off, G.s, G.ang_k, nk);      // [0, 180]: the angle at B between the line and the player
+        atan2_deg_offsets(G.off, G.to_t, G.ang_t, nk);   // the same at T, from the line's back toward B
+        for (int k = 0; k < nk; ++k)
+            G.icpt[k] = q.kick.shot ? intercept_cycle(rt, rn, kn.rx[k] * ua.x + kn.ry[k] * ua.y,
+                                                      std::fabs(kn.rx[k] * ua.y - kn.ry[k] * ua.x))
+                                    : intercept_cycle(rt, rn, G.s[k], G.off[k]);
+        int order[TP_NUM_PLAYERS];
+        order_by_interception(G, kn, 0, no, order);
+        order_by_interception(G, kn, no, nk, order + no);
+
+        float *g = out + a * TP_NUM_PASS_ATTRS;
+        g[0] = S.x; g[1] = S.y; g[2] = T.x; g[3] = T.y; g[4] = L;
+        g[5] = q.dir;
+        g[6] = std::fabs(norm_deg(q.dir - body_team));
+        g[7] = dist(T, goal_o); g[8] = dist(T, goal_l); g[9] = dist(S, goal_o);
+        g[10] = conf(w.ball.seen);
+        g[11] = brain[i].body.stamina / P.stamina_max;
+        g[12] = float(no); g[13] = float(nm);
+        g[14] = pitch.half_wid - std::fabs(T.y); g[15] = pitch.half_len - std::fabs(T.x);
+
+        auto block = [&](float *b, int k) {
+            if (k < 0) {
+                const float sentinel[8] = {150, 180, 150, 180, 150, -100, kNever, 0};
+                std::memcpy(b, sentinel, sizeof sentinel);
+                return;
+            }
+            b[0] = kn.dk[k]; b[1] = G.ang_k[k]; b[2] = G.dt[k]; b[3] = G.ang_t[k]; b[4] = G.seg[k]; b[5] = G.s[k];
+            b[6] = G.icpt[k]; b[7] = kn.c[k];
+        };
+        for (int k = 0; k < TP_TEAM_SIZE; ++k) block(g + 16 + 8 * k, k < no ? order[k] : -1);
+        for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) block(g + 104 + 8 * k, k < nm ? order[no + k] : -1);
+
+        // Counts over the known players, in whole numbers (the same in any order), and the opponents'
+        // nearest approach to the kick segment.
+        int cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}};
+        float min_seg_opp = 150.0f;
+        for (int k = 0; k < nk; ++k) {
+            const float s = G.s[k], off = G.off[k], dt = G.dt[k];
+            const bool ahead = s > 0 && s < L + 5.0f, opp = k < no;
+            for (int c = 0; c < 3; ++c) cone_opp[c] += int(opp && ahead && off <= s * tan_cone[c]);
+            cone_mate += int(!opp && ahead && off <= s * tan_cone[1]);
+            near_t[opp ? 0 : 1][0] += int(dt <= 5.0f);
+            near_t[opp ? 0 : 1][1] += int(dt <= 10.0f);
         }
-        if (o->dt <= 5.0f) near_t[side][0] += 1;
-        if (o->dt <= 10.0f) near_t[side][1] += 1;
-    };
-    for (int k = 0; k < TP_TEAM_SIZE; ++k) block(out + 16 + 8 * k, k < no ? &opps[k] : nullptr, 0);
-    for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) block(out + 104 + 8 * k, k < nm ? &mates[k] : nullptr, 1);
+        for (int k = 0; k < no; ++k) min_seg_opp = std::min(min_seg_opp, G.seg[k]);
 
-    // The kick skill's cost: the power factor of the ball's place relative to the body (the server's kick
-    // model), and one extra kick when the line from the ball runs through the kicker.
-    const float eff = P.power_max * P.kick_power_rate * kick_power_factor(P, B - S, body_team);
-    const bool through_body = path_through_body(P, S, B, ua);
-    const float kicks = (eff > 1e-6f ? std::ceil(kick.speed / eff - 1e-4f) : 10.0f) + (through_body ? 1.0f : 0.0f);
+        // The kick skill's cost: the kicks at the power factor above, and one extra kick when the line from
+        // the ball runs through the kicker.
+        const bool through_body = path_through_body(P, S, B, ua);
+        const float kicks = (eff > 1e-6f ? std::ceil(q.kick.speed / eff - 1e-4f) : 10.0f) + (through_body ? 1.0f : 0.0f);
 
-    const float t_opp = no > 0 ? opps[0].icpt : kNever, t_mate = nm > 0 ? mates[0].icpt : kNever;
-    float opp_before_target = 0, mates_before_opp = 0;
-    for (int k = 0; k < no; ++k) opp_before_target += opps[k].icpt < run.t_target ? 1.0f : 0.0f;
-    for (int k = 0; k < nm; ++k) mates_before_opp += mates[k].icpt < t_opp ? 1.0f : 0.0f;
+        const float t_opp = no > 0 ? G.icpt[order[0]] : kNever, t_mate = nm > 0 ? G.icpt[order[no]] : kNever;
+        float opp_before_target = 0, mates_before_opp = 0;
+        for (int k = 0; k < no; ++k) opp_before_target += G.icpt[k] < rn.t_target ? 1.0f : 0.0f;
+        for (int k = no; k < nk; ++k) mates_before_opp += G.icpt[k] < t_opp ? 1.0f : 0.0f;
 
-    float *c = out + 184;
-    *c++ = cone_opp[0]; *c++ = cone_opp[1]; *c++ = cone_opp[2];
-    *c++ = cone_mate;
-    *c++ = near_t[0][0]; *c++ = near_t[0][1];
-    *c++ = near_t[1][0]; *c++ = near_t[1][1];
-    *c++ = min_seg_opp;
-    *c++ = kick.speed;
-    *c++ = kicks;
-    *c++ = run.t_target;
-    *c++ = run.t_out;
-    *c++ = t_opp - std::min(t_mate, run.t_target);
-    *c++ = opp_before_target;
-    *c++ = mates_before_opp;
+        float *c = g + 184;
+        *c++ = float(cone_opp[0]); *c++ = float(cone_opp[1]); *c++ = float(cone_opp[2]);
+        *c++ = float(cone_mate);
+        *c++ = float(near_t[0][0]); *c++ = float(near_t[0][1]);
+        *c++ = float(near_t[1][0]); *c++ = float(near_t[1][1]);
+        *c++ = min_seg_opp;
+        *c++ = q.kick.speed;
+        *c++ = kicks;
+        *c++ = rn.t_target;
+        *c++ = rn.t_out;
+        *c++ = t_opp - std::min(t_mate, rn.t_target);
+        *c++ = opp_before_target;
+        *c++ = mates_before_opp;
+    }
 }
 
 float Players::pass_model_eval(int t, const float *attrs) const {
