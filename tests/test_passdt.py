@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 BLOCK = 8                       # numbers per player in the attributes
 OPP0, MATE0, SUMMARY = 16, 104, 184
 NAME = {n: k for k, n in enumerate(passmodel.ATTRIBUTE_NAMES)}
-PASS_FEATURES_SHA256 = "d7b8c0f1e413462fbc62814e16b3e925989df53acdb3bed281effeb48d0fcb9f"
+PASS_FEATURES_SHA256 = "b12f9be293b28158c68890742d959cfd205c74d2f4a4d3da13839ddf50126d47"
 
 
 @pytest.fixture(scope="module")
@@ -204,7 +204,9 @@ def _pass_features_sha256(decisions: int = 300) -> str:
 
 
 def test_pass_features_at_real_decisions_are_pinned():
-    # Recorded with the target-by-target code before Players::pass_attributes_all (commit 3025101): the
+    # Recorded with the target-by-target code before Players::pass_attributes_all (commit 3025101, where it
+    # was d7b8c0f1...; the batched code gave the same), and again with that code on the world of quiet
+    # cycles (commit 6a75c3b: other games, another model) before the batched code was merged into it: the
     # batched attributes are the same floats, bit for bit. Change it only in a commit that changes them,
     # and say so there.
     assert _pass_features_sha256() == PASS_FEATURES_SHA256
