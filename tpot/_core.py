@@ -564,8 +564,9 @@ class MatchHandle:
             self._foreign()
         lib.tp_match_pass_attrs(self.ptr, check_int(k, "k"), out.ctypes.data, out.size)
 
-    def _drain(self, call, dtype, capacity) -> np.ndarray:
-        """Everything queued, in chunks of capacity, as one new array."""
+    def _take(self, call, dtype, capacity) -> tuple[np.ndarray, int]:
+        """One call of a queue-draining function into this handle's buffer of (dtype, capacity), made once:
+        (the buffer, how many records the call wrote to its front)."""
         if _get_ident() != self.owner:
             self._foreign()
         if capacity.__class__ is not int or not 1 <= capacity <= 1 << 20:
@@ -575,14 +576,18 @@ class MatchHandle:
             buf = np.zeros(capacity, dtype)
             self._buffers[key] = (buf, buf.ctypes.data)
         buf, addr = self._buffers[key]
-        n = self._n
         call(self.ptr, addr, capacity, self._n_ref)
-        if n.value < capacity:
-            return buf[:n.value].copy()
+        return buf, self._n.value
+
+    def _drain(self, call, dtype, capacity) -> np.ndarray:
+        """Everything queued, in chunks of capacity, as one new array."""
+        buf, n = self._take(call, dtype, capacity)
+        if n < capacity:
+            return buf[:n].copy()
         chunks = [buf.copy()]
-        while n.value == capacity:
-            call(self.ptr, addr, capacity, self._n_ref)
-            chunks.append(buf[:n.value].copy())
+        while n == capacity:
+            buf, n = self._take(call, dtype, capacity)
+            chunks.append(buf[:n].copy())
         return np.concatenate(chunks)
 
     def events(self, capacity) -> np.ndarray:
@@ -590,6 +595,16 @@ class MatchHandle:
 
     def outcomes(self, capacity) -> np.ndarray:
         return self._drain(_outcomes, OUTCOME_DTYPE, capacity)
+
+    def outcome_rows(self, capacity) -> list[tuple]:
+        """Everything queued as plain tuples in tp_outcome's field order (no structured array is built: copying
+        one costs microseconds per record)."""
+        buf, n = self._take(_outcomes, OUTCOME_DTYPE, capacity)
+        rows = buf[:n].tolist()
+        while n == capacity:
+            buf, n = self._take(_outcomes, OUTCOME_DTYPE, capacity)
+            rows += buf[:n].tolist()
+        return rows
 
     def counters(self):
         if _get_ident() != self.owner:

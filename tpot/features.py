@@ -26,6 +26,12 @@ class Feature:
     in error messages), ``create`` (what a team's spec gives it: |U|, a seed, the heur threshold) and
     ``values`` (e(s, a) for each of the first n_actions kick targets of a decision). A new feature is a
     subclass and its row in :data:`FEATURES`; docs/core.md "Extending" works one through.
+
+    ``values_from(slots, k, n_actions)`` is the decision loop's way in (tpot.game.play_game): the same
+    values, read from slot k of the match's :class:`tpot.match.DecisionSlots`. By default it hands
+    ``values`` the slot's record; the shipped features read their one field directly instead, and a
+    subclass that defines ``values`` but not ``values_from`` gets the default back, so it is always
+    its own ``values`` that decides.
     """
 
     name = "none"
@@ -42,8 +48,16 @@ class Feature:
     def create(cls, n_values: int, seed: int | None, heur_threshold: float) -> "Feature":
         return cls(n_values)
 
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        if "values" in cls.__dict__ and "values_from" not in cls.__dict__:
+            cls.values_from = Feature.values_from
+
     def values(self, decision, n_actions: int) -> list[int]:
         return [0] * n_actions
+
+    def values_from(self, slots, k: int, n_actions: int) -> list[int]:
+        return self.values(slots.record(k), n_actions)
 
 
 class RandFeature(Feature):
@@ -66,6 +80,9 @@ class RandFeature(Feature):
         r, n = self._rng.randrange, self.n_values
         return [r(n) for _ in range(n_actions)]
 
+    def values_from(self, slots, k: int, n_actions: int) -> list[int]:
+        return self.values(None, n_actions)
+
 
 class HeurFeature(Feature):
     name = "heur"
@@ -82,8 +99,14 @@ class HeurFeature(Feature):
         return cls(heur_threshold)
 
     def values(self, decision, n_actions: int) -> list[int]:
+        return self._classes(decision["heur"][:n_actions].tolist())
+
+    def values_from(self, slots, k: int, n_actions: int) -> list[int]:
+        return self._classes(slots.floats(k, "heur", n_actions))
+
+    def _classes(self, heur: list[float]) -> list[int]:
         t = self.threshold
-        return [1 if h >= t else 0 for h in decision["heur"][:n_actions].tolist()]
+        return [1 if h >= t else 0 for h in heur]
 
 
 def confidence_cluster(p_success: float, n_values: int) -> int:
@@ -119,10 +142,17 @@ class DTFeature(Feature):
     fixed_n_values = None
 
     def values(self, decision, n_actions: int) -> list[int]:
-        p = decision["dt_success"][:n_actions].tolist()
+        return self._clusters(decision["dt_success"][:n_actions].tolist())
+
+    def values_from(self, slots, k: int, n_actions: int) -> list[int]:
+        return self._clusters(slots.floats(k, "dt_success", n_actions))
+
+    def _clusters(self, p: list[float]) -> list[int]:
         if p and p[0] < 0:
             raise RuntimeError("e = dt needs a pass model loaded for the team (Match.set_pass_model)")
         n = self.n_values
+        if n == 2:      # confidence_cluster(x, 2), the paper's failure 0 / success 1, without a call per pass
+            return [1 if x >= 0.5 else 0 for x in p]
         return [confidence_cluster(x, n) for x in p]
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 
@@ -65,22 +66,25 @@ def play_game(runtimes, *, params=None, preset: str = "rcss-1998", seed: int = 0
         rt.begin_game(m, side, game, (seed * 2 + side) & 0x7FFFFFFF)
     before = [_stats_snapshot(rt.learner) if getattr(rt, "learning", False) or rt.learner is not None else None
               for rt in runtimes]
-    decisions = m.decisions
-    actions = [0] * _core.NUM_PLAYERS
-    feats = [0] * _core.NUM_PLAYERS
+    slots = m.decision_slots
+    answerers = [_answerer(rt, slots) for rt in runtimes]
+    routes = _outcome_routes(runtimes)
+    actions, features = m.answer_buffers()
+    run, decide, team_of = m.run_raw, m.decide_buffered, slots.int
+    RUN_DECISION, RUN_GAME_OVER = _core.RUN_DECISION, _core.RUN_GAME_OVER
     while True:
-        info = m.run_raw()
+        info = run()
         if info.n_outcomes:
-            _route_outcomes(m, runtimes)
-        if info.reason == _core.RUN_DECISION:
+            _route_outcomes(m, routes)
+        reason = info.reason
+        if reason == RUN_DECISION:
             n = info.n_decisions
             for k in range(n):
-                d = decisions[k]
-                actions[k], feats[k] = runtimes[int(d["team"])].decide(d)
-            m.decide(actions[:n], feats[:n])
-        elif info.reason == _core.RUN_GAME_OVER:
+                actions[k], features[k] = answerers[team_of(k, "team")](k)
+            decide(n)
+        elif reason == RUN_GAME_OVER:
             break
-    _route_outcomes(m, runtimes)
+    _route_outcomes(m, routes)
     stats = [_stats_delta(b, rt.learner, getattr(rt, "rewards_this_game", [])) for b, rt in zip(before, runtimes)]
     result = GameResult(m.score, m.cycle, seed, stats, m.recording() if record else None)
     if events:
@@ -91,12 +95,37 @@ def play_game(runtimes, *, params=None, preset: str = "rcss-1998", seed: int = 0
     return result
 
 
-def _route_outcomes(m: Match, runtimes) -> None:
-    recs = m.outcomes()
-    if len(recs) == 0:
-        return
+def _answerer(rt, slots):
+    """The function that answers decision slot k for a runtime: ``decide_slot(slots, k)`` where it has it
+    (the fast path: tpot.match.DecisionSlots), else ``decide(record)``; None for a scripted team."""
+    if hasattr(rt, "decide_slot"):
+        return partial(rt.decide_slot, slots)
+    if hasattr(rt, "decide"):
+        return lambda k, decide=rt.decide, record=slots.record: decide(record(k))
+    return None
+
+
+def _outcome_routes(runtimes) -> list[tuple[int, object, bool]]:
+    """(side, the function that takes its records, whether it takes tuples) for each runtime that learns
+    from outcome records: ``reinforce_rows(rows)`` (tuples in tp_outcome's field order) where a runtime
+    has it, else ``reinforce(records)`` (a structured array)."""
+    routes = []
     for side, rt in enumerate(runtimes):
-        if hasattr(rt, "reinforce"):
-            mine = recs[recs["team"] == side]
-            if len(mine):
-                rt.reinforce(mine)
+        if hasattr(rt, "reinforce_rows"):
+            routes.append((side, rt.reinforce_rows, True))
+        elif hasattr(rt, "reinforce"):
+            routes.append((side, rt.reinforce, False))
+    return routes
+
+
+_TEAM = _core.OUTCOME_DTYPE.names.index("team")
+
+
+def _route_outcomes(m: Match, routes) -> None:
+    rows = m.outcome_rows()
+    if not rows:
+        return
+    for side, take, as_rows in routes:
+        mine = [row for row in rows if row[_TEAM] == side]
+        if mine:
+            take(mine if as_rows else np.array(mine, _core.OUTCOME_DTYPE))

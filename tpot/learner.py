@@ -109,7 +109,8 @@ class Stats:
 
     A decision either chooses from B(s) (``chosen``) or, when the filter left nothing, from all actions
     (``chosen_empty``; ``all_filtered`` counts those decisions), so chosen[a] <= available[a] and a share
-    chosen / available never exceeds 1.
+    chosen / available never exceeds 1. The counters are rewritten in place (a learner counts through
+    views of them); to replace them, replace the whole Stats.
     """
 
     def __init__(self, m: int, n: int):
@@ -153,60 +154,84 @@ class TPOTLearner:
         self.game = 0.0                   # the exploration schedule's clock, in games
         self._rng = random.Random(seed)
         self._in_w = [u in set(c.W) for u in range(c.n_values)]
+        self._bound = None                # _flat()'s views
+        self._exploration = (None, 0.0)   # _epsilon()'s ((game, learning), value)
+
+    def __getstate__(self) -> dict:
+        return {**self.__dict__, "_bound": None}     # memoryviews do not pickle; _flat() binds them again
 
     # ---- action selection (section 2.3) ----
     def exploration_value(self) -> float:
         """Epsilon (or the Boltzmann temperature) now; 0 when not learning (greedy evaluation)."""
         return self.config.schedule(self.game) if self.learning else 0.0
 
+    def _flat(self) -> tuple:
+        """Flat memoryviews of q, visits and the counters (the same memory as the arrays): a decision reads
+        and counts at plain-Python speed, where indexing the arrays costs a numpy scalar per access. Bound
+        again whenever an array was replaced (``learner.stats = Stats.from_json(...)``)."""
+        st, q, visits = self.stats, self.q, self.visits
+        bound = self._bound
+        if bound is None or bound[0] is not st or bound[1] is not q or bound[2] is not visits:
+            bound = self._bound = (st, q, visits, *(_flat_view(a) for a in (
+                q, visits, st.decisions, st.reinforcements, st.all_filtered, st.available, st.chosen, st.chosen_empty,
+                st.filtered)))
+        return bound
+
+    def _epsilon(self) -> float:
+        """exploration_value(), worked out once per game clock (it is asked at every decision)."""
+        key = (self.game, self.learning)
+        if self._exploration[0] != key:
+            self._exploration = (key, self.exploration_value())
+        return self._exploration[1]
+
     def choose(self, partition: int, features: Sequence[int]) -> int:
         """The action for a state with f(s) = <features..., partition>; updates the counters."""
         c = self.config
+        n, n_values = c.n_actions, c.n_values
+        if not 0 <= partition < c.n_partitions:
+            raise IndexError(f"partition {partition} is outside 0..{c.n_partitions - 1}")
+        if min(features) < 0:      # (a value beyond U raises IndexError at in_w)
+            raise ValueError(f"feature values must lie in U = 0..{n_values - 1}, got {list(features)}")
+        _, _, _, q, _, decisions, _, all_filtered, available, chosen, chosen_empty, filtered = self._flat()
         in_w = self._in_w
-        q = self.q[partition]
-        st = self.stats
-        st.decisions[partition] += 1
-        avail_row, filt_row = st.available[partition], st.filtered[partition]
+        decisions[partition] += 1
+        row = partition * n        # the counters' row of P(s); q's cell (P(s), a, e) is (row + a) * |U| + e
         B = []
-        for a in range(c.n_actions):
+        for a in range(n):
             if in_w[features[a]]:
                 B.append(a)
-                avail_row[a] += 1
+                available[row + a] += 1
             else:
-                filt_row[a] += 1
+                filtered[row + a] += 1
         rng = self._rng
-        counter = st.chosen
+        counter = chosen
         if not B:
-            st.all_filtered[partition] += 1
-            counter = st.chosen_empty
+            all_filtered[partition] += 1
+            counter = chosen_empty
             if c.empty == "random":
-                a = rng.randrange(c.n_actions)
-                counter[partition, a] += 1
+                a = rng.randrange(n)
+                counter[row + a] += 1
                 return a
-            B = list(range(c.n_actions))    # rough estimates: the filtered actions' own Q-values
-        x = self.exploration_value()
+            B = list(range(n))    # rough estimates: the filtered actions' own Q-values
+        values = [q[(row + a) * n_values + features[a]] for a in B]     # Q(f(s), a) = q[P(s), a, e(s, a)], a in B
+        x = self._epsilon()
         if c.exploration == "epsilon":
             if x > 0.0 and rng.random() < x:
                 a = B[rng.randrange(len(B))]
             else:
-                a = self._argmax(q, B, features)
+                a = self._argmax(B, values)
         else:
-            a = self._boltzmann(q, B, features, x) if x > 0.0 else self._argmax(q, B, features)
-        counter[partition, a] += 1
+            a = self._boltzmann(B, values, x) if x > 0.0 else self._argmax(B, values)
+        counter[row + a] += 1
         return a
 
-    def _argmax(self, q, B, features) -> int:
-        best, ties = -math.inf, []
-        for a in B:
-            v = q[a, features[a]]
-            if v > best:
-                best, ties = v, [a]
-            elif v == best:
-                ties.append(a)
+    def _argmax(self, B, values) -> int:
+        best = max(values)
+        ties = [a for a, v in zip(B, values) if v == best]
         return ties[0] if len(ties) == 1 else ties[self._rng.randrange(len(ties))]
 
-    def _boltzmann(self, q, B, features, temperature) -> int:
-        vals = [q[a, features[a]] / temperature for a in B]
+    def _boltzmann(self, B, values, temperature) -> int:
+        vals = [v / temperature for v in values]
         top = max(vals)
         weights = [math.exp(v - top) for v in vals]
         return self._rng.choices(B, weights=weights)[0]
@@ -216,10 +241,15 @@ class TPOTLearner:
         """Q(v, a) <- Q(v, a) + alpha (r - Q(v, a)), for the value of e(s, a) the action was chosen under."""
         if not self.learning:
             return
-        q = self.q
-        q[partition, action, feature_value] += self.config.alpha * (reward - q[partition, action, feature_value])
-        self.visits[partition, action, feature_value] += 1
-        self.stats.reinforcements[partition] += 1
+        c = self.config
+        if not (0 <= partition < c.n_partitions and 0 <= action < c.n_actions and 0 <= feature_value < c.n_values):
+            raise IndexError(f"(partition, action, feature value) = ({partition}, {action}, {feature_value}) is "
+                             f"outside the table's {c.n_partitions} x {c.n_actions} x {c.n_values}")
+        _, _, _, q, visits, _, reinforcements, *_ = self._flat()
+        i = (partition * c.n_actions + action) * c.n_values + feature_value
+        q[i] += c.alpha * (reward - q[i])
+        visits[i] += 1
+        reinforcements[partition] += 1
 
     # ---- persistence ----
     def to_json(self) -> dict:
@@ -263,6 +293,11 @@ class TPOTLearner:
 
     def set_seed(self, seed: int) -> None:
         self._rng.seed(seed)
+
+
+def _flat_view(a: np.ndarray) -> memoryview:
+    """A 1-D memoryview of a C-contiguous array's memory (indexing it gives plain Python numbers)."""
+    return memoryview(a).cast("B").cast(a.dtype.char)
 
 
 def check_format(doc: dict, fmt: str, version: int) -> None:

@@ -174,6 +174,7 @@ class Match:
         self._handle = _core.MatchHandle(d)
         self._state = self._handle.state()
         self._decisions = self._handle.decisions()
+        self._slots = None
         self._run_info = self._handle.info
         self._actions = self._handle.actions
         self._features = self._handle.features
@@ -187,6 +188,7 @@ class Match:
         self._handle = _core.CLOSED
         self._state = _core.CLOSED
         self._decisions = None
+        self._slots = None
         self.state._close()
 
     @property
@@ -260,6 +262,15 @@ class Match:
             raise CoreError("TP_ERR_STATE", "the match is closed")
         return self._decisions
 
+    @property
+    def decision_slots(self) -> "DecisionSlots":
+        """:attr:`decisions` read as plain Python numbers (:class:`DecisionSlots`, made once per match)."""
+        if self._decisions is None:
+            raise CoreError("TP_ERR_STATE", "the match is closed")
+        if self._slots is None:
+            self._slots = DecisionSlots(self._decisions)
+        return self._slots
+
     def decide(self, actions: Sequence[int], features: Sequence[int] | None = None) -> None:
         """Answers the pending decisions in order (actions index the team's targets)."""
         n = len(actions)
@@ -275,6 +286,18 @@ class Match:
             except (OverflowError, TypeError, ValueError) as e:
                 raise ValueError(f"actions and features must be integers within [{_core.INT32_MIN}, "
                                  f"{_core.INT32_MAX}]: {' '.join(str(e).split())}") from None
+        self._handle.decide(n)
+
+    def answer_buffers(self) -> tuple[memoryview, memoryview]:
+        """The two int32 buffers (22 slots each: actions, features) that :meth:`decide` fills, as memoryviews:
+        the decision loop writes answer k into slot k and calls :meth:`decide_buffered`, with no list or
+        numpy conversion per decision (a value outside int32 raises ValueError as it is written)."""
+        return memoryview(self._actions), memoryview(self._features)
+
+    def decide_buffered(self, n: int) -> None:
+        """Answers the n pending decisions with what :meth:`answer_buffers` hold in their first n slots."""
+        if n.__class__ is not int or not 0 <= n <= _core.NUM_PLAYERS:
+            n = _core.check_int(n, "n", 0, _core.NUM_PLAYERS)
         self._handle.decide(n)
 
     def pass_attributes(self, k: int) -> np.ndarray:
@@ -322,6 +345,11 @@ class Match:
     def outcomes(self, capacity: int = 256) -> np.ndarray:
         """Takes the closed action-outcome records (structured array, see tp_outcome)."""
         return self._handle.outcomes(capacity)
+
+    def outcome_rows(self, capacity: int = 256) -> list[tuple]:
+        """:meth:`outcomes` as plain tuples in tp_outcome's field order (``_core.OUTCOME_DTYPE.names``): the
+        decision loop's fast path."""
+        return self._handle.outcome_rows(capacity)
 
     def recording(self) -> np.ndarray:
         """Every recorded frame so far (needs ``record=True``)."""
@@ -375,6 +403,48 @@ class Match:
         if not isinstance(mode, str) or mode not in _core.MODE:
             raise ValueError(f"unknown play mode {mode!r}{_suggest(str(mode), _core.MODE)}")
         self._handle.trainer_mode(_core.MODE[mode], team)
+
+
+class DecisionSlots:
+    """The 22 decision slots (tp_decision) read field by field as plain Python numbers, through memoryviews
+    of the slots' memory bound once: the decision loop's fast path (a field of a structured numpy record
+    costs about a microsecond to read; a slot's field here, a tenth of that). ``records`` is the same
+    memory as Match.decisions; the first ``n_decisions`` slots of the last run are live."""
+
+    def __init__(self, records: np.ndarray):
+        dtype = records.dtype
+        if dtype.itemsize % 4 or not records.flags.c_contiguous:
+            raise ValueError("decision slots must be contiguous records of 4-byte fields")
+        raw = memoryview(records.view(np.uint8).reshape(-1))
+        self.records = records
+        self._ints, self._floats = raw.cast("i"), raw.cast("f")
+        self._stride = dtype.itemsize // 4
+        self._int_at, self._float_at = {}, {}       # field -> (its first 4-byte word in a record, its words)
+        for name, (field_dtype, offset, *_) in dtype.fields.items():
+            base = field_dtype
+            while base.subdtype is not None:    # [11][2] floats are a subarray of subarrays
+                base = base.subdtype[0]
+            at = self._int_at if base == np.int32 else self._float_at if base == np.float32 else None
+            if at is None or offset % 4:
+                raise ValueError(f"decision field {name} is not made of aligned int32 or float32 values")
+            at[name] = (offset // 4, max(1, field_dtype.itemsize // 4))
+
+    def int(self, k: int, name: str) -> int:
+        """Field `name` (an int32 field: team, position, cycle, ...) of slot k."""
+        return self._ints[k * self._stride + self._int_at[name][0]]
+
+    def floats(self, k: int, name: str, n: int) -> list[float]:
+        """The first n values of float32 field `name` of slot k (heur, dt_success: one per kick target;
+        a [.][2] field flat, x then y)."""
+        at, size = self._float_at[name]
+        if not 0 <= n <= size:
+            raise ValueError(f"decision field {name} has {size} values, not {n}")
+        i = k * self._stride + at
+        return self._floats[i:i + n].tolist()
+
+    def record(self, k: int) -> np.void:
+        """Slot k as a structured record (what Match.decisions[k] is)."""
+        return self.records[k]
 
 
 class MatchState:

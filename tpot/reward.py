@@ -23,6 +23,12 @@ from . import _core
 GOAL, KICK_IN, CORNER_KICK, GOAL_KICK = (_core.MODE[k] for k in ("goal", "kick_in", "corner_kick", "goal_kick"))
 
 
+# Where reward_of_row finds the fields of a tp_outcome row (Match.outcome_rows()).
+_ROW = {name: i for i, name in enumerate(_core.OUTCOME_DTYPE.names)}
+_CASE, _DURATION, _X_T, _X_AVG, _RESTART_MODE, _RESTART_OURS, _OUT_X = (
+    _ROW[k] for k in ("outcome_case", "duration", "x_t", "x_avg", "restart_mode", "restart_ours", "out_x"))
+
+
 @dataclass(frozen=True)
 class RewardConfig:
     """t_lim (cycles), phi, and r_o of Fig. 1(b) (reconstructed: docs/reconstructions.md).
@@ -79,3 +85,8 @@ class RewardConfig:
         """R of one tp_outcome record (a row of Match.outcomes())."""
         return self.reward(int(rec["outcome_case"]), int(rec["duration"]), float(rec["x_t"]), float(rec["x_avg"]),
                            int(rec["restart_mode"]), int(rec["restart_ours"]), float(rec["out_x"]))
+
+    def reward_of_row(self, row: tuple) -> float:
+        """R of one tp_outcome record as a tuple in its field order (a row of Match.outcome_rows())."""
+        return self.reward(row[_CASE], row[_DURATION], row[_X_T], row[_X_AVG], row[_RESTART_MODE], row[_RESTART_OURS],
+                           row[_OUT_X])

@@ -20,6 +20,8 @@ from .match import DEFAULT_TARGETS, Team
 from .reward import RewardConfig
 
 SCRIPTED_KINDS = _core.SCRIPTED_KINDS      # the core's own teams (tp_team_kind): idle, random, switching, ...
+_POSITION, _ACTION, _FEATURE_VALUE = (_core.OUTCOME_DTYPE.names.index(k) for k in ("position", "action",
+                                                                                     "feature_value"))
 
 
 @dataclass(frozen=True)
@@ -192,19 +194,30 @@ class TPOTRuntime:
         self.rewards_this_game = []
 
     def decide(self, decision) -> tuple[int, int]:
-        """One decision point: (action, e(s, action))."""
-        n = self.n_actions
-        e = self.feature.values(decision, n)
+        """One decision point (a tp_decision record): (action, e(s, action))."""
+        e = self.feature.values(decision, self.n_actions)
         a = self.learner.choose(int(decision["position"]), e)
         return a, e[a]
 
+    def decide_slot(self, slots, k: int) -> tuple[int, int]:
+        """:meth:`decide` for slot k of a match's DecisionSlots (what play_game asks a runtime that has
+        this method)."""
+        e = self.feature.values_from(slots, k, self.n_actions)
+        a = self.learner.choose(slots.int(k, "position"), e)
+        return a, e[a]
+
     def reinforce(self, records) -> None:
-        """Rewards from closed outcome records, and eq. (1)."""
-        rew = self.reward
-        for rec in records:
-            r = rew.reward_of(rec)
-            self.rewards_this_game.append(r)
-            self.learner.update(int(rec["position"]), int(rec["action"]), int(rec["feature_value"]), r)
+        """Rewards from closed outcome records (a structured array of tp_outcome), and eq. (1)."""
+        self.reinforce_rows(records.tolist())
+
+    def reinforce_rows(self, rows) -> None:
+        """:meth:`reinforce` for records as tuples in tp_outcome's field order (Match.outcome_rows(); what
+        play_game hands a runtime that has this method)."""
+        rew, update, rewards = self.reward, self.learner.update, self.rewards_this_game
+        for row in rows:
+            r = rew.reward_of_row(row)
+            rewards.append(r)
+            update(row[_POSITION], row[_ACTION], row[_FEATURE_VALUE], r)
 
 
 def frozen_meta(path: str | Path, name: str | None = None) -> dict:
