@@ -417,6 +417,20 @@ def _folder(out: Path) -> dict:
     return {"games": load_results(out), **files}
 
 
+def test_worker_processes_start_with_one_blas_thread(monkeypatch):
+    """Worker processes inherit OPENBLAS_NUM_THREADS = OMP_NUM_THREADS = 1 (numpy reads them as it loads),
+    a value the user set is kept, and the main process's environment is left as it was."""
+    from tpot.league import executors
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
+    monkeypatch.setenv("OMP_NUM_THREADS", "3")
+    show = [sys.executable, "-c", "import os; print(os.environ.get('OPENBLAS_NUM_THREADS'), os.environ['OMP_NUM_THREADS'])"]
+    with executors._worker_environment():
+        child = subprocess.run(show, capture_output=True, text=True, check=True).stdout
+    assert child == "1 3\n"
+    assert "OPENBLAS_NUM_THREADS" not in os.environ and os.environ["OMP_NUM_THREADS"] == "3"
+    assert executors._worker_env()["env_vars"]["OPENBLAS_NUM_THREADS"] == "1"      # Ray's workers too
+
+
 def test_same_results_serial_processes_and_ray(league_dir):
     import ray
     (league_dir / "league.yaml").write_text(TWO_RUNS)

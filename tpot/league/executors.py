@@ -6,7 +6,8 @@ cannot depend on the executor: each game is seeded from the league's seed alone,
 process writes files.
 
 - ``serial``: one run after another, here.
-- ``process``: ``jobs`` worker processes, started fresh (spawn), each loading the core library itself.
+- ``process``: ``jobs`` worker processes, started fresh (spawn), each loading the core library itself
+  (and with one BLAS thread: WORKER_THREAD_LIMITS).
 - ``ray``: one Ray task per run (a streaming generator), at most ``jobs`` at a time; on a local Ray
   started here with ``jobs`` CPUs (its processes reaped if this process is killed: tpot.league.reaper),
   on one already initialised in this process, or on a cluster at ``address`` (whose nodes must have
@@ -15,6 +16,7 @@ process writes files.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import multiprocessing as mp
 import multiprocessing.connection as mp_connection
@@ -86,6 +88,25 @@ def _worker_main(tasks, results) -> None:
         results.put({"type": "done", "run": task["run"]})
 
 
+# A game calls no BLAS routine, but numpy's OpenBLAS starts a thread per core as it loads, and each spins
+# (about 50 ms of CPU here) before it sleeps: in a worker that is CPU taken from the other workers. So a
+# worker gets one BLAS (and OpenMP) thread, by the environment it starts with, since the pool is made when
+# numpy loads (threadpoolctl could only shrink it afterwards); a value the user set is kept.
+WORKER_THREAD_LIMITS = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
+
+
+@contextlib.contextmanager
+def _worker_environment():
+    """os.environ with WORKER_THREAD_LIMITS added (where unset) while worker processes are started."""
+    added = {k: v for k, v in WORKER_THREAD_LIMITS.items() if k not in os.environ}
+    os.environ.update(added)
+    try:
+        yield
+    finally:
+        for k in added:
+            os.environ.pop(k, None)
+
+
 def _process(tasks, jobs: int) -> Iterator[dict]:
     if not tasks:
         return
@@ -99,8 +120,9 @@ def _process(tasks, jobs: int) -> Iterator[dict]:
     procs = [ctx.Process(target=_worker_main, args=(task_q, result_q), daemon=True,
                          name=f"tpot-league-{i}")
              for i in range(n)]
-    for p in procs:
-        p.start()
+    with _worker_environment():
+        for p in procs:
+            p.start()
     playing: set[int] = set()         # runs in flight, for the message when a worker dies
     pending = len(tasks)
     try:
@@ -143,6 +165,7 @@ def _worker_env() -> dict:
     and load the same core library."""
     here = str(Path(__file__).resolve().parents[2])
     env = {"PYTHONPATH": os.pathsep.join(p for p in (here, os.environ.get("PYTHONPATH")) if p)}
+    env.update({k: v for k, v in WORKER_THREAD_LIMITS.items() if k not in os.environ})
     if os.environ.get("TPOT_CORE_LIB"):
         env["TPOT_CORE_LIB"] = os.environ["TPOT_CORE_LIB"]
     return {"env_vars": env}
