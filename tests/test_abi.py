@@ -183,6 +183,47 @@ def test_a_view_taken_before_close_never_reads_freed_memory():
     assert handle() is None
 
 
+def test_the_decision_loops_fast_paths_read_and_write_the_same_memory():
+    """DecisionSlots reads every field of every live decision as the structured records hold it (the same
+    memory, no copy); outcome_rows() drains what outcomes() would, as tuples; answer_buffers() and
+    decide_buffered(n) answer as decide() does, and a value outside int32 is refused as it is written."""
+    from tpot.match import DecisionSlots
+    a, b = (Match(Team("external"), "switching", seed=5, params={"half_cycles": 600}) for _ in range(2))
+    slots = a.decision_slots
+    assert slots is a.decision_slots and slots.records is a.decisions
+    actions, features = a.answer_buffers()
+    checked = 0
+    while True:
+        ia, ib = a.run_raw(), b.run_raw()
+        assert (ia.reason, ia.n_decisions, ia.n_outcomes) == (ib.reason, ib.n_decisions, ib.n_outcomes)
+        rows, recs = a.outcome_rows(1), b.outcomes(1)        # capacity 1: drained in several calls
+        assert rows == recs.tolist() and len(rows) == ib.n_outcomes
+        if ia.reason == _core.RUN_GAME_OVER:
+            break
+        n = ia.n_decisions
+        for k in range(n):
+            rec = a.decisions[k]
+            for name in _core.DECISION_DTYPE.names:
+                field = np.asarray(rec[name])
+                if field.dtype == np.int32:
+                    assert slots.int(k, name) == int(field), name
+                else:
+                    assert slots.floats(k, name, field.size) == field.reshape(-1).tolist(), name
+            actions[k], features[k] = (k + checked) % 8, k
+        checked += n
+        a.decide_buffered(n)
+        b.decide([(k + checked - n) % 8 for k in range(n)], list(range(n)))
+    assert checked > 20 and a.hash == b.hash and a.score == b.score
+    with pytest.raises(ValueError, match="dt_success has 16 values, not 17"):
+        slots.floats(0, "dt_success", 17)
+    with pytest.raises(ValueError):
+        actions[0] = 2 ** 31
+    with pytest.raises(ValueError, match=r"^n must be within \[0, 22\], got 23$"):
+        a.decide_buffered(23)
+    with pytest.raises(ValueError, match="^decision field y is not made of aligned int32 or float32 values$"):
+        DecisionSlots(np.zeros(2, [("x", np.int32), ("y", np.float64)]))
+
+
 # ---- one thread per match ------------------------------------------------------------------------
 
 def test_a_match_refuses_a_second_thread():
@@ -279,10 +320,12 @@ def _entry_points(m: Match, ext: Match):
         ("decide", lambda a: ext.decide(list(a[:ext._run_info.n_decisions]))),
         ("decide_features", lambda a: ext.decide([0] * ext._run_info.n_decisions,
                                                  list(a[:ext._run_info.n_decisions]))),
+        ("decide_buffered", lambda a: ext.decide_buffered(a[0])),
         ("pass_attributes", lambda a: ext.pass_attributes(a[0])),
         ("set_pass_model", lambda a: m.set_pass_model(a[0], None)),
         ("events", lambda a: m.events(a[0] if not isinstance(a[0], int) or a[0] < 10 ** 4 or a[0] > 1 << 30 else 8)),
         ("outcomes", lambda a: ext.outcomes(a[0] if not isinstance(a[0], int) or a[0] > 1 << 30 else 8)),
+        ("outcome_rows", lambda a: ext.outcome_rows(a[0] if not isinstance(a[0], int) or a[0] > 1 << 30 else 8)),
         ("match", lambda a: Match(Team("random", goalie=a[0], t_lim_cycles=a[1], sample_cycles=a[2],
                                        switch_interval_cycles=a[3], active=[a[4]] if isinstance(a[4], int) else None),
                                   "random", seed=a[5], params=SHORT).close()),

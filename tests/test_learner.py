@@ -11,7 +11,7 @@ import pytest
 from tpot import _core
 from tpot.features import DTFeature, HeurFeature, RandFeature, confidence_cluster, make_feature
 from tpot.game import play_game
-from tpot.learner import (PAPER_SCHEDULE, LearnerConfig, Schedule, TPOTLearner, empty_filter_fraction,
+from tpot.learner import (PAPER_SCHEDULE, LearnerConfig, Schedule, Stats, TPOTLearner, empty_filter_fraction,
                           independent_q_values)
 from tpot.reward import RewardConfig
 from tpot.teams import ScriptedSpec, TPOTSpec
@@ -207,6 +207,68 @@ def test_dt_clusters_the_trees_class_by_its_confidence(n_values, expected):
     # Each class's confidence bands are closed below: 0.25 and 0.75 (confidence 0.75) open the outer band.
     assert confidence_cluster(0.75, 4) == 3 and confidence_cluster(0.25, 4) == 0
     assert confidence_cluster(0.7499, 4) == 2 and confidence_cluster(0.2501, 4) == 1
+
+
+def test_features_read_the_decision_slots_as_they_read_the_record():
+    """values_from (the decision loop's path, through DecisionSlots) gives what values gives the record,
+    for every shipped feature and every |U|, float32 values next to the clusters' edges included; a
+    subclass that defines only values() is still asked through it."""
+    from tpot.features import FEATURES, Feature
+    from tpot.match import DecisionSlots
+    rng = np.random.default_rng(7)
+    recs = np.zeros(40, _core.DECISION_DTYPE)
+    edges = np.float32([0.0, 0.25, 0.5, 0.75, 1.0, 1 / 3, 2 / 3, 0.2, 0.4, 0.6, 0.8])
+    near = np.concatenate([edges, np.nextafter(edges, np.float32(-1)), np.nextafter(edges, np.float32(2))])
+    recs["dt_success"] = rng.choice(np.clip(near, 0, 1), size=(40, 16))
+    recs["heur"] = rng.choice(near, size=(40, 16))
+    slots = DecisionSlots(recs)
+    for n_values in (1, 2, 3, 4, 5):
+        f = DTFeature(n_values)
+        for k in range(40):
+            assert f.values_from(slots, k, 8) == f.values(recs[k], 8) == \
+                [confidence_cluster(p, n_values) for p in recs[k]["dt_success"][:8].tolist()]
+    h = HeurFeature(0.5)
+    assert all(h.values_from(slots, k, 8) == h.values(recs[k], 8) for k in range(40))
+    a, b = RandFeature(3, seed=2), RandFeature(3, seed=2)
+    assert [a.values_from(slots, k, 8) for k in range(5)] == [b.values(recs[k], 8) for k in range(5)]
+    assert all(FEATURES[name]().values_from(slots, 0, 8) == [0] * 8 for name in ("none",))
+
+    class Far(DTFeature):                        # reads the record its own way
+        def values(self, decision, n_actions):
+            return [int(x > 30) for x in decision["target_pos"][:n_actions, 0].tolist()]
+
+    class Count(Feature):
+        default_n_values = fixed_n_values = 9
+
+        def values(self, decision, n_actions):
+            return [int(decision["cycle"]) % 9] * n_actions
+    recs["target_pos"][3, :8, 0] = np.arange(8) * 10
+    recs["cycle"][3] = 40
+    assert Far(2).values_from(slots, 3, 8) == [0, 0, 0, 0, 1, 1, 1, 1]
+    assert Count(9).values_from(slots, 3, 8) == [4] * 8
+
+
+def test_the_learner_counts_into_replaced_arrays_and_pickles():
+    """choose/update count through views of the learner's arrays: they follow a Stats replaced whole
+    (a checkpoint restored) and q filled in place, and the learner still pickles."""
+    import pickle
+    learner = TPOTLearner(LearnerConfig(n_actions=2, n_values=2, W=(1,)), seed=0)
+    learner.learning = False                     # greedy: the larger Q of B(s)
+    learner.q[4, :, 1] = [1.0, 2.0]
+    assert learner.choose(4, [1, 1]) == 1
+    learner.stats = Stats.from_json(learner.stats.to_json(), 11, 2)
+    learner.q[4, :, 1] = [3.0, 2.0]
+    assert learner.choose(4, [1, 1]) == 0
+    assert learner.stats.decisions[4] == 2 and learner.stats.chosen[4].tolist() == [1, 1]
+    learner.learning = True
+    learner.update(4, 0, 1, 5.0)
+    assert learner.q[4, 0, 1] == 3.0 + 0.02 * (5.0 - 3.0) and learner.visits[4, 0, 1] == 1
+    back = pickle.loads(pickle.dumps(learner))
+    assert back.choose(4, [1, 0]) == 0 and back.stats.decisions[4] == 3 and learner.stats.decisions[4] == 2
+    with pytest.raises(IndexError):
+        learner.update(4, 2, 0, 1.0)
+    with pytest.raises(ValueError, match="feature values must lie in U"):
+        learner.choose(4, [1, -1])
 
 
 # ---- persistence ---------------------------------------------------------------------------------------

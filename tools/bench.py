@@ -144,8 +144,10 @@ def bench_match(repeats: int) -> dict:
 
 
 def bench_decision(repeats: int) -> dict:
-    """The learner's cost per decision in Python: features e(s, a) for all actions, B(s), the choice."""
+    """The learner's cost per decision in Python: features e(s, a) for all actions, B(s), the choice, as a
+    game asks it (TPOTRuntime.decide_slot on the match's DecisionSlots)."""
     from tpot.game import play_game
+    from tpot.match import DecisionSlots
     from tpot.teams import ScriptedSpec, TPOTSpec
 
     out = {"benchmark": "decision", "repeats": repeats}
@@ -156,20 +158,21 @@ def bench_decision(repeats: int) -> dict:
         opp = ScriptedSpec("switching", kind="switching").runtime(0)
         # Real decisions from a game, replayed through the learner many times.
         captured = []
-        orig = rt.decide
+        orig = rt.decide_slot
 
-        def capture(d, orig=orig):
-            captured.append(d.copy())
-            return orig(d)
-        rt.decide = capture
+        def capture(slots, k, orig=orig):
+            captured.append(slots.record(k).copy())
+            return orig(slots, k)
+        rt.decide_slot = capture
         play_game((rt, opp), seed=1, game=50)
-        rt.decide = orig
+        rt.decide_slot = orig
+        slots = DecisionSlots(np.array(captured, _core.DECISION_DTYPE))
         per = []
         for _ in range(repeats):
             t0 = time.perf_counter()
             for _ in range(20):
-                for d in captured:
-                    rt.decide(d)
+                for k in range(len(captured)):
+                    rt.decide_slot(slots, k)
             per.append((time.perf_counter() - t0) / (20 * len(captured)))
         us = statistics.median(per) * 1e6
         out[f"decide_us_{feature}"] = round(us, 2)
