@@ -205,10 +205,10 @@ def test_the_decision_loops_fast_paths_read_and_write_the_same_memory():
             rec = a.decisions[k]
             for name in _core.DECISION_DTYPE.names:
                 field = np.asarray(rec[name])
-                if field.dtype == np.int32:
-                    assert slots.int(k, name) == int(field), name
-                else:
+                if field.shape:
                     assert slots.floats(k, name, field.size) == field.reshape(-1).tolist(), name
+                else:
+                    assert getattr(slots, name)[k] == field.item(), name
             actions[k], features[k] = (k + checked) % 8, k
         checked += n
         a.decide_buffered(n)

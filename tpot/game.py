@@ -70,7 +70,7 @@ def play_game(runtimes, *, params=None, preset: str = "rcss-1998", seed: int = 0
     answerers = [_answerer(rt, slots) for rt in runtimes]
     routes = _outcome_routes(runtimes)
     actions, features = m.answer_buffers()
-    run, decide, team_of = m.run_raw, m.decide_buffered, slots.int
+    run, decide, team_of = m.run_raw, m.decide_buffered, slots.team
     RUN_DECISION, RUN_GAME_OVER = _core.RUN_DECISION, _core.RUN_GAME_OVER
     while True:
         info = run()
@@ -80,7 +80,7 @@ def play_game(runtimes, *, params=None, preset: str = "rcss-1998", seed: int = 0
         if reason == RUN_DECISION:
             n = info.n_decisions
             for k in range(n):
-                actions[k], features[k] = answerers[team_of(k, "team")](k)
+                actions[k], features[k] = answerers[team_of[k]](k)
             decide(n)
         elif reason == RUN_GAME_OVER:
             break

@@ -213,22 +213,22 @@ class TPOTLearner:
                 counter[row + a] += 1
                 return a
             B = list(range(n))    # rough estimates: the filtered actions' own Q-values
-        values = [q[(row + a) * n_values + features[a]] for a in B]     # Q(f(s), a) = q[P(s), a, e(s, a)], a in B
         x = self._epsilon()
-        if c.exploration == "epsilon":
-            if x > 0.0 and rng.random() < x:
-                a = B[rng.randrange(len(B))]
-            else:
-                a = self._argmax(B, values)
+        if c.exploration == "epsilon" and x > 0.0 and rng.random() < x:
+            a = B[rng.randrange(len(B))]
         else:
-            a = self._boltzmann(B, values, x) if x > 0.0 else self._argmax(B, values)
+            values = [q[(row + a) * n_values + features[a]] for a in B]    # Q(f(s), a) = q[P(s), a, e(s, a)]
+            a = self._boltzmann(B, values, x) if c.exploration == "boltzmann" and x > 0.0 else self._argmax(B, values)
         counter[row + a] += 1
         return a
 
     def _argmax(self, B, values) -> int:
+        """The action of B with the largest Q; among equals, one at random."""
         best = max(values)
+        if values.count(best) == 1:
+            return B[values.index(best)]
         ties = [a for a, v in zip(B, values) if v == best]
-        return ties[0] if len(ties) == 1 else ties[self._rng.randrange(len(ties))]
+        return ties[self._rng.randrange(len(ties))]
 
     def _boltzmann(self, B, values, temperature) -> int:
         vals = [v / temperature for v in values]

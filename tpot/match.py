@@ -406,37 +406,37 @@ class Match:
 
 
 class DecisionSlots:
-    """The 22 decision slots (tp_decision) read field by field as plain Python numbers, through memoryviews
-    of the slots' memory bound once: the decision loop's fast path (a field of a structured numpy record
-    costs about a microsecond to read; a slot's field here, a tenth of that). ``records`` is the same
-    memory as Match.decisions; the first ``n_decisions`` slots of the last run are live."""
+    """The 22 decision slots (tp_decision) read as plain Python numbers through memoryviews of the slots'
+    memory, bound once: the decision loop's fast path (a field of a structured numpy record costs about a
+    microsecond to read; a slot's field here, a tenth of that). Each scalar field is a column indexed by
+    slot (``slots.position[k]``, ``slots.team[k]``, ``slots.ball_conf[k]``, ...); an array field's values
+    come from ``floats(k, name, n)``. ``records`` is the same memory as Match.decisions; the first
+    ``n_decisions`` slots of the last run are live."""
 
     def __init__(self, records: np.ndarray):
         dtype = records.dtype
         if dtype.itemsize % 4 or not records.flags.c_contiguous:
             raise ValueError("decision slots must be contiguous records of 4-byte fields")
-        raw = memoryview(records.view(np.uint8).reshape(-1))
         self.records = records
-        self._ints, self._floats = raw.cast("i"), raw.cast("f")
+        self._floats = memoryview(records.view(np.uint8).reshape(-1)).cast("f")
         self._stride = dtype.itemsize // 4
-        self._int_at, self._float_at = {}, {}       # field -> (its first 4-byte word in a record, its words)
+        self._arrays = {}            # array field -> (its first 4-byte word in a record, its float32 values)
         for name, (field_dtype, offset, *_) in dtype.fields.items():
             base = field_dtype
             while base.subdtype is not None:    # [11][2] floats are a subarray of subarrays
                 base = base.subdtype[0]
-            at = self._int_at if base == np.int32 else self._float_at if base == np.float32 else None
-            if at is None or offset % 4:
+            if base not in (np.int32, np.float32) or offset % 4:
                 raise ValueError(f"decision field {name} is not made of aligned int32 or float32 values")
-            at[name] = (offset // 4, max(1, field_dtype.itemsize // 4))
-
-    def int(self, k: int, name: str) -> int:
-        """Field `name` (an int32 field: team, position, cycle, ...) of slot k."""
-        return self._ints[k * self._stride + self._int_at[name][0]]
+            if field_dtype.shape:
+                if base == np.float32:
+                    self._arrays[name] = (offset // 4, field_dtype.itemsize // 4)
+            else:
+                setattr(self, name, memoryview(records[name]))    # a column: strided over the slots
 
     def floats(self, k: int, name: str, n: int) -> list[float]:
-        """The first n values of float32 field `name` of slot k (heur, dt_success: one per kick target;
-        a [.][2] field flat, x then y)."""
-        at, size = self._float_at[name]
+        """The first n values of float32 array field `name` of slot k (heur, dt_success: one per kick
+        target; a [.][2] field flat, x then y)."""
+        at, size = self._arrays[name]
         if not 0 <= n <= size:
             raise ValueError(f"decision field {name} has {size} values, not {n}")
         i = k * self._stride + at

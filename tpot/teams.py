@@ -203,7 +203,7 @@ class TPOTRuntime:
         """:meth:`decide` for slot k of a match's DecisionSlots (what play_game asks a runtime that has
         this method)."""
         e = self.feature.values_from(slots, k, self.n_actions)
-        a = self.learner.choose(slots.int(k, "position"), e)
+        a = self.learner.choose(slots.position[k], e)
         return a, e[a]
 
     def reinforce(self, records) -> None:
