@@ -373,10 +373,34 @@ pairings:
 """
 
 
+def _worker_start_seconds(jobs: int) -> float:
+    """How long `jobs` league worker processes take to start (spawn, tpot imported, the core loaded) and
+    end, as the process executor starts them (tpot.league.executors)."""
+    import multiprocessing as mp
+
+    from tpot.league import executors
+    ctx = mp.get_context("spawn")
+    tasks = ctx.Queue()
+    t0 = time.perf_counter()
+    procs = [ctx.Process(target=executors._worker_main, args=(tasks, None), daemon=True) for _ in range(jobs)]
+    with executors._worker_environment():
+        for p in procs:
+            p.start()
+    for _ in procs:
+        tasks.put(None)
+    for p in procs:
+        p.join()
+    return time.perf_counter() - t0
+
+
 def bench_league(repeats: int) -> dict:
     """Games per second of a small league (4 runs of 12 ten-minute games, two learners), played serially
     (--jobs 1) and by 2 worker processes (--jobs 2), end to end: worker start-up, journal and
-    checkpoints included (the workers start in about 0.4 s, which a longer league amortises)."""
+    checkpoints included; the report page a league then draws (serial, the same for any --jobs: report_s,
+    timed once) is left out of both. Beside it, what limits the speedup: the workers' start-up
+    (worker_start_s, which a longer league amortises; the serial run has none) and the main process's CPU
+    while the workers play (main_cpu_s_jobs2: the journal, the checkpoints, the messages' unpickling)."""
+    from tpot.report import write_report
     import os
     import shutil
     import tempfile
@@ -390,17 +414,27 @@ def bench_league(repeats: int) -> dict:
         path.write_text(LEAGUE_BENCH.format(root=Path(__file__).resolve().parents[1]))
         league = load_league(path)
         n_games = 4 * league.games_per_run()
-        one, two = [], []
+        one, two, main_cpu, start = [], [], [], []
+        report_s = None
         for r in range(repeats):
+            start.append(_worker_start_seconds(2))
             for jobs, executor, samples in ((1, "serial", one), (2, "process", two)):
                 out = tmp / f"out-{r}-{jobs}"
-                t0 = time.perf_counter()
-                play_league(league, out, executor=executor, jobs=jobs, progress=False, log=lambda s: None)
+                t0, c0 = time.perf_counter(), time.process_time()
+                play_league(league, out, executor=executor, jobs=jobs, progress=False, log=lambda s: None,
+                            report=False)
                 samples.append(time.perf_counter() - t0)
+                if jobs == 2:
+                    main_cpu.append(time.process_time() - c0)
+                if report_s is None:
+                    t0 = time.perf_counter()
+                    write_report(out)
+                    report_s = time.perf_counter() - t0
                 shutil.rmtree(out)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     s1, s2 = statistics.median(one), statistics.median(two)
+    start_s = statistics.median(start)
     res = {
         "benchmark": "league",
         "runs": 4,
@@ -412,6 +446,10 @@ def bench_league(repeats: int) -> dict:
         "games_per_s_jobs1": round(n_games / s1, 3),
         "games_per_s_jobs2": round(n_games / s2, 3),
         "speedup": round(s1 / s2, 3),
+        "worker_start_s": round(start_s, 3),
+        "speedup_ceiling": round(s1 / (s1 / 2 + start_s), 3),
+        "main_cpu_s_jobs2": round(statistics.median(main_cpu), 3),
+        "report_s": round(report_s, 2),
         "cpus": os.cpu_count(),
         "load_avg_1min_before": round(load_before, 2),
         "load_avg_1min_after": round(os.getloadavg()[0], 2),
@@ -419,8 +457,11 @@ def bench_league(repeats: int) -> dict:
     print(f"league: {n_games} games of {league.game_cycles} cycles in 4 runs (2 learners vs random and switching)")
     print(f"  --jobs 1 (serial)     {s1:6.2f} s  {res['games_per_s_jobs1']:6.2f} games/s")
     print(f"  --jobs 2 (processes)  {s2:6.2f} s  {res['games_per_s_jobs2']:6.2f} games/s")
-    print(f"  speedup {res['speedup']:.3f}  (target >= 1.8 on 2 cores; 1-minute load average "
+    print(f"  speedup {res['speedup']:.3f}  (target >= 1.9 on 2 idle cores; 1-minute load average "
           f"{res['load_avg_1min_before']} before, {res['load_avg_1min_after']} after)")
+    print(f"  2 workers start in {start_s:.2f} s: with the runs shared perfectly, at most "
+          f"{res['speedup_ceiling']:.3f}; the main process used {res['main_cpu_s_jobs2']:.2f} s of CPU in --jobs 2")
+    print(f"  the league's report page (not in the times above) takes {report_s:.2f} s more, whatever --jobs")
     return res
 
 
