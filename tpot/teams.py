@@ -13,6 +13,8 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
+import numpy as np
+
 from . import _core
 from .features import FEATURES, make_feature
 from .learner import PAPER_SCHEDULE, LearnerConfig, Schedule, TPOTLearner
@@ -20,8 +22,8 @@ from .match import DEFAULT_TARGETS, Team
 from .reward import RewardConfig
 
 SCRIPTED_KINDS = _core.SCRIPTED_KINDS      # the core's own teams (tp_team_kind): idle, random, switching, ...
-_POSITION, _ACTION, _FEATURE_VALUE = (_core.OUTCOME_DTYPE.names.index(k) for k in ("position", "action",
-                                                                                     "feature_value"))
+_OUTCOME_FIELDS = _core.OUTCOME_DTYPE.names         # a row of Match.outcome_rows(), in this order
+_POSITION, _ACTION, _FEATURE_VALUE = (_OUTCOME_FIELDS.index(k) for k in ("position", "action", "feature_value"))
 
 
 @dataclass(frozen=True)
@@ -207,8 +209,8 @@ class TPOTRuntime:
         return a, e[a]
 
     def reinforce(self, records) -> None:
-        """Rewards from closed outcome records (a structured array of tp_outcome), and eq. (1)."""
-        self.reinforce_rows(records.tolist())
+        """Rewards from closed outcome records (tp_outcome records, as Match.outcomes() gives them), and eq. (1)."""
+        self.reinforce_rows(np.asarray(records, _core.OUTCOME_DTYPE).tolist())
 
     def reinforce_rows(self, rows) -> None:
         """:meth:`reinforce` for records as tuples in tp_outcome's field order (Match.outcome_rows(); what
