@@ -423,7 +423,7 @@ def test_worker_processes_start_with_one_blas_thread(monkeypatch):
     from tpot.league import executors
     monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
     monkeypatch.setenv("OMP_NUM_THREADS", "3")
-    show = [sys.executable, "-c", "import os; print(os.environ.get('OPENBLAS_NUM_THREADS'), os.environ['OMP_NUM_THREADS'])"]
+    show = [sys.executable, "-c", "import os; e = os.environ; print(e.get('OPENBLAS_NUM_THREADS'), e['OMP_NUM_THREADS'])"]
     with executors._worker_environment():
         child = subprocess.run(show, capture_output=True, text=True, check=True).stdout
     assert child == "1 3\n"
