@@ -2,7 +2,7 @@
 """Regenerates docs/reproduction.md: the paper's Figure 2(a), Figure 2(b) and learning statistics beside
 ours, the baselines, and the sensitivity runs, with their plots.
 
-    python tools/reproduce.py                  # everything (about 70 minutes on 2 cores)
+    python tools/reproduce.py                  # everything (under an hour on 2 cores)
     python tools/reproduce.py --jobs 2 --out out/reproduction
     python tools/reproduce.py --report-only    # rewrite the document from finished results
 
@@ -13,7 +13,6 @@ can be run again after a stop. The numbers in the document come only from those 
 from __future__ import annotations
 
 import argparse
-import json
 import shutil
 import statistics
 import subprocess
