@@ -15,14 +15,13 @@ range-checked before they reach a C integer (ctypes would wrap them silently).
 from __future__ import annotations
 
 import ctypes
-import importlib.metadata
 import importlib.resources
 import operator
 import os
 import threading
 from ctypes import POINTER, c_char_p, c_double, c_float, c_int16, c_int32, c_int64, c_size_t, c_uint64, c_void_p
 from pathlib import Path
-from typing import NamedTuple
+from typing import Iterator, NamedTuple
 
 import numpy as np
 
@@ -43,24 +42,26 @@ class CoreError(RuntimeError):
 # ---- loading ------------------------------------------------------------------------------------
 
 
-def _candidates() -> list[Path]:
-    paths = []
+def _candidates() -> Iterator[Path]:
+    """Where the library may be, in order, each looked up only when the ones before it are not there (the
+    installed distribution's file list costs a worker's start-up tens of milliseconds)."""
     env = os.environ.get("TPOT_CORE_LIB")
     if env:
-        return [Path(env)]
-    paths.append(Path(__file__).with_name(LIB_NAME))
+        yield Path(env)
+        return
+    yield Path(__file__).with_name(LIB_NAME)
     try:
-        paths.append(Path(str(importlib.resources.files("tpot") / LIB_NAME)))
+        yield Path(str(importlib.resources.files("tpot") / LIB_NAME))
     except (ModuleNotFoundError, TypeError):
         pass
+    from importlib import metadata
     try:  # the installed distribution, when a source checkout shadows it on sys.path
-        dist = importlib.metadata.distribution("tpot-rl")
+        dist = metadata.distribution("tpot-rl")
         for f in dist.files or ():
             if f.name == LIB_NAME:
-                paths.append(Path(str(f.locate())))
-    except importlib.metadata.PackageNotFoundError:
+                yield Path(str(f.locate()))
+    except metadata.PackageNotFoundError:
         pass
-    return paths
 
 
 def _load() -> ctypes.CDLL:
