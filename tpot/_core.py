@@ -18,6 +18,7 @@ import ctypes
 import importlib.resources
 import operator
 import os
+import sys
 import threading
 from ctypes import POINTER, c_char_p, c_double, c_float, c_int16, c_int32, c_int64, c_size_t, c_uint64, c_void_p
 from pathlib import Path
@@ -54,8 +55,14 @@ def _candidates() -> Iterator[Path]:
         yield Path(str(importlib.resources.files("tpot") / LIB_NAME))
     except (ModuleNotFoundError, TypeError):
         pass
+    # The installed package, when a source checkout shadows it on sys.path: a tpot folder further along
+    # sys.path (site-packages), then (slower: it reads the distribution's file list) wherever the
+    # distribution says.
+    for entry in sys.path:
+        if entry:
+            yield Path(entry) / "tpot" / LIB_NAME
     from importlib import metadata
-    try:  # the installed distribution, when a source checkout shadows it on sys.path
+    try:
         dist = metadata.distribution("tpot-rl")
         for f in dist.files or ():
             if f.name == LIB_NAME:
