@@ -408,3 +408,27 @@ def test_the_command_refuses_bad_arguments(tmp_path, capsys):
     assert f"tpot-train-pass-dt: pass model '{tmp_path / 'none.json'}' not found" in capsys.readouterr().err
     assert passdt.main(["--drills", "5"]) == 2
     assert not (tmp_path / "m.json").exists()
+
+
+def test_the_tree_in_games_tool_splits_the_kicks_it_follows(capsys):
+    """tools/pass_tree_in_games.py (docs/pass-dt.md, "In games"): every followed kick is in exactly one of
+    "all 8 filtered" and "others", and the first splits into opponent-at-ball or not; a kick with an
+    opponent at the ball and all 8 filtered fails; the printed JSON is the returned figures."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        import pass_tree_in_games as tool
+    finally:
+        sys.path.remove(str(ROOT / "tools"))
+    rows = tool.play("switching", seed=300, model="default")
+    all8 = [d for d in rows if d["all8"]]
+    at_ball = [d for d in all8 if d["opp_at_ball"]]
+    # This game (seed 300, the shipped model): 312 kicks followed, 55 with all 8 filtered, 46 of them with
+    # an opponent at the ball, none of which succeeded.
+    assert (len(rows), len(all8), len(at_ball), sum(d["ok"] for d in at_ball)) == (312, 55, 46, 0)
+    assert tool.main(["--opponent", "switching", "--games", "1", "--seed", "300"]) == 0
+    res = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert res["kicks"] == len(rows)
+    assert res["all8_filtered"]["share"] == round(len(all8) / len(rows), 3)
+    assert abs(res["all8_filtered"]["share"] + res["others"]["share"] - 1.0) < 2e-3
+    assert abs(res["all8_opponent_at_ball"]["share"] + res["all8_no_opponent_at_ball"]["share"]
+               - res["all8_filtered"]["share"]) < 2e-3
