@@ -4,10 +4,13 @@ ours, the baselines, and the sensitivity runs, with their plots.
 
     python tools/reproduce.py                  # everything (under an hour on 2 cores)
     python tools/reproduce.py --jobs 2 --out out/reproduction
+    python tools/reproduce.py --leagues-at-once 1   # one league after another (their wall times apart)
     python tools/reproduce.py --report-only    # rewrite the document from finished results
 
 Each league runs with tpot-tournament into OUT/NAME and is resumed if it was interrupted, so the command
-can be run again after a stop. The numbers in the document come only from those results folders.
+can be run again after a stop. The numbers in the document come only from those results folders. Two
+leagues play at a time (--leagues-at-once), Fig. 2(a) and 2(b) first, so that one league's last runs do
+not leave the other workers idle; the results are the same whatever --jobs and --leagues-at-once are.
 """
 
 from __future__ import annotations
@@ -462,30 +465,57 @@ ANALYSIS_FILE = ROOT / "docs" / "reproduction-analysis.md"
 ANALYSIS = ANALYSIS_FILE.read_text(encoding="utf-8") if ANALYSIS_FILE.is_file() else ""
 
 
+def play_league(name: str, file: str, sets: list[str] | None, out_root: Path, jobs: int) -> Path:
+    """One league of LEAGUES, with what it needs first (the pass model trained without pressure)."""
+    if sets is None:   # the pass model trained on drills without pressure
+        model = out_root / "pass_dt_no_pressure.json"
+        if not model.is_file():
+            run([sys.executable, "-m", "tpot.passdt", "--pressure", "0", "--out", str(model),
+                 "--no-progress"], out_root / "pass-model.log")
+        sets = [f"teams.dt-w1-no-pressure.pass_model={model}"]
+    return play(name, file, sets, out_root, jobs)
+
+
+def play_all(out_root: Path, jobs: int, at_once: int) -> float:
+    """Every league, `at_once` of them at a time (each with `jobs` workers): first Fig. 2(a) and 2(b)
+    together, then the others. A league's last runs leave workers idle (5 runs on 2 workers keep one busy
+    for the last run alone); a second league beside it fills them. Returns Fig. 2's wall time in seconds."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    def stage(leagues) -> None:
+        with ThreadPoolExecutor(max_workers=max(1, at_once)) as pool:
+            futures = [pool.submit(play_league, *lg, out_root, jobs) for lg in leagues]
+        errors = [f.exception() for f in futures if f.exception() is not None]
+        if errors:     # run()'s exit, raised in a thread: the first league that failed ends the command
+            raise errors[0]
+
+    fig2 = [lg for lg in LEAGUES if lg[0] in ("fig2a", "fig2b")]
+    t0 = time.time()
+    stage(fig2)
+    fig2_s = time.time() - t0
+    stage([lg for lg in LEAGUES if lg not in fig2])
+    return fig2_s
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default="out/reproduction", help="results folders (default out/reproduction)")
-    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--jobs", type=int, default=2, help="worker processes of each league (default 2)")
+    ap.add_argument("--leagues-at-once", type=int, default=2,
+                    help="leagues played at the same time, Fig. 2(a) and 2(b) first (default 2; 1: one by one)")
     ap.add_argument("--report-only", action="store_true", help="do not play: rewrite the document from results")
     ap.add_argument("--doc", default="docs/reproduction.md")
     args = ap.parse_args(argv)
     out_root = (ROOT / args.out).resolve()
     out_root.mkdir(parents=True, exist_ok=True)
     t0 = time.time()
+    fig2_s = None
     if not args.report_only:
-        for name, file, sets in LEAGUES:
-            if sets is None:   # the pass model trained on drills without pressure
-                model = out_root / "pass_dt_no_pressure.json"
-                if not model.is_file():
-                    run([sys.executable, "-m", "tpot.passdt", "--pressure", "0", "--out", str(model),
-                         "--no-progress"], out_root / "pass-model.log")
-                sets = [f"teams.dt-w1-no-pressure.pass_model={model}"]
-            play(name, file, sets, out_root, args.jobs)
+        fig2_s = play_all(out_root, args.jobs, args.leagues_at_once)
     report(out_root, ROOT / args.doc)
     if not args.report_only:
-        fig2 = [WALL[n] for n in ("fig2a", "fig2b") if n in WALL]
-        if fig2:
-            print(f"reproduce: Fig. 2 (a and b) played in {sum(fig2) / 60:.1f} minutes")
+        if any(n in WALL for n in ("fig2a", "fig2b")):
+            print(f"reproduce: Fig. 2 (a and b) played in {fig2_s / 60:.1f} minutes")
         print(f"reproduce: done in {(time.time() - t0) / 60:.0f} minutes")
     return 0
 
