@@ -33,6 +33,14 @@ struct WorldModel {
     Estimate ball;
     Estimate player[TP_NUM_PLAYERS];
     int32_t sights = 0;
+    // Bit j: player[j] moves when predicted (seen, its velocity not zero). Most estimates are at rest (a
+    // player seen without its velocity, or still for a few cycles): the prediction visits only these.
+    uint32_t moving = 0;
+    void note_moving(int j) {
+        const Estimate &e = player[j];
+        const bool m = (e.seen >= 0) & !((e.vel.x == 0.0f) & (e.vel.y == 0.0f));
+        moving = (moving & ~(1u << j)) | (uint32_t(m) << j);
+    }
 };
 
 // An open action-outcome record (see tp_outcome).

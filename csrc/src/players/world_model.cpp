@@ -76,18 +76,20 @@ void Players::predict_world_model(int i) {
         w.ball.pos += w.ball.vel;
         w.ball.vel *= P.ball_decay;
     }
-    // Branch-free (selects, not jumps): whether an estimate moves is as good as random from one to the
-    // next, and mispredicted jumps made this loop a tenth of the world models' time.
+    // Only the estimates that move (WorldModel::moving); one that comes to rest leaves the set.
     const float decay = P.player_decay;
-    for (auto &e : w.player) {
-        const bool moving = (e.seen >= 0) & !((e.vel.x == 0.0f) & (e.vel.y == 0.0f));
+    for (uint32_t m = w.moving; m; m &= m - 1) {
+        const int j = __builtin_ctz(m);
+        Estimate &e = w.player[j];
         const float vx = e.vel.x * decay, vy = e.vel.y * decay;
-        const bool rest = vx * vx + vy * vy < 1e-4f;   // below 1 cm per cycle: at rest
-        const float px = e.pos.x + e.vel.x, py = e.pos.y + e.vel.y;
-        e.pos.x = moving ? px : e.pos.x;
-        e.pos.y = moving ? py : e.pos.y;
-        e.vel.x = moving ? (rest ? 0.0f : vx) : e.vel.x;
-        e.vel.y = moving ? (rest ? 0.0f : vy) : e.vel.y;
+        e.pos.x = e.pos.x + e.vel.x;
+        e.pos.y = e.pos.y + e.vel.y;
+        if (vx * vx + vy * vy < 1e-4f) {   // below 1 cm per cycle: at rest
+            e.vel = Vec2();
+            w.moving &= ~(1u << j);
+        } else {
+            e.vel = Vec2(vx, vy);
+        }
     }
 }
 
@@ -103,6 +105,7 @@ void Players::perceive(int i, const Sensation &s) {
     w.player[i].pos = w.self_pos;
     w.player[i].vel = w.self_vel;
     w.player[i].seen = now.cycle;
+    w.note_moving(i);
     if (s.sees) apply_see(i, s.body, s.see);
 }
 
@@ -128,6 +131,7 @@ void Players::forget_all(int i) {
     WorldModel &w = brain[i].wm;
     w.ball = Estimate();
     for (Estimate &e : w.player) e = Estimate();
+    w.moving = 0;
     w.sights = 0;
 }
 
@@ -189,6 +193,7 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         e.pos = s.pos;
         e.vel = s.vel;   // zero when not seen
         e.seen = now.cycle;
+        w.note_moving(entry);
     }
     for (int k = 0; k < see.n_near; ++k) {
         const Vec2 pos = see.near[k].pos;
@@ -208,6 +213,7 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         w.player[entry].pos = pos;
         w.player[entry].vel = Vec2();
         w.player[entry].seen = now.cycle;
+        w.moving &= ~(1u << entry);
     }
     w.sights += 1;
 }
