@@ -11,17 +11,16 @@ namespace tp {
 // the geometric sums G_k = (1 - decay^k) / (1 - decay) tabulated at init. own_intercept returns the first
 // k at which the ball is within 0.8 of the kickable area of where the player can be by then, or
 // kMaxPredict + 1. Since the ball covers at most |v0| G_k and the player reach_k, cycles that fail
-// dist(player, p0) <= |v0| G_k + reach_k pace + r cannot be it: a binary search skips them.
+// dist(player, p0) <= |v0| G_k + reach_k pace + r cannot be it: they are skipped.
 int Players::own_intercept(int i, BallPath &path) const {
     const WorldModel &w = brain[i].wm;
     const float r = pitch.kickable_area * 0.8f, pace = own_pace(i);
     path = BallPath{w.ball.pos, w.ball.vel, geom};
     const float d0 = dist(w.self_pos, w.ball.pos), speed = w.ball.vel.len();
-    int lo = 0, hi = kMaxPredict + 1;   // the first k that passes the necessary condition
-    while (lo < hi) {
-        int mid = (lo + hi) / 2;
-        if (d0 <= speed * geom[mid] + reach[mid] * pace + r) hi = mid; else lo = mid + 1;
-    }
+    // The condition's right side grows with k, so the first k that passes it is the number that fail:
+    // counted over all k without a jump (a binary search's jumps were mispredicted half the time).
+    int lo = 0;
+    for (int k = 0; k <= kMaxPredict; ++k) lo += int(!(d0 <= speed * geom[k] + reach[k] * pace + r));
     for (int k = lo; k <= kMaxPredict; ++k) {
         float lim = reach[k] * pace + r;
         if (dist2(w.self_pos, path.at(k)) <= lim * lim) return k;

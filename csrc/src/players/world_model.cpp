@@ -160,11 +160,10 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         if (p2 > near2 && cone) w.ball.seen = -1;
     }
     // For matching players whose number is not seen: each team's estimates as plain arrays, built when
-    // first needed, and which of them this sight has updated already.
+    // first needed, and which of them this sight has updated already (a bit per player).
     float cand_x[2][TP_TEAM_SIZE], cand_y[2][TP_TEAM_SIZE];
     bool cand_built[2] = {false, false};
-    bool updated[TP_NUM_PLAYERS] = {};
-    updated[i] = true;
+    uint32_t updated = 1u << i;
     for (int k = 0; k < see.n_players; ++k) {
         const Seen &s = see.players[k];
         int entry = s.player;
@@ -179,16 +178,21 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
                 }
                 cand_built[tj] = true;
             }
+            // The nearest estimate not yet updated, the first in index order on a tie. Without jumps
+            // (which estimate wins is as good as random, and mispredicted jumps were half this function's
+            // time): an updated estimate's squared distance is lifted past 1e30, never less than the best.
+            static constexpr float kLift[2] = {0.0f, 1e30f};
             float best = 1e30f;
             for (int m = 0; m < TP_TEAM_SIZE; ++m) {
-                float dx = cand_x[tj][m] - s.pos.x, dy = cand_y[tj][m] - s.pos.y, e2 = dx * dx + dy * dy;
-                bool ok = !updated[base + m] & (e2 < best);
+                float dx = cand_x[tj][m] - s.pos.x, dy = cand_y[tj][m] - s.pos.y;
+                float e2 = dx * dx + dy * dy + kLift[(updated >> (base + m)) & 1];
+                bool ok = e2 < best;
                 best = ok ? e2 : best;
                 entry = ok ? base + m : entry;
             }
             if (entry < 0) continue;
         }
-        updated[entry] = true;
+        updated |= 1u << entry;
         Estimate &e = w.player[entry];
         e.pos = s.pos;
         e.vel = s.vel;   // zero when not seen
@@ -204,12 +208,12 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         for (int j = 0; j < TP_NUM_PLAYERS; ++j) {
             const Estimate &e = w.player[j];
             float e2 = e.seen < 0 ? 1e12f : dist2(e.pos, pos);   // never seen: last, the first in index order
-            bool ok = !updated[j] & brain[j].on_pitch & (e2 < best);
+            bool ok = !((updated >> j) & 1) & brain[j].on_pitch & (e2 < best);
             best = ok ? e2 : best;
             entry = ok ? j : entry;
         }
         if (entry < 0) continue;
-        updated[entry] = true;
+        updated |= 1u << entry;
         w.player[entry].pos = pos;
         w.player[entry].vel = Vec2();
         w.player[entry].seen = now.cycle;
