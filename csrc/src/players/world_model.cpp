@@ -159,32 +159,22 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         bool cone = all_round || (wide_cone ? (dot >= 0.0f || dot * dot <= p2 * c2) : (dot > 0.0f && dot * dot >= p2 * c2));
         if (p2 > near2 && cone) w.ball.seen = -1;
     }
-    // For matching players whose number is not seen: each team's estimates as plain arrays, built when
-    // first needed, and which of them this sight has updated already (a bit per player).
-    float cand_x[2][TP_TEAM_SIZE], cand_y[2][TP_TEAM_SIZE];
-    bool cand_built[2] = {false, false};
+    // Which estimates this sight has updated already, a bit per player.
     uint32_t updated = 1u << i;
     for (int k = 0; k < see.n_players; ++k) {
         const Seen &s = see.players[k];
         int entry = s.player;
         if (entry < 0) {
             const int tj = s.team, base = tj * TP_TEAM_SIZE;
-            if (!cand_built[tj]) {
-                for (int m = 0; m < TP_TEAM_SIZE; ++m) {
-                    const Estimate &e = w.player[base + m];
-                    bool never = e.seen < 0;
-                    cand_x[tj][m] = never ? 1e6f + 1e3f * float(m) : e.pos.x;  // far away, in index order
-                    cand_y[tj][m] = never ? 0.0f : e.pos.y;
-                }
-                cand_built[tj] = true;
-            }
             // The nearest estimate not yet updated, the first in index order on a tie. Without jumps
             // (which estimate wins is as good as random, and mispredicted jumps were half this function's
             // time): an updated estimate's squared distance is lifted past 1e30, never less than the best.
             static constexpr float kLift[2] = {0.0f, 1e30f};
             float best = 1e30f;
             for (int m = 0; m < TP_TEAM_SIZE; ++m) {
-                float dx = cand_x[tj][m] - s.pos.x, dy = cand_y[tj][m] - s.pos.y;
+                const Estimate &e = w.player[base + m];
+                const bool never = e.seen < 0;   // far away, in index order
+                float dx = (never ? 1e6f + 1e3f * float(m) : e.pos.x) - s.pos.x, dy = (never ? 0.0f : e.pos.y) - s.pos.y;
                 float e2 = dx * dx + dy * dy + kLift[(updated >> (base + m)) & 1];
                 bool ok = e2 < best;
                 best = ok ? e2 : best;
