@@ -83,6 +83,12 @@ struct TeamRuntime {
     int last_kicker = -1;                      // the teammate who said "I passed" (its pass is left to others)
     int last_kick_cycle = -1000;
     int said_kicker = -1, said_kick_cycle = -1000;  // said this cycle, heard from the next
+    // The kick-off spots as last computed (TeamSheet::kick_off_spots), for the inputs beside them: every
+    // player of the team asks for the same ones in a cycle.
+    int spots_cycle = -1;
+    bool spots_kicking = false;
+    unsigned spots_on_pitch = 0;
+    Vec2 spots[TP_TEAM_SIZE];
 };
 
 // The kick a player makes toward a target (team frame), as the brain carries it out.

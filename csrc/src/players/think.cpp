@@ -143,9 +143,14 @@ void Players::think_player(int i, tp_command &cmd) {
         else {
             int kicking = mode == TP_MODE_KICK_OFF ? now.mode_team
                         : mode == TP_MODE_GOAL ? 1 - now.mode_team : (now.half - 1) % 2;
-            Vec2 spots[TP_TEAM_SIZE];
-            T.sheet.kick_off_spots(t == kicking, on_pitch_mask(t), now.cycle, P, spots);
-            c = go_to(i, to_field(t, spots[i % TP_TEAM_SIZE]), 1.0f, positioning_power(i), true);
+            const unsigned on_pitch = on_pitch_mask(t);
+            if (T.spots_cycle != now.cycle || T.spots_kicking != (t == kicking) || T.spots_on_pitch != on_pitch) {
+                T.sheet.kick_off_spots(t == kicking, on_pitch, now.cycle, P, T.spots);
+                T.spots_cycle = now.cycle;
+                T.spots_kicking = t == kicking;
+                T.spots_on_pitch = on_pitch;
+            }
+            c = go_to(i, to_field(t, T.spots[i % TP_TEAM_SIZE]), 1.0f, positioning_power(i), true);
         }
     } else if (!ball_fresh) {
         // Search: turn a view's width at a time, starting toward where the ball was last believed to be
