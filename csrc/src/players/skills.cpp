@@ -232,15 +232,19 @@ tp_command Players::goalie_play(int i, bool fastest) {
 
 float Players::neck_toward(int i, const tp_command &c) {
     const WorldModel &w = brain[i].wm;
-    float body_after = w.self_body;
-    if (c.kind == TP_CMD_TURN) body_after += c.a / (1.0f + P.inertia_moment * w.self_vel.len());
-    float desired;
-    if (w.ball.seen >= 0 && now.cycle - w.ball.seen <= kActAge) {
-        desired = norm_deg(angle_deg(w.ball.pos - w.self_pos) - body_after);
-    } else {
-        desired = float((now.cycle / 2) % 3 - 1) * P.neck_max;  // sweep left, ahead, right
+    // Without a neck to turn (rcss-1998: neck_min = neck_max = 0) every wish is clamped to the one angle:
+    // where the ball is need not be worked out (the turn below is then the same, or less than 0.5: none).
+    float desired = P.neck_min;
+    if (P.neck_min < P.neck_max) {
+        float body_after = w.self_body;
+        if (c.kind == TP_CMD_TURN) body_after += c.a / (1.0f + P.inertia_moment * w.self_vel.len());
+        if (w.ball.seen >= 0 && now.cycle - w.ball.seen <= kActAge) {
+            desired = norm_deg(angle_deg(w.ball.pos - w.self_pos) - body_after);
+        } else {
+            desired = float((now.cycle / 2) % 3 - 1) * P.neck_max;  // sweep left, ahead, right
+        }
+        desired = clampf(desired, P.neck_min, P.neck_max);
     }
-    desired = clampf(desired, P.neck_min, P.neck_max);
     float m = clampf(desired - w.self_neck, P.neck_moment_min, P.neck_moment_max);
     return std::fabs(m) < 0.5f ? 0.0f : m;
 }
