@@ -17,10 +17,15 @@ int Players::own_intercept(int i, BallPath &path) const {
     const float r = pitch.kickable_area * 0.8f, pace = own_pace(i);
     path = BallPath{w.ball.pos, w.ball.vel, geom};
     const float d0 = dist(w.self_pos, w.ball.pos), speed = w.ball.vel.len();
-    // The condition's right side grows with k, so the first k that passes it is the number that fail:
-    // counted over all k without a jump (a binary search's jumps were mispredicted half the time).
-    int lo = 0;
-    for (int k = 0; k <= kMaxPredict; ++k) lo += int(!(d0 <= speed * geom[k] + reach[k] * pace + r));
+    // The condition's right side grows with k, so the first k that passes it is the number of k that
+    // fail. Counted without jumps (a binary search's jumps were mispredicted half the time): first the
+    // blocks of 8 cycles whose last cycle fails, then the cycles that fail in the block after them.
+    auto fails = [&](int k) { return int(!(d0 <= speed * geom[k] + reach[k] * pace + r)); };
+    static_assert(kMaxPredict == 80, "the blocks of 8 below cover 0..79, then 80");
+    int blocks = 0;
+    for (int q = 0; q < 10; ++q) blocks += fails(8 * q + 7);
+    int lo = 8 * blocks;
+    for (int k = 8 * blocks; k < 8 * blocks + 8; ++k) lo += fails(std::min(k, kMaxPredict)) & int(k <= kMaxPredict);
     for (int k = lo; k <= kMaxPredict; ++k) {
         float lim = reach[k] * pace + r;
         if (dist2(w.self_pos, path.at(k)) <= lim * lim) return k;
