@@ -82,6 +82,9 @@ void Senses::sight(const Server &s, int i, See &out) {
     const float near2 = P.visible_distance * P.visible_distance;
     const float dq = P.dir_quantize, inv_dq = dq > 0 ? 1.0f / dq : 0.0f;
     const bool wide_cone = half > 90.0f, all_round = half >= 180.0f;
+    // The noise stream as a local, put back at the end: the compiler keeps it in registers (through
+    // this->rng, every draw would load and store it, since out might alias it).
+    Rng noise = rng;
 
     // Pass 1, branch-free over all objects (the compiler vectorises it): which ones does this sight show?
     // Index 22 is the ball.
@@ -130,7 +133,7 @@ void Senses::sight(const Server &s, int i, See &out) {
     auto noisy_vel = [&](Vec2 v, float d) {
         float r = P.vel_noise_rate * d;
         if (r <= 0) return v;
-        return Vec2(v.x + rng.uniform(-r, r), v.y + rng.uniform(-r, r));
+        return Vec2(v.x + noise.uniform(-r, r), v.y + noise.uniform(-r, r));
     };
 
     // The ball; its velocity only in the cone and near enough (outside the cone, within visible_distance,
@@ -161,13 +164,13 @@ void Senses::sight(const Server &s, int i, See &out) {
         }
         bool team_known = d <= P.team_far_length ||
                           (d < P.team_too_far_length &&
-                           rng.uniform() * (P.team_too_far_length - P.team_far_length) <
+                           noise.uniform() * (P.team_too_far_length - P.team_far_length) <
                                P.team_too_far_length - d);
         if (!team_known) continue;  // an unidentified shape: not told
         Vec2 pos = observe(j, d);
         bool unum_known = d <= P.unum_far_length ||
                           (d < P.unum_too_far_length &&
-                           rng.uniform() * (P.unum_too_far_length - P.unum_far_length) <
+                           noise.uniform() * (P.unum_too_far_length - P.unum_far_length) <
                                P.unum_too_far_length - d);
         Seen &e = out.players[out.n_players++];
         e.team = int8_t(team_of(j));
@@ -176,6 +179,7 @@ void Senses::sight(const Server &s, int i, See &out) {
         e.has_vel = d <= P.unum_far_length;
         e.vel = e.has_vel ? noisy_vel(s.pvel(j), d) : Vec2();   // zero when not seen
     }
+    rng = noise;
 }
 
 }  // namespace tp
