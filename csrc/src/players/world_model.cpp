@@ -167,8 +167,9 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         if (entry < 0) {
             const int tj = s.team, base = tj * TP_TEAM_SIZE;
             // The nearest estimate not yet updated, the first in index order on a tie. Without jumps
-            // (which estimate wins is as good as random, and mispredicted jumps were half this function's
-            // time): an updated estimate's squared distance is lifted past 1e30, never less than the best.
+            // (which estimate wins is as good as random; this loop's mispredicted jumps were about a third
+            // of the function): an updated estimate's squared distance is lifted past 1e30, never less
+            // than the best.
             static constexpr float kLift[2] = {0.0f, 1e30f};
             float best = 1e30f;
             for (int m = 0; m < TP_TEAM_SIZE; ++m) {
