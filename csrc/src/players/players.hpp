@@ -33,6 +33,14 @@ struct WorldModel {
     Estimate ball;
     Estimate player[TP_NUM_PLAYERS];
     int32_t sights = 0;
+    // Bit j: player[j] moves when predicted (seen, its velocity not zero). Most estimates are at rest (a
+    // player seen without its velocity, or still for a few cycles): the prediction visits only these.
+    uint32_t moving = 0;
+    void note_moving(int j) {
+        const Estimate &e = player[j];
+        const bool m = (e.seen >= 0) & !((e.vel.x == 0.0f) & (e.vel.y == 0.0f));
+        moving = (moving & ~(1u << j)) | (uint32_t(m) << j);
+    }
 };
 
 // An open action-outcome record (see tp_outcome).
@@ -75,6 +83,12 @@ struct TeamRuntime {
     int last_kicker = -1;                      // the teammate who said "I passed" (its pass is left to others)
     int last_kick_cycle = -1000;
     int said_kicker = -1, said_kick_cycle = -1000;  // said this cycle, heard from the next
+    // The kick-off spots as last computed (TeamSheet::kick_off_spots), for the inputs beside them: every
+    // player of the team asks for the same ones in a cycle.
+    int spots_cycle = -1;
+    bool spots_kicking = false;
+    unsigned spots_on_pitch = 0;
+    Vec2 spots[TP_TEAM_SIZE];
 };
 
 // The kick a player makes toward a target (team frame), as the brain carries it out.

@@ -11,17 +11,21 @@ namespace tp {
 // the geometric sums G_k = (1 - decay^k) / (1 - decay) tabulated at init. own_intercept returns the first
 // k at which the ball is within 0.8 of the kickable area of where the player can be by then, or
 // kMaxPredict + 1. Since the ball covers at most |v0| G_k and the player reach_k, cycles that fail
-// dist(player, p0) <= |v0| G_k + reach_k pace + r cannot be it: a binary search skips them.
+// dist(player, p0) <= |v0| G_k + reach_k pace + r cannot be it: they are skipped.
 int Players::own_intercept(int i, BallPath &path) const {
     const WorldModel &w = brain[i].wm;
     const float r = pitch.kickable_area * 0.8f, pace = own_pace(i);
     path = BallPath{w.ball.pos, w.ball.vel, geom};
     const float d0 = dist(w.self_pos, w.ball.pos), speed = w.ball.vel.len();
-    int lo = 0, hi = kMaxPredict + 1;   // the first k that passes the necessary condition
-    while (lo < hi) {
-        int mid = (lo + hi) / 2;
-        if (d0 <= speed * geom[mid] + reach[mid] * pace + r) hi = mid; else lo = mid + 1;
-    }
+    // The condition's right side grows with k, so the first k that passes it is the number of k that
+    // fail. Counted without jumps (a binary search's jumps were mispredicted half the time): first the
+    // blocks of 8 cycles whose last cycle fails, then the cycles that fail in the block after them.
+    auto fails = [&](int k) { return int(!(d0 <= speed * geom[k] + reach[k] * pace + r)); };
+    static_assert(kMaxPredict == 80, "the blocks of 8 below cover 0..79, then 80");
+    int blocks = 0;
+    for (int q = 0; q < 10; ++q) blocks += fails(8 * q + 7);
+    int lo = 8 * blocks;
+    for (int k = 8 * blocks; k < 8 * blocks + 8; ++k) lo += fails(std::min(k, kMaxPredict)) & int(k <= kMaxPredict);
     for (int k = lo; k <= kMaxPredict; ++k) {
         float lim = reach[k] * pace + r;
         if (dist2(w.self_pos, path.at(k)) <= lim * lim) return k;
@@ -233,15 +237,19 @@ tp_command Players::goalie_play(int i, bool fastest) {
 
 float Players::neck_toward(int i, const tp_command &c) {
     const WorldModel &w = brain[i].wm;
-    float body_after = w.self_body;
-    if (c.kind == TP_CMD_TURN) body_after += c.a / (1.0f + P.inertia_moment * w.self_vel.len());
-    float desired;
-    if (w.ball.seen >= 0 && now.cycle - w.ball.seen <= kActAge) {
-        desired = norm_deg(angle_deg(w.ball.pos - w.self_pos) - body_after);
-    } else {
-        desired = float((now.cycle / 2) % 3 - 1) * P.neck_max;  // sweep left, ahead, right
+    // Without a neck to turn (rcss-1998: neck_min = neck_max = 0) every wish is clamped to the one angle:
+    // where the ball is need not be worked out (the turn below is then the same, or less than 0.5: none).
+    float desired = P.neck_min;
+    if (P.neck_min < P.neck_max) {
+        float body_after = w.self_body;
+        if (c.kind == TP_CMD_TURN) body_after += c.a / (1.0f + P.inertia_moment * w.self_vel.len());
+        if (w.ball.seen >= 0 && now.cycle - w.ball.seen <= kActAge) {
+            desired = norm_deg(angle_deg(w.ball.pos - w.self_pos) - body_after);
+        } else {
+            desired = float((now.cycle / 2) % 3 - 1) * P.neck_max;  // sweep left, ahead, right
+        }
+        desired = clampf(desired, P.neck_min, P.neck_max);
     }
-    desired = clampf(desired, P.neck_min, P.neck_max);
     float m = clampf(desired - w.self_neck, P.neck_moment_min, P.neck_moment_max);
     return std::fabs(m) < 0.5f ? 0.0f : m;
 }

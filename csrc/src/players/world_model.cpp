@@ -76,18 +76,20 @@ void Players::predict_world_model(int i) {
         w.ball.pos += w.ball.vel;
         w.ball.vel *= P.ball_decay;
     }
-    // Branch-free (selects, not jumps): whether an estimate moves is as good as random from one to the
-    // next, and mispredicted jumps made this loop a tenth of the world models' time.
+    // Only the estimates that move (WorldModel::moving); one that comes to rest leaves the set.
     const float decay = P.player_decay;
-    for (auto &e : w.player) {
-        const bool moving = (e.seen >= 0) & !((e.vel.x == 0.0f) & (e.vel.y == 0.0f));
+    for (uint32_t m = w.moving; m; m &= m - 1) {
+        const int j = __builtin_ctz(m);
+        Estimate &e = w.player[j];
         const float vx = e.vel.x * decay, vy = e.vel.y * decay;
-        const bool rest = vx * vx + vy * vy < 1e-4f;   // below 1 cm per cycle: at rest
-        const float px = e.pos.x + e.vel.x, py = e.pos.y + e.vel.y;
-        e.pos.x = moving ? px : e.pos.x;
-        e.pos.y = moving ? py : e.pos.y;
-        e.vel.x = moving ? (rest ? 0.0f : vx) : e.vel.x;
-        e.vel.y = moving ? (rest ? 0.0f : vy) : e.vel.y;
+        e.pos.x = e.pos.x + e.vel.x;
+        e.pos.y = e.pos.y + e.vel.y;
+        if (vx * vx + vy * vy < 1e-4f) {   // below 1 cm per cycle: at rest
+            e.vel = Vec2();
+            w.moving &= ~(1u << j);
+        } else {
+            e.vel = Vec2(vx, vy);
+        }
     }
 }
 
@@ -103,6 +105,7 @@ void Players::perceive(int i, const Sensation &s) {
     w.player[i].pos = w.self_pos;
     w.player[i].vel = w.self_vel;
     w.player[i].seen = now.cycle;
+    w.note_moving(i);
     if (s.sees) apply_see(i, s.body, s.see);
 }
 
@@ -128,6 +131,7 @@ void Players::forget_all(int i) {
     WorldModel &w = brain[i].wm;
     w.ball = Estimate();
     for (Estimate &e : w.player) e = Estimate();
+    w.moving = 0;
     w.sights = 0;
 }
 
@@ -155,40 +159,36 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         bool cone = all_round || (wide_cone ? (dot >= 0.0f || dot * dot <= p2 * c2) : (dot > 0.0f && dot * dot >= p2 * c2));
         if (p2 > near2 && cone) w.ball.seen = -1;
     }
-    // For matching players whose number is not seen: each team's estimates as plain arrays, built when
-    // first needed, and which of them this sight has updated already.
-    float cand_x[2][TP_TEAM_SIZE], cand_y[2][TP_TEAM_SIZE];
-    bool cand_built[2] = {false, false};
-    bool updated[TP_NUM_PLAYERS] = {};
-    updated[i] = true;
+    // Which estimates this sight has updated already, a bit per player.
+    uint32_t updated = 1u << i;
     for (int k = 0; k < see.n_players; ++k) {
         const Seen &s = see.players[k];
         int entry = s.player;
         if (entry < 0) {
             const int tj = s.team, base = tj * TP_TEAM_SIZE;
-            if (!cand_built[tj]) {
-                for (int m = 0; m < TP_TEAM_SIZE; ++m) {
-                    const Estimate &e = w.player[base + m];
-                    bool never = e.seen < 0;
-                    cand_x[tj][m] = never ? 1e6f + 1e3f * float(m) : e.pos.x;  // far away, in index order
-                    cand_y[tj][m] = never ? 0.0f : e.pos.y;
-                }
-                cand_built[tj] = true;
-            }
+            // The nearest estimate not yet updated, the first in index order on a tie. Without jumps
+            // (which estimate wins is as good as random; this loop's mispredicted jumps were about a third
+            // of the function): an updated estimate's squared distance is lifted past 1e30, never less
+            // than the best.
+            static constexpr float kLift[2] = {0.0f, 1e30f};
             float best = 1e30f;
             for (int m = 0; m < TP_TEAM_SIZE; ++m) {
-                float dx = cand_x[tj][m] - s.pos.x, dy = cand_y[tj][m] - s.pos.y, e2 = dx * dx + dy * dy;
-                bool ok = !updated[base + m] & (e2 < best);
+                const Estimate &e = w.player[base + m];
+                const bool never = e.seen < 0;   // far away, in index order
+                float dx = (never ? 1e6f + 1e3f * float(m) : e.pos.x) - s.pos.x, dy = (never ? 0.0f : e.pos.y) - s.pos.y;
+                float e2 = dx * dx + dy * dy + kLift[(updated >> (base + m)) & 1];
+                bool ok = e2 < best;
                 best = ok ? e2 : best;
                 entry = ok ? base + m : entry;
             }
             if (entry < 0) continue;
         }
-        updated[entry] = true;
+        updated |= 1u << entry;
         Estimate &e = w.player[entry];
         e.pos = s.pos;
         e.vel = s.vel;   // zero when not seen
         e.seen = now.cycle;
+        w.note_moving(entry);
     }
     for (int k = 0; k < see.n_near; ++k) {
         const Vec2 pos = see.near[k].pos;
@@ -199,15 +199,16 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         for (int j = 0; j < TP_NUM_PLAYERS; ++j) {
             const Estimate &e = w.player[j];
             float e2 = e.seen < 0 ? 1e12f : dist2(e.pos, pos);   // never seen: last, the first in index order
-            bool ok = !updated[j] & brain[j].on_pitch & (e2 < best);
+            bool ok = !((updated >> j) & 1) & brain[j].on_pitch & (e2 < best);
             best = ok ? e2 : best;
             entry = ok ? j : entry;
         }
         if (entry < 0) continue;
-        updated[entry] = true;
+        updated |= 1u << entry;
         w.player[entry].pos = pos;
         w.player[entry].vel = Vec2();
         w.player[entry].seen = now.cycle;
+        w.moving &= ~(1u << entry);
     }
     w.sights += 1;
 }
