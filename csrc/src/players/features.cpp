@@ -82,16 +82,27 @@ struct KickLine {
     float La;         // m: length of the ball's actual line
 };
 
-// The kicked ball's distance along its line after k cycles, k = 0..kMaxPredict (kick in the first cycle),
-// and what an interception search reads of it.
+// The kicked balls of kLanes kicks side by side, cycle by cycle: one cycle of all of them is one SIMD
+// operation (the numbers are those of one run at a time, in the same order).
+// (GCC's and Clang's vector extension: each operator works lane by lane, IEEE float as in scalar code.)
+constexpr int kLanes = 4;
+typedef float Lanes __attribute__((vector_size(kLanes * sizeof(float))));
+struct BallLanes {
+    float s[kMaxPredict + 1][kLanes];        // m: distance along the line after k cycles, k = 0..kMaxPredict
+                                             // (kick in the first cycle)
+    float gap_min[kMaxPredict + 1][kLanes];  // min over j <= k of s[j] - reach[j]: how far behind the ball a
+                                             // chasing player has fallen, at best
+};
+
+// One kicked ball's run (a lane of a BallLanes), and what an interception search reads of it.
 struct BallRun {
-    float s[kMaxPredict + 1];        // m, k = 0..kMaxPredict (the ball is on the pitch up to k_end)
-    float gap_min[kMaxPredict + 1];  // min over j <= k of s[j] - reach[j]: how far behind the ball a chasing
-                                     // player has fallen, at best
+    const float *s_lane, *gap_lane;   // &s[0][lane], &gap_min[0][lane] of its BallLanes (cycle k: kLanes k floats on)
     float margin;     // m: more than the rounding of an interception test can move it, besides 1e-4 of |a|
     int k_end;        // last cycle the ball is still on the pitch (<= kMaxPredict)
     float t_out;      // cycles until it leaves the pitch, kNever if it stays on within the horizon
     float t_target;   // cycles until it has travelled the distance to the target, kNever if it stops short
+    float s(int k) const { return s_lane[k * kLanes]; }
+    float gap_min(int k) const { return gap_lane[k * kLanes]; }
 };
 
 // How far from the ball a player may start to be within radius (the kickable area) of it after k cycles,
@@ -124,30 +135,46 @@ struct ReachTable {
     }
 };
 
+// The first k in [lo, hi) where pred(k) holds, hi if none, for a pred that is false up to some k and
+// true from there on (which the searches below rely on): a binary search whose steps are selects rather
+// than branches, since which way a step goes is a coin toss to the processor's branch predictor.
+template <class Pred>
+int first_true(int lo, int hi, Pred pred) {
+    int len = hi - lo;
+    while (len > 0) {
+        const int half = len / 2;
+        const bool right = !pred(lo + half);
+        lo = right ? lo + half + 1 : lo;
+        len = right ? len - half - 1 : half;
+    }
+    return lo;
+}
+
 // The runs of a decision's n kicks, all together: each run's sums (and its running minimum of s - reach)
-// are a chain of dependent operations, and n independent chains side by side let the processor overlap
-// them (the numbers are those of one run at a time, in the same order). s[] never decreases (kick speeds
-// and the decay are >= 0), so the cycles at which it passes a distance are binary searches.
-void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachTable &rt, BallRun *r) {
+// are a chain of dependent operations, computed kLanes runs at a time (lanes past n kick at speed 0).
+// s[] never decreases (kick speeds and the decay are >= 0), so the cycles at which it passes a distance
+// are binary searches.
+void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachTable &rt, BallLanes *lanes,
+               BallRun *r) {
     const float hl = m.pitch.half_len, hw = m.pitch.half_wid, d = m.P.ball_decay;
     const float *reach = rt.reach;
-    float s[TP_MAX_TARGETS], v[TP_MAX_TARGETS], gap[TP_MAX_TARGETS];
-    for (int a = 0; a < n; ++a) s[a] = 0, v[a] = ln[a].kick.speed, gap[a] = 1e30f;
-    for (int k = 0; k <= kMaxPredict; ++k)
-        for (int a = 0; a < n; ++a) {
-            r[a].s[k] = s[a];
-            r[a].gap_min[k] = gap[a] = std::min(gap[a], s[a] - reach[k]);
-            s[a] += v[a];
-            v[a] *= d;
+    for (int g = 0; g * kLanes < n; ++g) {
+        BallLanes &q = lanes[g];
+        Lanes s = {}, v = {}, gap;
+        for (int l = 0; l < kLanes; ++l) {
+            const int a = g * kLanes + l;
+            v[l] = a < n ? ln[a].kick.speed : 0.0f;
+            gap[l] = 1e30f;
         }
-    // The first k in [lo, hi) whose s[k] passes a distance (strictly or not), hi if none.
-    auto first = [](const float *s, int lo, int hi, float x, bool strict) {
-        while (lo < hi) {
-            const int mid = (lo + hi) / 2;
-            if (strict ? s[mid] > x : s[mid] >= x) hi = mid; else lo = mid + 1;
+        for (int k = 0; k <= kMaxPredict; ++k) {
+            const Lanes x = s - reach[k];
+            gap = x < gap ? x : gap;            // std::min(gap, x), lane by lane
+            std::memcpy(q.s[k], &s, sizeof s);
+            std::memcpy(q.gap_min[k], &gap, sizeof gap);
+            s += v;
+            v *= d;
         }
-        return lo;
-    };
+    }
     for (int a = 0; a < n; ++a) {
         // Where the line leaves the pitch, as a distance along it from B.
         const Vec2 u = ln[a].ua;
@@ -158,16 +185,19 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
         if (u.y < -1e-6f) s_out = std::min(s_out, (-hw - B.y) / u.y);
         s_out = std::max(0.0f, s_out);
         BallRun &q = r[a];
+        q.s_lane = &lanes[a / kLanes].s[0][a % kLanes];
+        q.gap_lane = &lanes[a / kLanes].gap_min[0][a % kLanes];
         // The ball is out in the first cycle (after the kick's) it is past s_out.
-        const int k_out = first(q.s, 1, kMaxPredict + 1, s_out, true);
+        const int k_out = first_true(1, kMaxPredict + 1, [&](int k) { return q.s(k) > s_out; });
         q.k_end = k_out - 1;
         q.t_out = k_out <= kMaxPredict ? float(k_out) : kNever;
         // A target on a line is reached in the cycle the ball crosses it, the cycle it goes out included.
-        const int last = std::min(k_out, kMaxPredict), k_target = first(q.s, 0, last + 1, ln[a].La, false);
+        const int last = std::min(k_out, kMaxPredict);
+        const int k_target = first_true(0, last + 1, [&](int k) { return q.s(k) >= ln[a].La; });
         q.t_target = k_target <= last ? float(k_target) : kNever;
         // Float rounding moves a test by a few parts in 10^7 of the distances in it (s, reach + radius and
         // a, each at most its largest): 1e-4 of them is far more than that.
-        q.margin = 1e-4f * (1.0f + q.s[q.k_end] + rt.lim[kMaxPredict]);
+        q.margin = 1e-4f * (1.0f + q.s(q.k_end) + rt.lim[kMaxPredict]);
     }
 }
 
@@ -182,30 +212,17 @@ float intercept_cycle(const ReachTable &rt, const BallRun &r, float a, float h) 
     // first bound is the reach table's; the second, when the first does not already meet it, a binary
     // search from there.
     int lo = std::min(rt.first_within(h), r.k_end + 1);
-    if (lo <= r.k_end && !(r.s[lo] + rt.reach[lo] + radius >= a)) {
-        int hi = r.k_end + 1;
-        lo += 1;
-        while (lo < hi) {
-            int mid = (lo + hi) / 2;
-            if (r.s[mid] + rt.reach[mid] + radius >= a) hi = mid; else lo = mid + 1;
-        }
-    }
+    if (lo <= r.k_end && !(r.s(lo) + rt.reach[lo] + radius >= a))
+        lo = first_true(lo + 1, r.k_end + 1, [&](int k) { return r.s(k) + rt.reach[k] + radius >= a; });
     // A player the ball has passed must catch up with it first: it needs s[k] - reach[k] <= a + radius
     // (give or take the rounding of the test below: the margin), and gap_min[], which never grows, finds
     // the first cycle that allows it. Nothing before it meets the ball.
     const float catch_up = a + radius + r.margin + 1e-4f * std::fabs(a);
-    if (catch_up < 0) {
-        int lo2 = lo, hi2 = r.k_end + 1;
-        while (lo2 < hi2) {
-            int mid = (lo2 + hi2) / 2;
-            if (r.gap_min[mid] <= catch_up) hi2 = mid; else lo2 = mid + 1;
-        }
-        lo = lo2;
-    }
+    if (catch_up < 0) lo = first_true(lo, r.k_end + 1, [&](int k) { return r.gap_min(k) <= catch_up; });
     const float h2 = h * h;
     int k = lo;
     for (; k <= r.k_end; ++k) {
-        float ds = r.s[k] - a, lim = rt.lim[k];
+        float ds = r.s(k) - a, lim = rt.lim[k];
         if (ds * ds + h2 <= lim * lim) break;
     }
     if (k > r.k_end) return kNever;
@@ -214,7 +231,7 @@ float intercept_cycle(const ReachTable &rt, const BallRun &r, float a, float h) 
     // (meeting the ball needs it but for rounding), so it is looked for only here, from k on.
     const float behind = -a - radius;
     for (int j = k; j <= r.k_end; ++j)
-        if (rt.reach[j] - r.s[j] >= behind) return float(k);
+        if (rt.reach[j] - r.s(j) >= behind) return float(k);
     return kNever;
 }
 
@@ -353,8 +370,9 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         q.ua = q.La > 1e-3f ? da * (1.0f / q.La) : q.u;
     }
     const ReachTable rt(*this);
+    BallLanes lanes[(TP_MAX_TARGETS + kLanes - 1) / kLanes];
     BallRun run[TP_MAX_TARGETS];
-    run_balls(*this, B, ln, n, rt, run);
+    run_balls(*this, B, ln, n, rt, lanes, run);
 
     const float tan_cone[3] = {0.17632698f, 0.36397022f, 0.57735026f};   // tan 10, 20, 30 deg
     for (int a = 0; a < n; ++a) {
