@@ -431,6 +431,76 @@ def test_worker_processes_start_with_one_blas_thread(monkeypatch):
     assert executors._worker_env()["env_vars"]["OPENBLAS_NUM_THREADS"] == "1"      # Ray's workers too
 
 
+def _threads_after_a_matmul(q):
+    """In a worker: how many threads this process has once a BLAS product big enough to be threaded is done."""
+    a = np.ones((400, 400))
+    a @ a
+    q.put(len(os.listdir("/proc/self/task")))
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="counts threads in /proc")
+def test_forked_workers_have_one_blas_thread_and_the_main_process_keeps_its_own(monkeypatch):
+    """A forked worker inherits this process's OpenBLAS, thread count included: it is 1 while the workers
+    fork, so a threaded BLAS call in one starts no thread; this process gets its count back."""
+    from threadpoolctl import threadpool_info
+    from tpot.league import executors
+    if executors.WORKER_START_METHOD != "fork":
+        pytest.skip("workers are spawned here (the environment test above covers them)")
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
+    before = [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
+    ctx = executors._worker_context()
+    q = ctx.Queue()
+    p = ctx.Process(target=_threads_after_a_matmul, args=(q,))
+    with executors._worker_environment():
+        p.start()
+    assert q.get(timeout=60) == 1
+    p.join()
+    assert [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"] == before
+
+
+def _holds_lock_file(path, q):
+    """In a worker: whether any of its descriptors is open on the file at `path`."""
+    lock = os.stat(path)
+    fds = [int(fd) for fd in os.listdir("/proc/self/fd")]
+    q.put(any(os.path.samestat(os.fstat(fd), lock) for fd in fds if _fstat_ok(fd)))
+
+
+def _fstat_ok(fd):
+    try:
+        os.fstat(fd)
+        return True
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not Path("/proc/self/fd").exists(), reason="lists descriptors in /proc")
+def test_a_forked_worker_does_not_hold_the_folders_lock(tmp_path):
+    from tpot.league import executors
+    from tpot.league.lock import FolderLock
+    if executors.WORKER_START_METHOD != "fork":
+        pytest.skip("workers are spawned here (the descriptor is close-on-exec)")
+    ctx = executors._worker_context()
+    q = ctx.Queue()
+    with FolderLock(tmp_path) as lock:
+        p = ctx.Process(target=_holds_lock_file, args=(lock.path, q))
+        p.start()
+        assert q.get(timeout=60) is False
+        p.join()
+        assert os.path.samestat(os.fstat(lock._fd), os.stat(lock.path))      # the parent's is untouched
+
+
+def test_a_worker_that_dies_is_an_executor_error(monkeypatch):
+    from tpot.league import executors
+    if executors.WORKER_START_METHOD != "fork":
+        pytest.skip("the dying play_run reaches a forked worker only")
+    def dies(task):
+        time.sleep(0.3)          # lets the worker's queue send its "start" message first
+        os._exit(3)
+    monkeypatch.setattr(executors, "play_run", dies)
+    with pytest.raises(executors.ExecutorError, match=r"^a worker process died \(exit code 3\) while playing runs r000$"):
+        list(executors.execute([{"run": 0}], "process", jobs=1))
+
+
 def test_same_results_serial_processes_and_ray(league_dir):
     import ray
     (league_dir / "league.yaml").write_text(TWO_RUNS)

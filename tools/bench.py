@@ -376,12 +376,11 @@ pairings:
 
 
 def _worker_start_seconds(jobs: int) -> float:
-    """How long `jobs` league worker processes take to start (spawn, tpot imported, the core loaded) and
-    end, as the process executor starts them (tpot.league.executors)."""
-    import multiprocessing as mp
-
+    """How long `jobs` league worker processes take to start and end, started as the process executor
+    starts them (tpot.league.executors: forked on Linux, spawned with tpot imported and the core loaded
+    elsewhere)."""
     from tpot.league import executors
-    ctx = mp.get_context("spawn")
+    ctx = executors._worker_context()
     tasks = ctx.Queue()
     t0 = time.perf_counter()
     procs = [ctx.Process(target=executors._worker_main, args=(tasks, None), daemon=True) for _ in range(jobs)]

@@ -6,8 +6,9 @@ cannot depend on the executor: each game is seeded from the league's seed alone,
 process writes files.
 
 - ``serial``: one run after another, here.
-- ``process``: ``jobs`` worker processes, started fresh (spawn), each loading the core library itself
-  (and with one BLAS thread: WORKER_THREAD_LIMITS).
+- ``process``: ``jobs`` worker processes, forked from this one on Linux (they start with tpot, numpy and
+  the core library already loaded: ~10 ms, against ~0.7 s for a fresh interpreter that imports them),
+  started fresh (spawn) elsewhere; each with one BLAS thread (WORKER_THREAD_LIMITS, _worker_environment).
 - ``ray``: one Ray task per run (a streaming generator), at most ``jobs`` at a time; on a local Ray
   started here with ``jobs`` CPUs (its processes reaped if this process is killed: tpot.league.reaper),
   on one already initialised in this process, or on a cluster at ``address`` (whose nodes must have
@@ -22,6 +23,7 @@ import multiprocessing as mp
 import multiprocessing.connection as mp_connection
 import os
 import queue as queue_mod
+import sys
 import threading
 from pathlib import Path
 from typing import Callable, Iterator, Sequence
@@ -59,9 +61,9 @@ def _die_with_parent() -> None:
     """Ends this worker the moment its parent is gone, whatever the worker is doing (inside a game in the
     core, or blocked writing to the results pipe that nobody reads any more).
 
-    multiprocessing gives every spawned child a *sentinel*: the read end of a pipe whose write end only
-    the parent holds, so it reads end-of-file as soon as the parent exits, however it exits (kill -9
-    included). A daemon thread waits on it and calls os._exit. (Linux's PR_SET_PDEATHSIG would need
+    multiprocessing gives every child (forked or spawned) a *sentinel*: the read end of a pipe whose
+    write end only the parent holds, so it reads end-of-file as soon as the parent exits, however it exits
+    (kill -9 included). A daemon thread waits on it and calls os._exit. (Linux's PR_SET_PDEATHSIG would need
     prctl through ctypes, outside tpot._core, and fires when the parent *thread* that started the child
     exits; polling os.getppid() would add a delay and misses a parent whose orphans are adopted by a
     subreaper.) The core's calls release the GIL, so the thread runs while a game is being played."""
@@ -88,20 +90,42 @@ def _worker_main(tasks, results) -> None:
         results.put({"type": "done", "run": task["run"]})
 
 
+# Fork, where it is safe. At the moment the workers start, the league's main process has its main thread,
+# OpenBLAS's pool (which OpenBLAS itself stops around a fork and a child re-creates only when it needs it)
+# and, with a progress bar, tqdm's monitor thread: none holds anything a worker takes. A worker inherits
+# the folder's lock descriptor and closes it at once (tpot.league.lock), and leaves the journal's file
+# objects alone (multiprocessing ends a forked child with os._exit: nothing is flushed twice). macOS's
+# system libraries are not fork-safe, hence spawn there (and on Windows, which has no fork).
+WORKER_START_METHOD = "fork" if sys.platform.startswith("linux") else "spawn"
+
 # A game calls no BLAS routine, but numpy's OpenBLAS starts a thread per core as it loads, and each spins
 # (about 50 ms of CPU here) before it sleeps: in a worker that is CPU taken from the other workers. So a
-# worker gets one BLAS (and OpenMP) thread, by the environment it starts with, since the pool is made when
-# numpy loads (threadpoolctl could only shrink it afterwards); a value the user set is kept.
+# worker gets one BLAS (and OpenMP) thread. A spawned one by the environment it starts with, since the
+# pool is made when numpy loads (threadpoolctl could only shrink it afterwards); a value the user set is
+# kept. A forked one inherits this process's OpenBLAS, already loaded: its pool is not (OpenBLAS makes it
+# again in the child at the first threaded call), but its thread count is, so this process's count is 1
+# while it forks (threadpoolctl; restored right after), which the children keep.
 WORKER_THREAD_LIMITS = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
+
+
+def _worker_context():
+    """The multiprocessing context that league workers are started with (WORKER_START_METHOD)."""
+    return mp.get_context(WORKER_START_METHOD)
 
 
 @contextlib.contextmanager
 def _worker_environment():
-    """os.environ with WORKER_THREAD_LIMITS added (where unset) while worker processes are started."""
+    """While worker processes are started: os.environ with WORKER_THREAD_LIMITS added (where unset) and,
+    for forked workers, this process's BLAS limited to one thread."""
     added = {k: v for k, v in WORKER_THREAD_LIMITS.items() if k not in os.environ}
     os.environ.update(added)
     try:
-        yield
+        if WORKER_START_METHOD == "fork" and "OPENBLAS_NUM_THREADS" in added:
+            from threadpoolctl import threadpool_limits
+            with threadpool_limits(1, user_api="blas"):
+                yield
+        else:
+            yield
     finally:
         for k in added:
             os.environ.pop(k, None)
@@ -110,19 +134,20 @@ def _worker_environment():
 def _process(tasks, jobs: int) -> Iterator[dict]:
     if not tasks:
         return
-    ctx = mp.get_context("spawn")
+    ctx = _worker_context()
     task_q, result_q = ctx.Queue(), ctx.Queue()
-    for t in tasks:
-        task_q.put(t)
     n = max(1, min(jobs, len(tasks)))
-    for _ in range(n):
-        task_q.put(None)
     procs = [ctx.Process(target=_worker_main, args=(task_q, result_q), daemon=True,
                          name=f"tpot-league-{i}")
              for i in range(n)]
+    # Started before the tasks are queued: the queue's feeder thread is not running yet when they fork.
     with _worker_environment():
         for p in procs:
             p.start()
+    for t in tasks:
+        task_q.put(t)
+    for _ in range(n):
+        task_q.put(None)
     playing: set[int] = set()         # runs in flight, for the message when a worker dies
     pending = len(tasks)
     try:

@@ -8,7 +8,8 @@ holder (pid, host, start time), which is what a second process reports::
     tpot-tournament: out/q: in use by another tpot-tournament (pid 4242 on host, since 2026-12-16T15:03:38+00:00);
     wait for it to finish, or choose another --out
 
-The descriptor is opened close-on-exec, so worker processes never inherit (and never prolong) the lock.
+The descriptor is opened close-on-exec, and a forked child (the process executor forks its workers)
+closes its copy at once, so worker processes never inherit (and never prolong) the lock.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import datetime as _dt
 import fcntl
 import os
 import socket
+import weakref
 from pathlib import Path
 
 LOCK_FILE = ".lock"
@@ -24,6 +26,23 @@ LOCK_FILE = ".lock"
 
 class FolderBusy(Exception):
     """Another process holds the folder's lock; the message names it."""
+
+
+_held: "weakref.WeakSet[FolderLock]" = weakref.WeakSet()
+
+
+def _close_in_child() -> None:
+    """In a forked child: closes the copies of the locks' descriptors. Only a close: flock's LOCK_UN here
+    would release the parent's lock too (the two descriptors share one open file)."""
+    for lock in list(_held):
+        if lock._fd is not None:
+            os.close(lock._fd)
+            lock._fd = None
+    _held.clear()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_close_in_child)
 
 
 class FolderLock:
@@ -55,11 +74,13 @@ class FolderLock:
             os.close(fd)
             raise
         self._fd = fd
+        _held.add(self)
 
     def release(self) -> None:
         if self._fd is not None:
             os.close(self._fd)          # closing the descriptor drops the lock
             self._fd = None
+        _held.discard(self)
 
     def __enter__(self) -> "FolderLock":
         self.acquire()
