@@ -105,36 +105,6 @@ struct BallRun {
     float gap_min(int k) const { return gap_lane[k * kLanes]; }
 };
 
-// How far from the ball a player may start to be within radius (the kickable area) of it after k cycles,
-// and an index into that table by distance.
-constexpr int kReachBuckets = 64;
-struct ReachTable {
-    const float *reach;              // Players::reach
-    float radius;                    // m
-    float lim[kMaxPredict + 1];      // reach[k] + radius (never decreases)
-    float per_bucket;                // buckets per m: lim[kMaxPredict] / kReachBuckets m each (~1.3 m)
-    uint8_t first[kReachBuckets + 1];   // the first k with lim[k] >= (bucket b's lower end), kMaxPredict + 1 if none
-    explicit ReachTable(const Players &m) : reach(m.reach), radius(m.pitch.kickable_area) {
-        for (int k = 0; k <= kMaxPredict; ++k) lim[k] = reach[k] + radius;
-        const float bucket = std::max(lim[kMaxPredict], 1e-3f) / kReachBuckets;
-        per_bucket = 1.0f / bucket;
-        int k = 0;
-        for (int b = 0; b <= kReachBuckets; ++b) {
-            const float lower = float(b) * bucket;
-            while (k <= kMaxPredict && lim[k] < lower) ++k;
-            first[b] = uint8_t(k);
-        }
-    }
-    // The first k with lim[k] >= h, kMaxPredict + 1 if none: a step or two from its bucket's first (any
-    // start gives the same k, the table only shortens the walk).
-    int first_within(float h) const {
-        int k = first[int(std::min(std::max(h, 0.0f) * per_bucket, float(kReachBuckets)))];
-        while (k > 0 && lim[k - 1] >= h) --k;
-        while (k <= kMaxPredict && lim[k] < h) ++k;
-        return k;
-    }
-};
-
 // The first k in [lo, hi) where pred(k) holds, hi if none, for a pred that is false up to some k and
 // true from there on (which the searches below rely on): a binary search whose steps are selects rather
 // than branches, since which way a step goes is a coin toss to the processor's branch predictor.
@@ -369,7 +339,7 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         q.La = da.len();
         q.ua = q.La > 1e-3f ? da * (1.0f / q.La) : q.u;
     }
-    const ReachTable rt(*this);
+    const ReachTable &rt = reach_table;   // made once, at Players::init
     BallLanes lanes[(TP_MAX_TARGETS + kLanes - 1) / kLanes];
     BallRun run[TP_MAX_TARGETS];
     run_balls(*this, B, ln, n, rt, lanes, run);

@@ -135,6 +135,40 @@ struct Decided {
     int player, action;
 };
 
+// How far from the ball a player may start to be within radius (the kickable area) of it after k cycles,
+// and an index into that table by distance (the pass attributes' interception searches, features.cpp).
+constexpr int kReachBuckets = 64;
+struct ReachTable {
+    float reach[kMaxPredict + 1] = {};   // Players::reach, copied (so that a copy of Players is whole)
+    float radius = 0;                // m
+    float lim[kMaxPredict + 1] = {};     // reach[k] + radius (never decreases)
+    float per_bucket = 0;            // buckets per m: lim[kMaxPredict] / kReachBuckets m each (~1.3 m)
+    uint8_t first[kReachBuckets + 1] = {};   // the first k with lim[k] >= (bucket b's lower end), kMaxPredict + 1 if none
+    void init(const float *reach_k, float radius_m) {
+        radius = radius_m;
+        for (int k = 0; k <= kMaxPredict; ++k) {
+            reach[k] = reach_k[k];
+            lim[k] = reach[k] + radius;
+        }
+        const float bucket = std::max(lim[kMaxPredict], 1e-3f) / kReachBuckets;
+        per_bucket = 1.0f / bucket;
+        int k = 0;
+        for (int b = 0; b <= kReachBuckets; ++b) {
+            const float lower = float(b) * bucket;
+            while (k <= kMaxPredict && lim[k] < lower) ++k;
+            first[b] = uint8_t(k);
+        }
+    }
+    // The first k with lim[k] >= h, kMaxPredict + 1 if none: a step or two from its bucket's first (any
+    // start gives the same k, the table only shortens the walk).
+    int first_within(float h) const {
+        int k = first[int(std::min(std::max(h, 0.0f) * per_bucket, float(kReachBuckets)))];
+        while (k > 0 && lim[k - 1] >= h) --k;
+        while (k <= kMaxPredict && lim[k] < h) ++k;
+        return k;
+    }
+};
+
 struct Players {
     // ---- set-up and sensations (world_model.cpp) ----
     void init(const tp_match_def &def);
@@ -190,6 +224,7 @@ struct Players {
 
     // Derived constants.
     float reach[kMaxPredict + 1] = {};     // distance a player covers from rest in k cycles of full dashes
+    ReachTable reach_table;                // reach + the kickable area, indexed by distance (features.cpp)
     float geom[kMaxPredict + 1] = {};      // (1 - ball_decay^k) / (1 - ball_decay): a ball's travel per unit speed
     float conf_table[kConfTable] = {};
 

@@ -36,6 +36,7 @@ void Players::init(const tp_match_def &d) {
             reach[k] = x;
         }
     }
+    reach_table.init(reach, pitch.kickable_area);
     {
         float g = 0, dk = 1;
         for (int k = 0; k <= kMaxPredict; ++k) {
