@@ -20,6 +20,7 @@ import shutil
 import statistics
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -53,8 +54,17 @@ PAPER_2B_TEXT = {"tpot-u1": "loses 127-139", "tpot-dt-w1": "wins 172-113",
                  "tpot-heur": "worse than DT"}
 
 
+_PRINT = threading.Lock()     # two leagues' threads print whole lines
+
+
+def say(line: str) -> None:
+    with _PRINT:
+        sys.stdout.write(line + "\n")
+        sys.stdout.flush()
+
+
 def run(cmd: list[str], log: Path) -> None:
-    print("+", " ".join(cmd), flush=True)
+    say("+ " + " ".join(cmd))
     with open(log, "a", encoding="utf-8") as f:
         r = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT, cwd=ROOT)
     if r.returncode != 0:
@@ -71,7 +81,7 @@ def league_done(out: Path) -> bool:
 def play(name: str, file: str, sets: list[str], out_root: Path, jobs: int) -> Path:
     out = out_root / name
     if league_done(out):
-        print(f"= {name}: finished already ({out})")
+        say(f"= {name}: finished already ({out})")
         return out
     cmd = [sys.executable, "-m", "tpot.league.cli", file, "--out", str(out), "--jobs", str(jobs), "--no-progress"]
     for s in sets:
@@ -81,7 +91,7 @@ def play(name: str, file: str, sets: list[str], out_root: Path, jobs: int) -> Pa
     t0 = time.time()
     run(cmd, out_root / f"{name}.log")
     WALL[name] = time.time() - t0
-    print(f"= {name}: {WALL[name] / 60:.1f} minutes", flush=True)
+    say(f"= {name}: {WALL[name] / 60:.1f} minutes")
     return out
 
 
