@@ -26,6 +26,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from tpot import _core, passmodel, stats  # noqa: E402
+from tpot.league.cli import _positive  # noqa: E402  (the league CLI's whole-number check)
 from tpot.match import Match, Team  # noqa: E402
 
 EV = _core.EVENT
@@ -38,9 +39,10 @@ GROUPS = (
 )
 
 
-def play(opponent: str, seed: int, model: str) -> list[dict]:
-    """The decisions of one game whose kick could be followed to its end."""
-    nodes = passmodel.load_nodes(model)
+def play(opponent: str, seed: int, model="default") -> list[dict]:
+    """The decisions of one game whose kick could be followed to its end (model: a pass model's name or
+    file, or its loaded nodes)."""
+    nodes = passmodel.load_nodes(model) if isinstance(model, str) else model
     rng = np.random.default_rng(seed)
     m = Match(Team("external"), Team(opponent), seed=seed)
     m.set_pass_model(0, nodes)
@@ -86,11 +88,15 @@ def play(opponent: str, seed: int, model: str) -> list[dict]:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--opponent", default="switching", choices=sorted(_core.SCRIPTED_KINDS))
-    ap.add_argument("--games", type=int, default=4)
+    ap.add_argument("--games", type=_positive, default=4)
     ap.add_argument("--seed", type=int, default=300, help="games play seeds SEED .. SEED + GAMES - 1")
     ap.add_argument("--model", default="default", help="the pass model: default (shipped) or a file")
     args = ap.parse_args(argv)
-    rows = [d for g in range(args.games) for d in play(args.opponent, args.seed + g, args.model)]
+    try:
+        nodes = passmodel.load_nodes(args.model)
+    except (OSError, ValueError) as e:
+        ap.error(str(e))
+    rows = [d for g in range(args.games) for d in play(args.opponent, args.seed + g, nodes)]
     res = {"benchmark": "pass-tree-in-games", "opponent": args.opponent, "games": args.games,
            "seed": args.seed, "kicks": len(rows)}
     print(f"pass tree against kicks at random targets, {args.games} games against {args.opponent}: "
