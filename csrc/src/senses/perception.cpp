@@ -13,6 +13,15 @@
 
 namespace tp {
 
+namespace {
+constexpr struct PlayerBits {
+    uint32_t bit[TP_NUM_PLAYERS];
+    constexpr PlayerBits() : bit() {
+        for (int j = 0; j < TP_NUM_PLAYERS; ++j) bit[j] = 1u << j;
+    }
+} kPlayerBits;
+}  // namespace
+
 
 // The server's distance quantisation, d' = quantize(exp(quantize(ln d, q)), 0.1), tabulated: ln d rounds
 // to k*q exactly when d lies between exp((k - 0.5) q) and exp((k + 0.5) q).
@@ -115,6 +124,12 @@ void Senses::sight(const Server &s, int i, See &out) {
         }
     }
     visible[i] = 0;
+    // The players this sight shows, a bit each, visited in index order: a test of each player's visibility
+    // would be a jump the processor guesses wrong about a third of the time.
+    // (Ands and ors with a table of the bits, which the compiler vectorises; shifts by j it does not.)
+    uint32_t shown = 0;
+    for (int j = 0; j < TP_NUM_PLAYERS; ++j)
+        shown |= uint32_t(-(visible[j] & int32_t(st.player_active[j] != 0))) & kPlayerBits.bit[j];
     // The server's view of object j, at distance d from the player: quantised distance and direction.
     auto observe = [&](int j, float d) {
         Vec2 rel(rx[j], ry[j]);
@@ -151,8 +166,8 @@ void Senses::sight(const Server &s, int i, See &out) {
     // number up to unum_far_length (and by chance up to unum_too_far_length).
     out.n_players = 0;
     out.n_near = 0;
-    for (int j = 0; j < TP_NUM_PLAYERS; ++j) {
-        if (!visible[j] || !st.player_active[j]) continue;
+    for (; shown; shown &= shown - 1) {
+        const int j = __builtin_ctz(shown);
         float d = std::sqrt(rd2[j]);
         if (!cone[j]) {
             // Outside the cone, within visible_distance: a player of no known team or number, distance and
