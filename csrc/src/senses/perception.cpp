@@ -8,6 +8,8 @@
 // velocities carry noise that grows with distance, and far players are not always identified by team or
 // number. What a player makes of it (its world model) is the players' business (players/world_model.cpp).
 #include <algorithm>
+#include <iterator>
+#include <limits>
 
 #include "senses.hpp"
 
@@ -44,6 +46,7 @@ void Senses::init(const Server &s, uint64_t seed) {
     view.init(s.P);
     build_distance_table(s.P);
     rng.seed(seed, 2);
+    std::fill(std::begin(face_deg), std::end(face_deg), std::numeric_limits<float>::quiet_NaN());
     // Sights are staggered: clients connect at different times.
     for (int i = 0; i < TP_NUM_PLAYERS; ++i)
         next_sight_ms[i] = std::fmod(float(i) * 37.0f, view.interval_ms[s.team[team_of(i)].def.view_mode]);
@@ -86,7 +89,13 @@ void Senses::sight(const Server &s, int i, See &out) {
     const int vm = s.team[team_of(i)].def.view_mode;
     const float half = view.half_angle[vm];
     const float face = st.player_body[i] + st.player_neck[i];
-    const Vec2 fdir = polar(1.0f, face), self = s.ppos(i);
+    // The face direction's cosine and sine, kept from this player's last sight while its face has not
+    // turned (most cycles it dashes or waits): the very numbers polar() would give again.
+    if (!(face == face_deg[i])) {
+        face_deg[i] = face;
+        face_dir[i] = polar(1.0f, face);
+    }
+    const Vec2 fdir = face_dir[i], self = s.ppos(i);
     const float c = view.cos_half[vm], c2 = c * c;
     const float near2 = P.visible_distance * P.visible_distance;
     const float dq = P.dir_quantize, inv_dq = dq > 0 ? 1.0f / dq : 0.0f;

@@ -23,6 +23,8 @@ struct Senses {
     Rng rng;
     ViewModes view;
     float next_sight_ms[TP_NUM_PLAYERS] = {};
+    float face_deg[TP_NUM_PLAYERS];            // each player's face (body + neck) at its last sight (NaN: none)
+    Vec2 face_dir[TP_NUM_PLAYERS];             // polar(1, face_deg)
     std::vector<float> dq_bound2, dq_value;   // distance quantisation table
     int dq_k_lo = 0;
     float dq_inv_step = 10.0f;
