@@ -38,7 +38,12 @@ struct WorldModel {
     uint32_t moving = 0;
     void note_moving(int j) {
         const Estimate &e = player[j];
-        const bool m = (e.seen >= 0) & !((e.vel.x == 0.0f) & (e.vel.y == 0.0f));
+        // A velocity is not zero where a component's bits, less the sign, are not all zero (as !(v == 0):
+        // a NaN is not zero either); fewer instructions than two float compares of unordered results.
+        uint32_t vx, vy;
+        std::memcpy(&vx, &e.vel.x, sizeof vx);
+        std::memcpy(&vy, &e.vel.y, sizeof vy);
+        const bool m = (e.seen >= 0) & (((vx | vy) << 1) != 0);
         moving = (moving & ~(1u << j)) | (uint32_t(m) << j);
     }
 };

@@ -2,6 +2,7 @@
 // model, predicted forward under decay between sights, its confidence decaying by wm_conf_decay per cycle;
 // and what they do on hearing the referee.
 #include <algorithm>
+#include <cstring>
 
 #include "players.hpp"
 
@@ -136,6 +137,81 @@ void Players::forget_all(int i) {
     w.sights = 0;
 }
 
+// The matching of a player seen without its number, in SIMD lanes (GCC's and Clang's vector extension,
+// as in features.cpp: each operator works lane by lane, IEEE float as in scalar code). Lane m of a team's
+// keys is its player m, the twelfth lane padding. A key is where that estimate is, or, never seen, a point
+// far away along x, farther in index order (1e6 + 1e3 m, 0): the never-seen come last, in index order.
+namespace {
+
+constexpr int kKeyLanes = 4, kKeyVecs = 3;   // 12 lanes, at least TP_TEAM_SIZE
+constexpr int kKeys = kKeyLanes * kKeyVecs;
+static_assert(kKeys > TP_TEAM_SIZE && kKeys <= 32, "a team's keys fill their lanes, a bit each");
+typedef float KeyF __attribute__((vector_size(kKeyLanes * sizeof(float))));
+typedef int32_t KeyI __attribute__((vector_size(kKeyLanes * sizeof(int32_t))));
+typedef float KeyXY __attribute__((vector_size(2 * sizeof(float))));
+
+struct TeamKeys {
+    KeyF x[kKeyVecs], y[kKeyVecs];
+};
+
+KeyF splat(float a) { return KeyF{a, a, a, a}; }
+KeyI splat(int32_t a) { return KeyI{a, a, a, a}; }
+constexpr float never_x(int m) { return 1e6f + 1e3f * float(m); }
+
+// A team's estimates e[0..TP_TEAM_SIZE) as keys (the padding lane repeats the last one). Each position is
+// loaded whole (x and y side by side, as an Estimate holds them), four of them split into x and y lanes.
+void team_keys(const Estimate *e, TeamKeys &k) {
+    for (int v = 0; v < kKeyVecs; ++v) {
+        KeyXY pos[kKeyLanes];
+        int32_t seen[kKeyLanes];
+        KeyF far;
+        for (int l = 0; l < kKeyLanes; ++l) {
+            const int m = v * kKeyLanes + l;
+            const Estimate &q = e[std::min(m, TP_TEAM_SIZE - 1)];
+            std::memcpy(&pos[l], &q.pos, sizeof pos[l]);
+            seen[l] = q.seen;
+            far[l] = never_x(m);
+        }
+        const KeyF p01 = __builtin_shufflevector(pos[0], pos[1], 0, 1, 2, 3);
+        const KeyF p23 = __builtin_shufflevector(pos[2], pos[3], 0, 1, 2, 3);
+        const KeyF x = __builtin_shufflevector(p01, p23, 0, 2, 4, 6);
+        const KeyF y = __builtin_shufflevector(p01, p23, 1, 3, 5, 7);
+        const KeyI never = KeyI{seen[0], seen[1], seen[2], seen[3]} < 0;
+        k.x[v] = never ? far : x;
+        k.y[v] = never ? KeyF{} : y;
+    }
+}
+
+// The lane of the key nearest p, of the lanes not taken (bit m of `taken`: lane m; the padding is never
+// taken), the first on a tie; -1 if none is nearer than 1e30 in squared distance. It is what a pass in
+// lane order with best = 1e30 and `e2 < best` picks: the smallest of the squared distances below 1e30, at
+// the first lane that holds it. A taken lane's squared distance is made NaN (all bits set), never below
+// anything, never equal to anything.
+int nearest_key(const TeamKeys &k, Vec2 p, uint32_t taken) {
+    const KeyF px = splat(p.x), py = splat(p.y);
+    const KeyI tk = splat(int32_t(taken | ~((1u << TP_TEAM_SIZE) - 1)));
+    KeyF e2[kKeyVecs], lo = splat(1e30f);
+    for (int v = 0; v < kKeyVecs; ++v) {
+        KeyI bit;
+        for (int l = 0; l < kKeyLanes; ++l) bit[l] = int32_t(1u << (v * kKeyLanes + l));
+        const KeyF dx = k.x[v] - px, dy = k.y[v] - py;
+        const KeyF d2 = dx * dx + dy * dy;
+        e2[v] = (KeyF)((KeyI)d2 | ((tk & bit) == bit));
+        lo = e2[v] < lo ? e2[v] : lo;
+    }
+    const float best = std::min(std::min(lo[0], lo[1]), std::min(lo[2], lo[3]));
+    if (!(best < 1e30f)) return -1;
+    KeyI first = splat(int32_t(kKeys));
+    for (int v = kKeyVecs - 1; v >= 0; --v) {
+        KeyI lane;
+        for (int l = 0; l < kKeyLanes; ++l) lane[l] = v * kKeyLanes + l;
+        first = e2[v] == splat(best) ? lane : first;
+    }
+    return std::min(std::min(first[0], first[1]), std::min(first[2], first[3]));
+}
+
+}  // namespace
+
 // A see message into the world model. The ball: where it should have been seen and was not, the estimate
 // is wrong: forgotten; seen only by its nearness, it keeps its own velocity estimate (none if it had no
 // estimate). A player seen without its number: the nearest estimate of its team not yet updated by this
@@ -162,33 +238,29 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
     }
     // Which estimates this sight has updated already, a bit per player.
     uint32_t updated = 1u << i;
+    // A team's keys, made at its first player seen without a number (bit t of `keyed`). Made then, they
+    // hold what every estimate not yet updated holds: an updated one is never taken, whatever it holds.
+    TeamKeys keys[2];
+    uint32_t keyed = 0;
+    const int32_t cycle = now.cycle;
     for (int k = 0; k < see.n_players; ++k) {
         const Seen &s = see.players[k];
         int entry = s.player;
         if (entry < 0) {
             const int tj = s.team, base = tj * TP_TEAM_SIZE;
-            // The nearest estimate not yet updated, the first in index order on a tie. Without jumps
-            // (which estimate wins is as good as random; this loop's mispredicted jumps were about a third
-            // of the function): an updated estimate's squared distance is lifted past 1e30, never less
-            // than the best.
-            static constexpr float kLift[2] = {0.0f, 1e30f};
-            float best = 1e30f;
-            for (int m = 0; m < TP_TEAM_SIZE; ++m) {
-                const Estimate &e = w.player[base + m];
-                const bool never = e.seen < 0;   // far away, in index order
-                float dx = (never ? 1e6f + 1e3f * float(m) : e.pos.x) - s.pos.x, dy = (never ? 0.0f : e.pos.y) - s.pos.y;
-                float e2 = dx * dx + dy * dy + kLift[(updated >> (base + m)) & 1];
-                bool ok = e2 < best;
-                best = ok ? e2 : best;
-                entry = ok ? base + m : entry;
+            if (!((keyed >> tj) & 1)) {
+                team_keys(&w.player[base], keys[tj]);
+                keyed |= 1u << tj;
             }
-            if (entry < 0) continue;
+            const int m = nearest_key(keys[tj], s.pos, updated >> base);
+            if (m < 0) continue;
+            entry = base + m;
         }
         updated |= 1u << entry;
         Estimate &e = w.player[entry];
         e.pos = s.pos;
         e.vel = s.vel;   // zero when not seen
-        e.seen = now.cycle;
+        e.seen = cycle;
         w.note_moving(entry);
     }
     for (int k = 0; k < see.n_near; ++k) {
