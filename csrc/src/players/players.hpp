@@ -36,15 +36,14 @@ struct WorldModel {
     // Bit j: player[j] moves when predicted (seen, its velocity not zero). Most estimates are at rest (a
     // player seen without its velocity, or still for a few cycles): the prediction visits only these.
     uint32_t moving = 0;
-    void note_moving(int j) {
-        const Estimate &e = player[j];
+    void note_moving(int j) { moving = (moving & ~(1u << j)) | (uint32_t(moves(player[j])) << j); }
+    static bool moves(const Estimate &e) {
         // A velocity is not zero where a component's bits, less the sign, are not all zero (as !(v == 0):
         // a NaN is not zero either); fewer instructions than two float compares of unordered results.
         uint32_t vx, vy;
         std::memcpy(&vx, &e.vel.x, sizeof vx);
         std::memcpy(&vy, &e.vel.y, sizeof vy);
-        const bool m = (e.seen >= 0) & (((vx | vy) << 1) != 0);
-        moving = (moving & ~(1u << j)) | (uint32_t(m) << j);
+        return (e.seen >= 0) & (((vx | vy) << 1) != 0);
     }
 };
 

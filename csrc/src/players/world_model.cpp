@@ -156,6 +156,12 @@ struct TeamKeys {
 
 KeyF splat(float a) { return KeyF{a, a, a, a}; }
 KeyI splat(int32_t a) { return KeyI{a, a, a, a}; }
+KeyI lane_bits(int v) {   // bit m in lane m of the v-th vector
+    KeyI b;
+    for (int l = 0; l < kKeyLanes; ++l) b[l] = int32_t(1u << (v * kKeyLanes + l));
+    return b;
+}
+KeyF min_lanes(KeyF a, KeyF b) { return a < b ? a : b; }   // b where a is NaN
 constexpr float never_x(int m) { return 1e6f + 1e3f * float(m); }
 
 // A team's estimates e[0..TP_TEAM_SIZE) as keys (the padding lane repeats the last one). Each position is
@@ -192,22 +198,24 @@ int nearest_key(const TeamKeys &k, Vec2 p, uint32_t taken) {
     const KeyI tk = splat(int32_t(taken | ~((1u << TP_TEAM_SIZE) - 1)));
     KeyF e2[kKeyVecs], lo = splat(1e30f);
     for (int v = 0; v < kKeyVecs; ++v) {
-        KeyI bit;
-        for (int l = 0; l < kKeyLanes; ++l) bit[l] = int32_t(1u << (v * kKeyLanes + l));
+        const KeyI bit = lane_bits(v);
         const KeyF dx = k.x[v] - px, dy = k.y[v] - py;
         const KeyF d2 = dx * dx + dy * dy;
         e2[v] = (KeyF)((KeyI)d2 | ((tk & bit) == bit));
-        lo = e2[v] < lo ? e2[v] : lo;
+        lo = min_lanes(e2[v], lo);
     }
-    const float best = std::min(std::min(lo[0], lo[1]), std::min(lo[2], lo[3]));
-    if (!(best < 1e30f)) return -1;
-    KeyI first = splat(int32_t(kKeys));
-    for (int v = kKeyVecs - 1; v >= 0; --v) {
-        KeyI lane;
-        for (int l = 0; l < kKeyLanes; ++l) lane[l] = v * kKeyLanes + l;
-        first = e2[v] == splat(best) ? lane : first;
+    // The smallest of the four lanes in every lane (two swaps), then a bit for each lane that holds it.
+    lo = min_lanes(lo, __builtin_shufflevector(lo, lo, 2, 3, 0, 1));
+    lo = min_lanes(lo, __builtin_shufflevector(lo, lo, 1, 0, 3, 2));
+    if (!(lo[0] < 1e30f)) return -1;
+    KeyI hits = KeyI{};
+    for (int v = 0; v < kKeyVecs; ++v) {
+        const KeyI bit = lane_bits(v);
+        hits |= (e2[v] == lo) & bit;
     }
-    return std::min(std::min(first[0], first[1]), std::min(first[2], first[3]));
+    hits |= __builtin_shufflevector(hits, hits, 2, 3, 0, 1);
+    hits |= __builtin_shufflevector(hits, hits, 1, 0, 3, 2);
+    return __builtin_ctz(uint32_t(hits[0]));
 }
 
 }  // namespace
@@ -243,6 +251,7 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
     TeamKeys keys[2];
     uint32_t keyed = 0;
     const int32_t cycle = now.cycle;
+    uint32_t moving = w.moving;   // WorldModel::note_moving, kept here till the loop ends
     for (int k = 0; k < see.n_players; ++k) {
         const Seen &s = see.players[k];
         int entry = s.player;
@@ -261,8 +270,9 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         e.pos = s.pos;
         e.vel = s.vel;   // zero when not seen
         e.seen = cycle;
-        w.note_moving(entry);
+        moving = (moving & ~(1u << entry)) | (uint32_t(WorldModel::moves(e)) << entry);
     }
+    w.moving = moving;
     for (int k = 0; k < see.n_near; ++k) {
         const Vec2 pos = see.near[k].pos;
         int entry = -1;
