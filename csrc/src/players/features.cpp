@@ -3,6 +3,7 @@
 //
 // All of it is computed from the kicker's own world model, in its team frame.
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 
 #include "players.hpp"
@@ -240,6 +241,7 @@ struct Known {
     float rx[TP_NUM_PLAYERS], ry[TP_NUM_PLAYERS];   // m: position - B
     float dk[TP_NUM_PLAYERS];                        // m: distance to B
     float c[TP_NUM_PLAYERS];                         // confidence of the estimate
+    int32_t near_rank[TP_NUM_PLAYERS];               // rank by dk within its team, ties to the lower index
     int no = 0, nm = 0;
 };
 
@@ -250,23 +252,25 @@ struct Geometry {
 };
 
 // Known players k0..k1-1 in the order of who gets to the ball first (ties: the nearer first, then shirt
-// order): an insertion sort of keys that hold the interception cycle (a whole number up to kNever), the
-// distance's bits (a float >= 0 orders as its bits do) and the index.
+// order). Each gets a key that holds its interception cycle (a whole number up to kNever) above its rank
+// by distance (Known::near_rank: the same order as the distance, then the index), and goes to its own
+// rank among the keys, the number of keys below it (all keys differ): n^2 compares, 4 at a time in SIMD
+// lanes, for n <= 11 players, and no branches (an insertion sort's moves depend on how the players
+// happen to lie, which the branch predictor cannot guess).
+typedef int32_t Ints __attribute__((vector_size(kLanes * sizeof(int32_t))));
+constexpr int kKeyVecs = (TP_TEAM_SIZE + kLanes - 1) / kLanes;
 void order_by_interception(const Geometry &g, const Known &kn, int k0, int k1, int *order) {
-    uint64_t key[TP_NUM_PLAYERS];
     const int n = k1 - k0;
-    for (int j = 0; j < n; ++j) {
-        uint32_t bits;
-        std::memcpy(&bits, &kn.dk[k0 + j], sizeof bits);
-        key[j] = (uint64_t(g.icpt[k0 + j]) << 40) | (uint64_t(bits) << 8) | uint64_t(k0 + j);
-    }
-    for (int j = 1; j < n; ++j) {
-        const uint64_t x = key[j];
-        int b = j;
-        for (; b > 0 && x < key[b - 1]; --b) key[b] = key[b - 1];
-        key[b] = x;
-    }
-    for (int j = 0; j < n; ++j) order[j] = int(key[j] & 0xff);
+    int32_t key[kKeyVecs * kLanes];
+    for (int j = 0; j < kKeyVecs * kLanes; ++j)   // lanes past n: above every key, ranks past n
+        key[j] = j < n ? int32_t(g.icpt[k0 + j]) << 5 | kn.near_rank[k0 + j] : INT32_MAX;
+    Ints kv[kKeyVecs], rank[kKeyVecs] = {};
+    std::memcpy(kv, key, sizeof kv);
+    for (int b = 0; b < n; ++b)
+        for (int v = 0; v < kKeyVecs; ++v) rank[v] -= kv[v] > key[b];   // a true lane is -1
+    int32_t r[kKeyVecs * kLanes];
+    std::memcpy(r, rank, sizeof r);
+    for (int j = 0; j < n; ++j) order[r[j]] = k0 + j;
 }
 
 }  // namespace
@@ -323,6 +327,22 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         }
     }
     const int no = kn.no, nm = kn.nm, nk = no + nm;
+    // The order by distance, once for all targets: order_by_interception's keys hold it (in 5 bits) in
+    // place of the distance itself. A float >= 0 orders as its bits do.
+    for (int side = 0; side < 2; ++side) {
+        const int k0 = side == 0 ? 0 : no, k1 = side == 0 ? no : nk;
+        for (int j = k0; j < k1; ++j) {
+            uint32_t bj;
+            std::memcpy(&bj, &kn.dk[j], sizeof bj);
+            int32_t rank = 0;
+            for (int b = k0; b < k1; ++b) {
+                uint32_t bb;
+                std::memcpy(&bb, &kn.dk[b], sizeof bb);
+                rank += int32_t(bb < bj || (bb == bj && b < j));
+            }
+            kn.near_rank[j] = rank;
+        }
+    }
     // The kick skill's power factor of the ball's place relative to the body (the server's kick model).
     const float eff = P.power_max * P.kick_power_rate * kick_power_factor(P, B - S, body_team);
 
