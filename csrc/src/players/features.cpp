@@ -412,14 +412,15 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) block(g + 104 + 8 * k, k < nm ? order[no + k] : -1);
 
         // Counts over the known players, in whole numbers (the same in any order), and the opponents'
-        // nearest approach to the kick segment.
+        // nearest approach to the kick segment. The conditions are combined with & (no short circuit):
+        // where a player lies is a coin toss to the branch predictor.
         int cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}};
         float min_seg_opp = 150.0f;
         for (int k = 0; k < nk; ++k) {
             const float s = G.s[k], off = G.off[k], dt = G.dt[k];
-            const bool ahead = s > 0 && s < L + 5.0f, opp = k < no;
-            for (int c = 0; c < 3; ++c) cone_opp[c] += int(opp && ahead && off <= s * tan_cone[c]);
-            cone_mate += int(!opp && ahead && off <= s * tan_cone[1]);
+            const bool ahead = (s > 0) & (s < L + 5.0f), opp = k < no;
+            for (int c = 0; c < 3; ++c) cone_opp[c] += int(opp & ahead & (off <= s * tan_cone[c]));
+            cone_mate += int(!opp & ahead & (off <= s * tan_cone[1]));
             near_t[opp ? 0 : 1][0] += int(dt <= 5.0f);
             near_t[opp ? 0 : 1][1] += int(dt <= 10.0f);
         }
