@@ -536,7 +536,8 @@ class MatchHandle:
         """The 22 decision slots as a read-only structured view (keeps the handle alive)."""
         arr = lib.tp_match_decisions(self.ptr).contents
         arr._owner = self
-        out = np.ctypeslib.as_array(arr).view(DECISION_DTYPE)
+        # frombuffer with the dtype given: as_array would parse the struct's buffer format (~1 ms a match).
+        out = np.frombuffer(arr, DECISION_DTYPE)
         out.flags.writeable = False
         return out
 

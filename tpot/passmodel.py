@@ -21,6 +21,7 @@ core compares in float32.
 
 from __future__ import annotations
 
+import functools
 import importlib.resources
 import json
 from pathlib import Path
@@ -164,11 +165,16 @@ def _nodes_from_columns(cols: Mapping[str, Sequence], where: str) -> np.ndarray:
 
 # ---- files ---------------------------------------------------------------------------------------
 
+@functools.cache
+def _default_file():
+    """The shipped model's file (finding the package's resources costs ~0.3 ms; it is read every time)."""
+    return importlib.resources.files("tpot") / "data" / _DEFAULT_FILE
+
+
 def _resolve(path_or_name: str | Path) -> tuple[str, str]:
     """(text, where) of a model file, or of the shipped default."""
     if str(path_or_name) == DEFAULT_MODEL:
-        res = importlib.resources.files("tpot") / "data" / _DEFAULT_FILE
-        return res.read_text(encoding="utf-8"), f"tpot/data/{_DEFAULT_FILE}"
+        return _default_file().read_text(encoding="utf-8"), f"tpot/data/{_DEFAULT_FILE}"
     p = Path(path_or_name)
     try:
         return inputs.read_text(p, MAX_MODEL_BYTES), str(p)
@@ -179,7 +185,10 @@ def _resolve(path_or_name: str | Path) -> tuple[str, str]:
 
 def load_model(path_or_name: str | Path = DEFAULT_MODEL) -> dict[str, Any]:
     """The whole model document, checked, with its nodes as a structured array (key "nodes")."""
-    text, where = _resolve(path_or_name)
+    return _model_from_text(*_resolve(path_or_name))
+
+
+def _model_from_text(text: str, where: str) -> dict[str, Any]:
     try:
         doc = json.loads(text)
     except json.JSONDecodeError as err:
@@ -211,8 +220,20 @@ def load_model(path_or_name: str | Path = DEFAULT_MODEL) -> dict[str, Any]:
 
 def load_nodes(path_or_name: str | Path = DEFAULT_MODEL) -> np.ndarray:
     """The tree of a model file (or of "default", the shipped model) as a structured array of
-    ``_core.PASS_NODE_DTYPE``, ready for ``Match.set_pass_model``. Malformed files raise ValueError."""
-    return load_model(path_or_name)["nodes"]
+    ``_core.PASS_NODE_DTYPE``, ready for ``Match.set_pass_model``. Malformed files raise ValueError.
+    A file is read every time, but text already checked is not parsed and checked again: a team with
+    e = dt loads its model before every game, and the checks cost ~2.5 ms (a sixth of a learning game's
+    Python)."""
+    text, where = _resolve(path_or_name)
+    known = _NODES_READ.get(where)
+    if known is not None and known[0] == text:
+        return known[1].copy()
+    nodes = _model_from_text(text, where)["nodes"]
+    _NODES_READ[where] = (text, nodes.copy())
+    return nodes
+
+
+_NODES_READ: dict[str, tuple[str, np.ndarray]] = {}   # load_nodes: where -> (the text read, its checked nodes)
 
 
 def save_model(path: str | Path, nodes: np.ndarray, training: Mapping[str, Any] | None = None) -> None:
