@@ -3,7 +3,6 @@
 //
 // All of it is computed from the kicker's own world model, in its team frame.
 #include <algorithm>
-#include <cstdint>
 #include <limits>
 
 #include "players.hpp"
@@ -241,7 +240,6 @@ struct Known {
     float rx[TP_NUM_PLAYERS], ry[TP_NUM_PLAYERS];   // m: position - B
     float dk[TP_NUM_PLAYERS];                        // m: distance to B
     float c[TP_NUM_PLAYERS];                         // confidence of the estimate
-    int32_t near_rank[TP_NUM_PLAYERS];               // rank by dk within its team, ties to the lower index
     int no = 0, nm = 0;
 };
 
@@ -252,25 +250,23 @@ struct Geometry {
 };
 
 // Known players k0..k1-1 in the order of who gets to the ball first (ties: the nearer first, then shirt
-// order). Each gets a key that holds its interception cycle (a whole number up to kNever) above its rank
-// by distance (Known::near_rank: the same order as the distance, then the index), and goes to its own
-// rank among the keys, the number of keys below it (all keys differ): n^2 compares, 4 at a time in SIMD
-// lanes, for n <= 11 players, and no branches (an insertion sort's moves depend on how the players
-// happen to lie, which the branch predictor cannot guess).
-typedef int32_t Ints __attribute__((vector_size(kLanes * sizeof(int32_t))));
-constexpr int kKeyVecs = (TP_TEAM_SIZE + kLanes - 1) / kLanes;
+// order): an insertion sort of keys that hold the interception cycle (a whole number up to kNever), the
+// distance's bits (a float >= 0 orders as its bits do) and the index.
 void order_by_interception(const Geometry &g, const Known &kn, int k0, int k1, int *order) {
+    uint64_t key[TP_NUM_PLAYERS];
     const int n = k1 - k0;
-    int32_t key[kKeyVecs * kLanes];
-    for (int j = 0; j < kKeyVecs * kLanes; ++j)   // lanes past n: above every key, ranks past n
-        key[j] = j < n ? int32_t(g.icpt[k0 + j]) << 5 | kn.near_rank[k0 + j] : INT32_MAX;
-    Ints kv[kKeyVecs], rank[kKeyVecs] = {};
-    std::memcpy(kv, key, sizeof kv);
-    for (int b = 0; b < n; ++b)
-        for (int v = 0; v < kKeyVecs; ++v) rank[v] -= kv[v] > key[b];   // a true lane is -1
-    int32_t r[kKeyVecs * kLanes];
-    std::memcpy(r, rank, sizeof r);
-    for (int j = 0; j < n; ++j) order[r[j]] = k0 + j;
+    for (int j = 0; j < n; ++j) {
+        uint32_t bits;
+        std::memcpy(&bits, &kn.dk[k0 + j], sizeof bits);
+        key[j] = (uint64_t(g.icpt[k0 + j]) << 40) | (uint64_t(bits) << 8) | uint64_t(k0 + j);
+    }
+    for (int j = 1; j < n; ++j) {
+        const uint64_t x = key[j];
+        int b = j;
+        for (; b > 0 && x < key[b - 1]; --b) key[b] = key[b - 1];
+        key[b] = x;
+    }
+    for (int j = 0; j < n; ++j) order[j] = int(key[j] & 0xff);
 }
 
 }  // namespace
@@ -327,22 +323,6 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         }
     }
     const int no = kn.no, nm = kn.nm, nk = no + nm;
-    // The order by distance, once for all targets: order_by_interception's keys hold it (in 5 bits) in
-    // place of the distance itself. A float >= 0 orders as its bits do.
-    for (int side = 0; side < 2; ++side) {
-        const int k0 = side == 0 ? 0 : no, k1 = side == 0 ? no : nk;
-        for (int j = k0; j < k1; ++j) {
-            uint32_t bj;
-            std::memcpy(&bj, &kn.dk[j], sizeof bj);
-            int32_t rank = 0;
-            for (int b = k0; b < k1; ++b) {
-                uint32_t bb;
-                std::memcpy(&bb, &kn.dk[b], sizeof bb);
-                rank += int32_t(bb < bj || (bb == bj && b < j));
-            }
-            kn.near_rank[j] = rank;
-        }
-    }
     // The kick skill's power factor of the ball's place relative to the body (the server's kick model).
     const float eff = P.power_max * P.kick_power_rate * kick_power_factor(P, B - S, body_team);
 
@@ -412,15 +392,14 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) block(g + 104 + 8 * k, k < nm ? order[no + k] : -1);
 
         // Counts over the known players, in whole numbers (the same in any order), and the opponents'
-        // nearest approach to the kick segment. The conditions are combined with & (no short circuit):
-        // where a player lies is a coin toss to the branch predictor.
+        // nearest approach to the kick segment.
         int cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}};
         float min_seg_opp = 150.0f;
         for (int k = 0; k < nk; ++k) {
             const float s = G.s[k], off = G.off[k], dt = G.dt[k];
-            const bool ahead = (s > 0) & (s < L + 5.0f), opp = k < no;
-            for (int c = 0; c < 3; ++c) cone_opp[c] += int(opp & ahead & (off <= s * tan_cone[c]));
-            cone_mate += int(!opp & ahead & (off <= s * tan_cone[1]));
+            const bool ahead = s > 0 && s < L + 5.0f, opp = k < no;
+            for (int c = 0; c < 3; ++c) cone_opp[c] += int(opp && ahead && off <= s * tan_cone[c]);
+            cone_mate += int(!opp && ahead && off <= s * tan_cone[1]);
             near_t[opp ? 0 : 1][0] += int(dt <= 5.0f);
             near_t[opp ? 0 : 1][1] += int(dt <= 10.0f);
         }
