@@ -7,6 +7,30 @@
 
 namespace tp {
 
+namespace {
+// GCC's and Clang's vector extension (as in features.cpp): each operator works lane by lane, IEEE float
+// as in scalar code; a comparison gives -1 (true) or 0 in each lane.
+typedef float F4 __attribute__((vector_size(16)));
+typedef int32_t I4 __attribute__((vector_size(16)));
+F4 load4(const float *p) {
+    F4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+F4 splat4(float x) { return F4{x, x, x, x}; }
+// Bit l set where lane l of a comparison is true.
+unsigned lane_bits(I4 m) {
+#if defined(__SSE__)
+    return unsigned(__builtin_ia32_movmskps(F4(m)));
+#else
+    return unsigned((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
+#endif
+}
+// How many of 4 lanes are off, from their bits: a table of 16 nibbles (__builtin_popcount is a library
+// call without -mpopcnt).
+int lanes_off(unsigned bits) { return int(0x0112122312232334ull >> (4 * bits) & 15u); }
+}  // namespace
+
 // The ball's predicted path from this player's estimate under ball decay, path.at(k) = p0 + v0 G_k with
 // the geometric sums G_k = (1 - decay^k) / (1 - decay) tabulated at init. own_intercept returns the first
 // k at which the ball is within 0.8 of the kickable area of where the player can be by then, or
@@ -19,14 +43,33 @@ int Players::own_intercept(int i, BallPath &path) const {
     const float d0 = dist(w.self_pos, w.ball.pos), speed = w.ball.vel.len();
     // The condition's right side grows with k, so the first k that passes it is the number of k that
     // fail. Counted without jumps (a binary search's jumps were mispredicted half the time): first the
-    // blocks of 8 cycles whose last cycle fails, then the cycles that fail in the block after them.
+    // blocks of 8 cycles whose last cycle fails, then the cycles that fail in the block after them, 4
+    // at a time (lane by lane the same sums, in the same order).
     auto fails = [&](int k) { return int(!(d0 <= speed * geom[k] + reach[k] * pace + r)); };
     static_assert(kMaxPredict == 80, "the blocks of 8 below cover 0..79, then 80");
     int blocks = 0;
     for (int q = 0; q < 10; ++q) blocks += fails(8 * q + 7);
+    const F4 d0s = splat4(d0), speeds = splat4(speed), paces = splat4(pace), rs = splat4(r);
     int lo = 8 * blocks;
-    for (int k = 8 * blocks; k < 8 * blocks + 8; ++k) lo += fails(std::min(k, kMaxPredict)) & int(k <= kMaxPredict);
-    for (int k = lo; k <= kMaxPredict; ++k) {
+    if (blocks == 10) {
+        lo += fails(kMaxPredict);
+    } else {
+        for (int k = 8 * blocks; k < 8 * blocks + 8; k += 4) {
+            const I4 pass = d0s <= speeds * load4(geom + k) + load4(reach + k) * paces + rs;
+            lo += lanes_off(lane_bits(pass));
+        }
+    }
+    // Then the first cycle from lo at which the player is there, 4 cycles at a time while they last.
+    const F4 sx = splat4(w.self_pos.x), sy = splat4(w.self_pos.y);
+    const F4 px = splat4(path.p0.x), py = splat4(path.p0.y), vx = splat4(path.v0.x), vy = splat4(path.v0.y);
+    int k = lo;
+    for (; k + 3 <= kMaxPredict; k += 4) {
+        const F4 g = load4(geom + k), lim = load4(reach + k) * paces + rs;
+        const F4 dx = sx - (px + vx * g), dy = sy - (py + vy * g);
+        const unsigned there = lane_bits(dx * dx + dy * dy <= lim * lim);
+        if (there) return k + __builtin_ctz(there);
+    }
+    for (; k <= kMaxPredict; ++k) {
         float lim = reach[k] * pace + r;
         if (dist2(w.self_pos, path.at(k)) <= lim * lim) return k;
     }
@@ -79,22 +122,23 @@ tp_command Players::go_to(int i, Vec2 target, float tol, float power, bool face_
     tp_command c{};
     Vec2 d = target - w.self_pos;
     float dd = d.len();
-    float speed = w.self_vel.len();
+    // The body's speed only where a turn needs it (a dash does not).
+    auto turn = [&](float ang) {
+        c.kind = TP_CMD_TURN;
+        c.a = clampf(ang * (1.0f + P.inertia_moment * w.self_vel.len()), P.moment_min, P.moment_max);
+    };
     if (dd <= tol) {
         if (face_ball && w.ball.seen >= 0) {
             float ang = norm_deg(angle_deg(w.ball.pos - w.self_pos) - w.self_body);
-            if (std::fabs(ang) > 30.0f) {
-                c.kind = TP_CMD_TURN;
-                c.a = clampf(ang * (1.0f + P.inertia_moment * speed), P.moment_min, P.moment_max);
-            }
+            if (std::fabs(ang) > 30.0f) turn(ang);
         }
         return c;
     }
+    // Turn when the target is off by more than the tolerance's angle, and never within 12 deg (the
+    // tolerance's angle is needed only beyond those).
     float ang = norm_deg(angle_deg(d) - w.self_body);
-    float tol_ang = std::max(12.0f, fast_atan2_deg(tol, dd));
-    if (std::fabs(ang) > tol_ang) {
-        c.kind = TP_CMD_TURN;
-        c.a = clampf(ang * (1.0f + P.inertia_moment * speed), P.moment_min, P.moment_max);
+    if (std::fabs(ang) > 12.0f && std::fabs(ang) > std::max(12.0f, fast_atan2_deg(tol, dd))) {
+        turn(ang);
         return c;
     }
     // Dash no harder than needed to arrive: the acceleration that covers the rest in one cycle.
