@@ -249,7 +249,7 @@ struct Players {
     int own_intercept(int i, BallPath &path) const;
     Vec2 home_position(int i) const;     // field frame
     tp_command goalie_play(int i, bool fastest);
-    float neck_toward(int i, const tp_command &body_cmd);
+    float neck_toward(int i, tp_command body_cmd);   // by value: the command stays in registers
     bool wm_kickable(int i) const {
         const WorldModel &w = brain[i].wm;
         if (w.ball.seen < 0 || now.cycle - w.ball.seen > 3) return false;

@@ -279,7 +279,7 @@ tp_command Players::goalie_play(int i, bool fastest) {
     return go_to(i, to_field(t, p), 0.8f, positioning_power(i), true);
 }
 
-float Players::neck_toward(int i, const tp_command &c) {
+float Players::neck_toward(int i, tp_command c) {
     const WorldModel &w = brain[i].wm;
     // Without a neck to turn (rcss-1998: neck_min = neck_max = 0) every wish is clamped to the one angle:
     // where the ball is need not be worked out (the turn below is then the same, or less than 0.5: none).

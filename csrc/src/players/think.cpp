@@ -71,8 +71,8 @@ void Players::think_player(int i, tp_command &cmd) {
         if (kick_now && b.kick_cycles < kMaxKickCycles) {
             c = kick_skill(i);
             b.kick_cycles += 1;
-            c.neck = neck_toward(i, c);
             cmd = c;
+            cmd.neck = neck_toward(i, c);
             return;
         }
         b.kicking = false;
@@ -131,8 +131,8 @@ void Players::think_player(int i, tp_command &cmd) {
             T.said_kicker = i;
             T.said_kick_cycle = now.cycle;
         }
-        c.neck = neck_toward(i, c);
         cmd = c;
+        cmd.neck = neck_toward(i, c);
         return;
     }
 
@@ -237,8 +237,11 @@ void Players::think_player(int i, tp_command &cmd) {
             c.a = clampf(ang * (1.0f + P.inertia_moment * w.self_vel.len()), P.moment_min, P.moment_max);
         }
     }
-    c.neck = neck_toward(i, c);
+    // The neck straight into cmd, and c to neck_toward by value: written into c in memory, it made the
+    // copy of c that followed wait for it (a 16-byte load cannot take narrower stores still on their
+    // way; perf: 6% of think_player).
     cmd = c;
+    cmd.neck = neck_toward(i, c);
 }
 
 // Messages said while thinking are heard once every player has thought.
