@@ -12,6 +12,19 @@ namespace tp {
 namespace {
 constexpr int kChaseCooldown = 10;   // cycles a passer leaves its own pass alone
 constexpr int kMaxKickCycles = 6;    // a kick sequence gives up after this many kicks
+
+// The play-on check tries a teammate at the cycles 0, step, 2 step, ... below kmax, step = max(1, kmax / 6):
+// the last of them by kmax, tabulated (the division it takes was 5% of think_player's samples).
+struct LastTried {
+    uint8_t k[kMaxPredict + 1] = {};
+    constexpr LastTried() {
+        for (int kmax = 1; kmax <= kMaxPredict; ++kmax) {
+            const int step = kmax / 6 > 1 ? kmax / 6 : 1;
+            k[kmax] = uint8_t((kmax - 1) / step * step);
+        }
+    }
+};
+constexpr LastTried kLastTried;
 }  // namespace
 
 void Players::fill_decision(int i, tp_decision &d) {
@@ -203,7 +216,7 @@ void Players::think_player(int i, tp_command &cmd) {
             const int kicker = T.last_kicker - t * TP_TEAM_SIZE;   // its own pass is left to others
             if (now.cycle - T.last_kick_cycle < kChaseCooldown && kicker >= 0 && kicker < TP_TEAM_SIZE)
                 can &= ~(1u << kicker);
-            const int step = std::max(1, kmax / 6), last = (kmax - 1) / step * step;
+            const int step = std::max(1, kmax / 6), last = kLastTried.k[kmax];
             for (; can && fastest; can &= can - 1) {
                 const int j = t * TP_TEAM_SIZE + __builtin_ctz(can);
                 const Estimate &e = w.player[j];
