@@ -394,13 +394,54 @@ def _worker_start_seconds(jobs: int) -> float:
     return time.perf_counter() - t0
 
 
+def _play_pair_games(games: int) -> None:
+    """A worker of _machine_pair_speedup: `games` learning games (tpot-u1 vs switching, seeds 0..games-1)."""
+    from tpot import stats
+    from tpot.game import play_game
+    teams = Path(__file__).resolve().parents[1] / "tournaments" / "teams"
+    learner = stats.team_spec(str(teams / "tpot-u1.yaml"))
+    switching = stats.team_spec(str(teams / "switching.yaml"))
+    for r in range(games):
+        play_game((learner.runtime(r), switching.runtime(r)), seed=r, game=50)
+
+
+def _machine_pair_speedup(repeats: int, games: int = 6) -> tuple[float, float, float]:
+    """What this machine's CPUs give two independent CPU-bound jobs, the most any 2-worker league can get:
+    one worker process playing `games` learning games alone, then two playing them at the same time
+    (processes started as the league's executor starts them), alternated `repeats` times. Returns the
+    median seconds alone, the median seconds of the pair (the later to finish) and 2 alone / pair."""
+    from tpot.league import executors
+    ctx = executors._worker_context()
+
+    def timed(n: int) -> float:
+        procs = [ctx.Process(target=_play_pair_games, args=(games,), daemon=True) for _ in range(n)]
+        t0 = time.perf_counter()
+        with executors._worker_environment():
+            for p in procs:
+                p.start()
+        for p in procs:
+            p.join()
+        if any(p.exitcode != 0 for p in procs):
+            raise RuntimeError("a pair-speedup worker failed")
+        return time.perf_counter() - t0
+
+    alone, pair = [], []
+    for _ in range(repeats):
+        alone.append(timed(1))
+        pair.append(timed(2))
+    a, b = statistics.median(alone), statistics.median(pair)
+    return a, b, 2 * a / b
+
+
 def bench_league(repeats: int) -> dict:
     """Games per second of a small league (4 runs of 12 ten-minute games, two learners), played serially
     (--jobs 1) and by 2 worker processes (--jobs 2), end to end: worker start-up, journal and
     checkpoints included; the report page a league then draws (serial, the same for any --jobs: report_s,
     timed once) is left out of both. Beside it, what limits the speedup: the workers' start-up
     (worker_start_s, which a longer league amortises; the serial run has none) and the main process's CPU
-    while the workers play (main_cpu_s_jobs2: the journal, the checkpoints, the messages' unpickling)."""
+    while the workers play (main_cpu_s_jobs2: the journal, the checkpoints, the messages' unpickling); and
+    what the machine itself allows (machine_pair_speedup: two processes playing the same games at once
+    against one alone; where two busy CPUs slow each other, as this project's do, it is below 2)."""
     from tpot.report import write_report
     import os
     import shutil
@@ -436,6 +477,7 @@ def bench_league(repeats: int) -> dict:
         shutil.rmtree(tmp, ignore_errors=True)
     s1, s2 = statistics.median(one), statistics.median(two)
     start_s = statistics.median(start)
+    alone_s, pair_s, machine_pair = _machine_pair_speedup(repeats)
     res = {
         "benchmark": "league",
         "runs": 4,
@@ -450,6 +492,9 @@ def bench_league(repeats: int) -> dict:
         "worker_start_s": round(start_s, 3),
         "speedup_ceiling": round(s1 / (s1 / 2 + start_s), 3),
         "main_cpu_s_jobs2": round(statistics.median(main_cpu), 3),
+        "machine_pair_speedup": round(machine_pair, 3),
+        "machine_alone_s": round(alone_s, 2),
+        "machine_pair_s": round(pair_s, 2),
         "report_s": round(report_s, 2),
         "cpus": os.cpu_count(),
         "load_avg_1min_before": round(load_before, 2),
@@ -462,6 +507,9 @@ def bench_league(repeats: int) -> dict:
           f"{res['load_avg_1min_before']} before, {res['load_avg_1min_after']} after)")
     print(f"  2 workers start in {start_s:.2f} s: with the runs shared perfectly, at most "
           f"{res['speedup_ceiling']:.3f}; the main process used {res['main_cpu_s_jobs2']:.2f} s of CPU in --jobs 2")
+    print(f"  the machine: two processes playing the same 6 games each at once take {pair_s:.2f} s against "
+          f"{alone_s:.2f} s for one alone: {machine_pair:.3f} for two independent jobs, what the CPUs allow a "
+          f"league (as noisy as the speedup itself)")
     print(f"  the league's report page (not in the times above) takes {report_s:.2f} s more, whatever --jobs")
     return res
 
