@@ -103,6 +103,7 @@ void Senses::sight(const Server &s, int i, See &out) {
     // The noise stream as a local, put back at the end: the compiler keeps it in registers (through
     // this->rng, every draw would load and store it, since out might alias it).
     Rng noise = rng;
+    const DistanceTable quantized_distance = distance_table();
 
     // Pass 1, branch-free over all objects (the compiler vectorises it): which ones does this sight show?
     // Index 22 is the ball.

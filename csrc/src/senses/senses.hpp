@@ -10,6 +10,16 @@
 
 namespace tp {
 
+// The distance quantisation table as plain pointers and numbers: a sight copies it into locals once, since
+// through `this` every lookup would load the vectors' pointers again (the see message it writes might
+// alias them).
+struct DistanceTable {
+    const float *bound2, *value;
+    int n, k_lo;
+    float inv_step;
+    float operator()(float d2) const;
+};
+
 struct Senses {
     void init(const Server &s, uint64_t seed);
     // Player i's sensations of this cycle: the body always; a see message when its sight is due (or every
@@ -30,13 +40,13 @@ struct Senses {
     float dq_inv_step = 10.0f;
 
     void build_distance_table(const tp_params &P);
-    float quantized_distance(float d2) const;
+    DistanceTable distance_table() const;
     void sight(const Server &s, int i, See &out);
     void perfect_sight(const Server &s, See &out) const;
 };
 
 // The server's distance quantisation, looked up in the table of build_distance_table.
-inline float Senses::quantized_distance(float d2) const {
+inline float DistanceTable::operator()(float d2) const {
     // A cheap log2 from the float's bits guesses the bin; the exact bounds then settle it.
     uint32_t bits;
     std::memcpy(&bits, &d2, 4);
@@ -44,12 +54,15 @@ inline float Senses::quantized_distance(float d2) const {
     uint32_t mb = (bits & 0x007FFFFFu) | 0x3F800000u;
     std::memcpy(&m, &mb, 4);
     float log2_d2 = float(int((bits >> 23) & 0xFF) - 127) + (-0.34484843f * m + 2.02466578f) * m - 1.67487759f;
-    int k = int(round_f(0.5f * 0.69314718f * log2_d2 * dq_inv_step)) - dq_k_lo;
-    const int n = int(dq_value.size());
+    int k = int(round_f(0.5f * 0.69314718f * log2_d2 * inv_step)) - k_lo;
     k = clampi(k, 0, n - 1);
-    while (k > 0 && d2 <= dq_bound2[k - 1]) --k;
-    while (k < n - 1 && d2 > dq_bound2[k]) ++k;
-    return dq_value[k];
+    while (k > 0 && d2 <= bound2[k - 1]) --k;
+    while (k < n - 1 && d2 > bound2[k]) ++k;
+    return value[k];
+}
+
+inline DistanceTable Senses::distance_table() const {
+    return DistanceTable{dq_bound2.data(), dq_value.data(), int(dq_value.size()), dq_k_lo, dq_inv_step};
 }
 
 }  // namespace tp

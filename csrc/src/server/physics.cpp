@@ -1,5 +1,7 @@
 // physics.cpp -- the soccer server's command and motion model on Box2D.
 #include <algorithm>
+#include <cstring>
+#include <limits>
 
 #include "server.hpp"
 
@@ -26,6 +28,15 @@ inline Vec2 noisy(Vec2 v, float rand, bool polar_noise, Rng &rng) {
     if (r <= 0) return v;
     if (polar_noise) return v + polar(rng.uniform(0, r), rng.uniform(-180, 180));
     return {v.x + rng.uniform(-r, r), v.y + rng.uniform(-r, r)};
+}
+
+typedef float F4 __attribute__((vector_size(16)));
+typedef int32_t I4 __attribute__((vector_size(16)));
+inline F4 splat4(float v) { return F4{v, v, v, v}; }
+inline F4 load4(const float *p) {
+    F4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
 }
 
 inline Vec2 clip_len(Vec2 v, float max) {
@@ -205,21 +216,32 @@ void Server::apply_command(int i, const tp_command &c) {
 // Solve), so then nothing in the step pushes, and no contact begins or ends in it.
 bool Server::quiet() const {
     if (P.box2d_every_cycle) return false;
-    float x[TP_NUM_PLAYERS + 1], y[TP_NUM_PLAYERS + 1], r[TP_NUM_PLAYERS + 1];
+    // The bodies' positions and radii, then four lanes of padding: NaN compares false, so a lane past the
+    // last body never counts as touching.
+    constexpr int kBodies = TP_NUM_PLAYERS + 1;
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    float x[kBodies + 4], y[kBodies + 4], r[kBodies + 4];
     int n = 0;
     for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
         if (!st.player_active[i]) continue;
         x[n] = st.player_pos[i][0], y[n] = st.player_pos[i][1], r[n++] = P.player_size;
     }
     x[n] = st.ball_pos[0], y[n] = st.ball_pos[1], r[n++] = P.ball_size;
+    for (int k = n; k < n + 4; ++k) x[k] = nan, y[k] = nan, r[k] = 0;
     // A centimetre to spare: the test reads metres, Box2D works in its own units.
     constexpr float kSpare = 0.01f;
-    int touching = 0;
-    for (int a = 0; a < n; ++a)
-        for (int b = a + 1; b < n; ++b) {
-            const float dx = x[a] - x[b], dy = y[a] - y[b], l = r[a] + r[b] + kSpare;
-            touching |= int(dx * dx + dy * dy <= l * l);
+    // Every pair a < b, four b at a time (the same operations, pair by pair, as one at a time); most cycles
+    // no pair touches, so each row's lanes are or-ed and tested once.
+    for (int a = 0; a + 1 < n; ++a) {
+        const F4 xa = splat4(x[a]), ya = splat4(y[a]), ra = splat4(r[a]), spare = splat4(kSpare);
+        I4 hit = {};
+        for (int b = a + 1; b < n; b += 4) {
+            const F4 dx = xa - load4(x + b), dy = ya - load4(y + b), l = ra + load4(r + b) + spare;
+            hit |= dx * dx + dy * dy <= l * l;
         }
+        if ((hit[0] | hit[1]) | (hit[2] | hit[3])) return false;
+    }
+    int touching = 0;
     if (P.goal_post_radius > 0) {
         const float px = pitch.half_len, py = P.goal_width / 2 + P.goal_post_radius;
         for (int a = 0; a < n; ++a) {
