@@ -37,6 +37,7 @@ add_library(tpot_common OBJECT csrc/src/common/params.cpp csrc/src/common/team_d
 target_include_directories(tpot_common PRIVATE ${TPOT_INCLUDE} ${TPOT_SRC}/common)
 
 add_library(tpot_server OBJECT
+  csrc/src/server/box2d_timers.cpp
   csrc/src/server/floor.cpp
   csrc/src/server/physics.cpp
   csrc/src/server/referee.cpp

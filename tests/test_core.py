@@ -3,6 +3,7 @@ determinism, bad arguments, and the binding's views."""
 
 import gc
 import math
+import sys
 import time
 import weakref
 
@@ -511,6 +512,24 @@ def test_golden_hash():
 
 GOLDEN_SCRIPTED_HASH = 12003468492588730882
 GOLDEN_GAME = ((0, 3), 8517438272106575769)
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="ELF interposition of Box2D's b2Timer: Linux")
+def test_box2d_timers_are_the_cores_and_change_no_game():
+    # docs/core.md, Box2D's timers: Debian's libbox2d calls b2Timer through its PLT, so the core's own
+    # definitions stand in for Box2D's (off by default); on or off, the games are the same.
+    try:
+        assert _core.box2d_timers(True) is True
+        on = scripted().hash
+        m = Match(Team("random"), Team("switching"), seed=4, params={"half_cycles": 1000})
+        m.play()
+        on_game = (m.score, m.hash)
+    finally:
+        assert _core.box2d_timers(False) is True
+    assert on == scripted().hash == GOLDEN_SCRIPTED_HASH
+    assert on_game == GOLDEN_GAME
+    with pytest.raises(CoreError, match="tp_box2d_timers failed: value out of range"):
+        _core.lib.tp_box2d_timers(2, None)
 
 
 def test_quiet_cycles_move_the_bodies_as_box2d_steps_them():

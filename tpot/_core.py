@@ -26,7 +26,7 @@ from typing import Iterator, NamedTuple
 
 import numpy as np
 
-ABI_VERSION = 5          # the tpot.h this binding is written for (TP_ABI_VERSION)
+ABI_VERSION = 6          # the tpot.h this binding is written for (TP_ABI_VERSION)
 LIB_NAME = "libtpot_core.so"
 INT32_MIN, INT32_MAX = -2 ** 31, 2 ** 31 - 1
 UINT64_MAX = 2 ** 64 - 1
@@ -394,6 +394,7 @@ _FUNCTIONS = [
      _check_plain),
     ("tp_bench_floor_bare", _status, [POINTER(Params), c_int32, c_uint64, POINTER(c_double), POINTER(c_uint64)],
      _check_plain),
+    ("tp_box2d_timers", _status, [c_int32, POINTER(c_int32)], _check_plain),
     ("tp_clock_seconds", c_double, [], None),
 ]
 
@@ -755,6 +756,16 @@ def bench_floor(params: Params, cycles: int, seed: int, bare: bool = False) -> t
     call(ctypes.byref(params), check_int(cycles, "cycles", 0), check_int(seed, "seed", 0, UINT64_MAX),
          ctypes.byref(seconds), ctypes.byref(h))
     return seconds.value, h.value
+
+
+def box2d_timers(on: bool) -> bool:
+    """Switches Box2D's own profiling timers (b2Timer) on or off for this process (off by default: the
+    core never reads them, and they cost a clock read per island and phase of every step); returns whether
+    Box2D's calls reach the core's timers (False where the platform does not interpose them: then Box2D
+    keeps its own and the switch changes nothing). Games are the same either way."""
+    interposed = c_int32()
+    lib.tp_box2d_timers(1 if on else 0, ctypes.byref(interposed))
+    return bool(interposed.value)
 
 
 def clock_seconds() -> float:

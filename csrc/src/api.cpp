@@ -13,6 +13,8 @@ namespace tp {
 double clock_seconds();
 bool bench_floor(const tp_params &P, int cycles, uint64_t seed, double *seconds, uint64_t *hash);
 bool bench_floor_bare(const tp_params &P, int cycles, uint64_t seed, double *seconds, uint64_t *hash);
+void set_box2d_timers(bool on);
+bool box2d_timers_interposed();
 void drill_def_default(tp_drill_def &d, int preset);
 bool drills_run(const tp_drill_def &d, int64_t first, int n, float *attrs, int32_t *labels, float *heur,
                 int32_t *cycles, int32_t *ends, char *err, size_t en);
@@ -355,6 +357,19 @@ TP_API tp_status tp_bench_floor(const tp_params *p, int32_t cycles, uint64_t see
 TP_API tp_status tp_bench_floor_bare(const tp_params *p, int32_t cycles, uint64_t seed, double *seconds,
                                      uint64_t *hash) {
     return bench(tp::bench_floor_bare, p, cycles, seed, seconds, hash);
+}
+
+TP_API tp_status tp_box2d_timers(int32_t on, int32_t *interposed) {
+    if (on != 0 && on != 1) return TP_ERR_RANGE;
+    tp::set_box2d_timers(on != 0);
+    if (interposed) {
+        try {
+            *interposed = tp::box2d_timers_interposed() ? 1 : 0;
+        } catch (...) {
+            return TP_ERR_INTERNAL;
+        }
+    }
+    return TP_OK;
 }
 
 TP_API double tp_clock_seconds(void) { return tp::clock_seconds(); }

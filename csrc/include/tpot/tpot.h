@@ -29,7 +29,7 @@
 extern "C" {
 #endif
 
-#define TP_ABI_VERSION 5        /* bumped whenever a struct layout or a signature changes */
+#define TP_ABI_VERSION 6        /* bumped whenever a struct layout or a signature changes */
 #define TP_TEAM_SIZE 11         /* players per team; also m, the number of formation positions */
 #define TP_NUM_PLAYERS 22       /* players in a match */
 #define TP_MAX_TARGETS 16       /* most kick targets (actions) a team may have */
@@ -643,6 +643,13 @@ TP_API tp_status tp_bench_floor(const tp_params *params, int32_t cycles, uint64_
                                 uint64_t *hash);
 TP_API tp_status tp_bench_floor_bare(const tp_params *params, int32_t cycles, uint64_t seed, double *seconds,
                                      uint64_t *hash);
+/* Box2D's own profiling timers (b2Timer, the figures of b2World::GetProfile, which the core never reads),
+ * for the whole process: off (0, the default) or on (1; TP_ERR_RANGE otherwise). The core's definitions
+ * of b2Timer replace Box2D's where the dynamic linker lets a loading library's symbols stand in for a
+ * shared library's own (ELF interposition: Linux); off, they read no clock. *interposed (may be NULL) is
+ * set to 1 when Box2D's calls reach them, 0 when Box2D keeps its own timers (then the switch changes
+ * nothing). Games are the same either way; only their speed differs. */
+TP_API tp_status tp_box2d_timers(int32_t on, int32_t *interposed);
 /* Seconds of a monotonic clock, for benchmarks. */
 TP_API double tp_clock_seconds(void);
 
