@@ -37,13 +37,14 @@ struct WorldModel {
     // player seen without its velocity, or still for a few cycles): the prediction visits only these.
     uint32_t moving = 0;
     void note_moving(int j) { moving = (moving & ~(1u << j)) | (uint32_t(moves(player[j])) << j); }
-    static bool moves(const Estimate &e) {
+    static bool moves(const Estimate &e) { return (e.seen >= 0) & nonzero(e.vel); }
+    static bool nonzero(Vec2 v) {
         // A velocity is not zero where a component's bits, less the sign, are not all zero (as !(v == 0):
         // a NaN is not zero either); fewer instructions than two float compares of unordered results.
         uint32_t vx, vy;
-        std::memcpy(&vx, &e.vel.x, sizeof vx);
-        std::memcpy(&vy, &e.vel.y, sizeof vy);
-        return (e.seen >= 0) & (((vx | vy) << 1) != 0);
+        std::memcpy(&vx, &v.x, sizeof vx);
+        std::memcpy(&vy, &v.y, sizeof vy);
+        return ((vx | vy) << 1) != 0;
     }
 };
 
@@ -78,6 +79,13 @@ struct Brain {
     int answer = -1, answer_feature = 0;
     OpenRecord record;
     int search_sign = 0;     // sense of rotation while searching for the ball, 0 = not searching
+    // The face (body + neck, deg) at the last sight that missed the ball, and polar(1, face_deg): the
+    // same numbers again while the face has not turned (NaN: none yet).
+    float face_deg = __builtin_nanf("");
+    Vec2 face_dir;
+    // The same for the body's direction, polar(1, body_deg), as go_to last needed it.
+    float body_deg = __builtin_nanf("");
+    Vec2 body_dir;
 };
 
 struct TeamRuntime {
@@ -93,6 +101,12 @@ struct TeamRuntime {
     bool spots_kicking = false;
     unsigned spots_on_pitch = 0;
     Vec2 spots[TP_TEAM_SIZE];
+    // The formation points (TeamSheet::formation_point, team frame) of either half of the switching
+    // team's squeeze, made at init; formation_half is this cycle's, set by think(). Other kinds' two are
+    // the same. home_lo/home_hi: the box Players::home_position keeps an outfield player in.
+    Vec2 formation[2][TP_TEAM_SIZE];
+    int formation_half = 0;
+    Vec2 home_lo, home_hi;
 };
 
 // The kick a player makes toward a target (team frame), as the brain carries it out.
@@ -230,6 +244,9 @@ struct Players {
     float reach[kMaxPredict + 1] = {};     // distance a player covers from rest in k cycles of full dashes
     ReachTable reach_table;                // reach + the kickable area, indexed by distance (features.cpp)
     float geom[kMaxPredict + 1] = {};      // (1 - ball_decay^k) / (1 - ball_decay): a ball's travel per unit speed
+    // geom and reach at k = 7, 15, ..., 79, the last cycles of own_intercept's blocks of 8, side by side
+    // (two lanes of padding: copies of the last).
+    float geom_blk[12] = {}, reach_blk[12] = {};
     float conf_table[kConfTable] = {};
 
     float conf(int32_t seen) const {

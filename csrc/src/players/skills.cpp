@@ -43,13 +43,16 @@ int Players::own_intercept(int i, BallPath &path) const {
     const float d0 = dist(w.self_pos, w.ball.pos), speed = w.ball.vel.len();
     // The condition's right side grows with k, so the first k that passes it is the number of k that
     // fail. Counted without jumps (a binary search's jumps were mispredicted half the time): first the
-    // blocks of 8 cycles whose last cycle fails, then the cycles that fail in the block after them, 4
-    // at a time (lane by lane the same sums, in the same order).
+    // blocks of 8 cycles whose last cycle fails, then the cycles that fail in the block after them, both
+    // 4 at a time (lane by lane the same sums, in the same order).
     auto fails = [&](int k) { return int(!(d0 <= speed * geom[k] + reach[k] * pace + r)); };
     static_assert(kMaxPredict == 80, "the blocks of 8 below cover 0..79, then 80");
-    int blocks = 0;
-    for (int q = 0; q < 10; ++q) blocks += fails(8 * q + 7);
     const F4 d0s = splat4(d0), speeds = splat4(speed), paces = splat4(pace), rs = splat4(r);
+    int blocks = 0;
+    for (int q = 0; q < 12; q += 4) {   // the blocks' last cycles side by side (geom_blk, reach_blk)
+        const I4 pass = d0s <= speeds * load4(geom_blk + q) + load4(reach_blk + q) * paces + rs;
+        blocks += lanes_off(lane_bits(pass) | (q == 8 ? 0xcu : 0u));   // the two padding lanes: never off
+    }
     int lo = 8 * blocks;
     if (blocks == 10) {
         lo += fails(kMaxPredict);
@@ -107,18 +110,19 @@ Vec2 Players::home_position(int i) const {
     const TeamRuntime &T = team[t];
     const WorldModel &w = brain[i].wm;
     if (i == T.sheet.goalie_player) return to_field(t, Vec2(-pitch.half_len + 1.5f, 0));
-    Vec2 base = T.sheet.formation_point(f, now.cycle, P);
+    const Vec2 base = T.formation[T.formation_half][f];   // TeamSheet::formation_point now
     const bool sw = T.sheet.def.kind == TP_TEAM_SWITCHING;
     Vec2 b = w.ball.seen >= 0 ? to_team(t, w.ball.pos) : Vec2();
     Vec2 h(base.x + P.formation_shift_x * b.x, base.y + (sw ? 0.0f : P.formation_shift_y * b.y));
     // Outfield players do not retreat into their own goal area, nor wait on the opponents' goal line.
-    h.x = clampf(h.x, -pitch.half_len + P.penalty_area_length * 0.6f, pitch.half_len - P.penalty_area_length * 0.5f);
-    h.y = clampf(h.y, -pitch.half_wid + 1.0f, pitch.half_wid - 1.0f);
+    h.x = clampf(h.x, T.home_lo.x, T.home_hi.x);
+    h.y = clampf(h.y, T.home_lo.y, T.home_hi.y);
     return to_field(t, h);
 }
 
 tp_command Players::go_to(int i, Vec2 target, float tol, float power, bool face_ball) {
-    const WorldModel &w = brain[i].wm;
+    Brain &b = brain[i];
+    const WorldModel &w = b.wm;
     tp_command c{};
     Vec2 d = target - w.self_pos;
     float dd = d.len();
@@ -127,22 +131,39 @@ tp_command Players::go_to(int i, Vec2 target, float tol, float power, bool face_
         c.kind = TP_CMD_TURN;
         c.a = clampf(ang * (1.0f + P.inertia_moment * w.self_vel.len()), P.moment_min, P.moment_max);
     };
+    // Whether v lies surely within 0.1 deg less than lim of the body's direction (tan_lim = tan of
+    // that): its angle off the body, as norm_deg(angle_deg(v) - self_body) makes it (fast_atan2_deg is
+    // within 1e-3 deg), is then within lim, and need not be worked out. The body's direction is kept
+    // while the body has not turned (a dash does not turn it); anything in doubt (v zero, NaN) is not
+    // within.
+    auto surely_within = [&](Vec2 v, float tan_lim) {
+        if (!(w.self_body == b.body_deg)) {
+            b.body_deg = w.self_body;
+            b.body_dir = polar(1.0f, w.self_body);
+        }
+        const float along = v.dot(b.body_dir);
+        return along > 0.0f && std::fabs(b.body_dir.cross(v)) <= tan_lim * along;
+    };
     if (dd <= tol) {
         if (face_ball && w.ball.seen >= 0) {
-            float ang = norm_deg(angle_deg(w.ball.pos - w.self_pos) - w.self_body);
+            const Vec2 v = w.ball.pos - w.self_pos;
+            if (surely_within(v, 0.5750f)) return c;   // tan(29.9 deg)
+            float ang = norm_deg(angle_deg(v) - w.self_body);
             if (std::fabs(ang) > 30.0f) turn(ang);
         }
         return c;
     }
     // Turn when the target is off by more than the tolerance's angle, and never within 12 deg (the
     // tolerance's angle is needed only beyond those).
-    float ang = norm_deg(angle_deg(d) - w.self_body);
-    if (std::fabs(ang) > 12.0f && std::fabs(ang) > std::max(12.0f, fast_atan2_deg(tol, dd))) {
-        turn(ang);
-        return c;
+    if (!surely_within(d, 0.2107f)) {   // tan(11.9 deg)
+        float ang = norm_deg(angle_deg(d) - w.self_body);
+        if (std::fabs(ang) > 12.0f && std::fabs(ang) > std::max(12.0f, fast_atan2_deg(tol, dd))) {
+            turn(ang);
+            return c;
+        }
     }
     // Dash no harder than needed to arrive: the acceleration that covers the rest in one cycle.
-    float need = (dd - 0.5f * tol) / std::max(1e-4f, P.dash_power_rate * brain[i].body.effort);
+    float need = (dd - 0.5f * tol) / std::max(1e-4f, P.dash_power_rate * b.body.effort);
     c.kind = TP_CMD_DASH;
     c.a = clampf(std::min(power, need), 0.0f, P.power_max);
     return c;

@@ -276,6 +276,11 @@ bool Players::think(tp_command *cmd) {
         return true;
     }
     n_pending = 0;
+    // This cycle's half of the switching team's formation (TeamSheet::formation_point): home_position's.
+    for (TeamRuntime &T : team) {
+        const int interval = T.sheet.def.switch_interval_cycles > 0 ? T.sheet.def.switch_interval_cycles : P.half_cycles;
+        T.formation_half = T.sheet.def.kind == TP_TEAM_SWITCHING && (now.cycle / interval) % 2 != 0;
+    }
     for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
         if (!brain[i].on_pitch) continue;
         int kind = team[team_of(i)].sheet.def.kind;

@@ -20,6 +20,12 @@ void Players::init(const tp_match_def &d) {
             float x = T.sheet.def.formation[f][0] / (pitch.half_len / 52.5f);
             T.line[f] = (f == g) ? 0 : (x < -22 ? 1 : (x < 5 ? 2 : 3));
         }
+        // The formation of either half of the switching team's squeeze (cycle 0 and one interval on).
+        const int interval = T.sheet.def.switch_interval_cycles > 0 ? T.sheet.def.switch_interval_cycles : P.half_cycles;
+        for (int f = 0; f < TP_TEAM_SIZE; ++f)
+            for (int h = 0; h < 2; ++h) T.formation[h][f] = T.sheet.formation_point(f, h * interval, P);
+        T.home_lo = Vec2(-pitch.half_len + P.penalty_area_length * 0.6f, -pitch.half_wid + 1.0f);
+        T.home_hi = Vec2(pitch.half_len - P.penalty_area_length * 0.5f, pitch.half_wid - 1.0f);
     }
     // Distance covered from rest in k cycles of full dashes, at full effort, one cycle lost to a turn.
     {
@@ -45,6 +51,10 @@ void Players::init(const tp_match_def &d) {
             g += dk;
             dk *= P.ball_decay;
         }
+    }
+    for (int q = 0; q < 12; ++q) {
+        geom_blk[q] = geom[8 * std::min(q, 9) + 7];
+        reach_blk[q] = reach[8 * std::min(q, 9) + 7];
     }
     conf_table[0] = 1.0f;
     for (int a = 1; a < kConfTable; ++a) conf_table[a] = conf_table[a - 1] * P.wm_conf_decay;
@@ -78,21 +88,28 @@ void Players::predict_world_model(int i) {
         w.ball.pos += w.ball.vel;
         w.ball.vel *= P.ball_decay;
     }
-    // Only the estimates that move (WorldModel::moving); one that comes to rest leaves the set.
+    // Only the estimates that move (WorldModel::moving); one that comes to rest leaves the set. Coming to
+    // rest is a coin toss to the branch predictor: its velocity is zeroed by a mask of its bits.
     const float decay = P.player_decay;
-    for (uint32_t m = w.moving; m; m &= m - 1) {
+    uint32_t moving = w.moving;
+    for (uint32_t m = moving; m; m &= m - 1) {
         const int j = __builtin_ctz(m);
         Estimate &e = w.player[j];
         const float vx = e.vel.x * decay, vy = e.vel.y * decay;
         e.pos.x = e.pos.x + e.vel.x;
         e.pos.y = e.pos.y + e.vel.y;
-        if (vx * vx + vy * vy < 1e-4f) {   // below 1 cm per cycle: at rest
-            e.vel = Vec2();
-            w.moving &= ~(1u << j);
-        } else {
-            e.vel = Vec2(vx, vy);
-        }
+        const uint32_t rest = vx * vx + vy * vy < 1e-4f;   // below 1 cm per cycle: at rest
+        const uint32_t keep = rest - 1u;                   // all bits while moving, none at rest
+        uint32_t bx, by;
+        std::memcpy(&bx, &vx, sizeof bx);
+        std::memcpy(&by, &vy, sizeof by);
+        bx &= keep;
+        by &= keep;
+        std::memcpy(&e.vel.x, &bx, sizeof bx);
+        std::memcpy(&e.vel.y, &by, sizeof by);
+        moving &= ~(rest << j);
     }
+    w.moving = moving;
 }
 
 void Players::perceive(int i, const Sensation &s) {
@@ -226,7 +243,8 @@ int nearest_key(const TeamKeys &k, Vec2 p, uint32_t taken) {
 // sight (never-seen estimates come last, in index order); a player seen only by its nearness (no team):
 // after those, the nearest estimate of either team not yet updated, of the players on the pitch.
 void Players::apply_see(int i, const BodySense &body, const See &see) {
-    WorldModel &w = brain[i].wm;
+    Brain &br = brain[i];
+    WorldModel &w = br.wm;
     if (see.ball) {
         w.ball.pos = see.ball_seen.pos;
         if (see.ball_seen.has_vel) w.ball.vel = see.ball_seen.vel;
@@ -235,7 +253,12 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
     } else if (w.ball.seen >= 0) {
         const int vm = team[team_of(i)].sheet.def.view_mode;
         const float half = view.half_angle[vm];
-        const Vec2 fdir = polar(1.0f, body.body + body.neck);
+        const float face = body.body + body.neck;
+        if (!(face == br.face_deg)) {   // turned since (most sights come while it dashes or waits)
+            br.face_deg = face;
+            br.face_dir = polar(1.0f, face);
+        }
+        const Vec2 fdir = br.face_dir;
         const float c = view.cos_half[vm], c2 = c * c;
         const float near2 = P.visible_distance * P.visible_distance;
         const bool wide_cone = half > 90.0f, all_round = half >= 180.0f;
@@ -270,7 +293,8 @@ void Players::apply_see(int i, const BodySense &body, const See &see) {
         e.pos = s.pos;
         e.vel = s.vel;   // zero when not seen
         e.seen = cycle;
-        moving = (moving & ~(1u << entry)) | (uint32_t(WorldModel::moves(e)) << entry);
+        // WorldModel::moves(e), from the sight's own numbers (not read back from the estimate just written).
+        moving = (moving & ~(1u << entry)) | (uint32_t((cycle >= 0) & WorldModel::nonzero(s.vel)) << entry);
     }
     w.moving = moving;
     for (int k = 0; k < see.n_near; ++k) {
