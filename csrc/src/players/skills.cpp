@@ -260,10 +260,17 @@ bool Players::hard_kick_plan(int i, Vec2 u, float want, float best_now, float ef
     const float rate = P.power_max * P.kick_power_rate;
     float best = best_now + 0.1f;
     bool found = false;
+    // The 24 directions' cosines and sines once, not at every gap: polar(r, a) is r times them.
+    float cos_d[24], sin_d[24];
+    for (int d = 0; d < 24; ++d) {
+        const Vec2 u_d = polar(1.0f, body + 15.0f * float(d));
+        cos_d[d] = u_d.x;
+        sin_d[d] = u_d.y;
+    }
     for (int g = 0; g < 4; ++g) {
         const float r = body_r + 0.15f + room * float(g) / 3.0f;
         for (int d = 0; d < 24; ++d) {
-            const Vec2 Q = S1 + polar(r, body + 15.0f * float(d));
+            const Vec2 Q = S1 + Vec2(r * cos_d[d], r * sin_d[d]);   // polar(r, body + 15 d)
             const Vec2 v1 = Q - B;
             if ((v1 - Vb).len2() > eff_now * eff_now) continue;
             const float l1 = v1.len();

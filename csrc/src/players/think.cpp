@@ -4,6 +4,7 @@
 //
 // Everything here reads the player's own world model and body sense, and what the referee said.
 #include <algorithm>
+#include <cstring>
 
 #include "players.hpp"
 
@@ -25,6 +26,36 @@ struct LastTried {
     }
 };
 constexpr LastTried kLastTried;
+
+// GCC's and Clang's vector extension (as in features.cpp): each operator works lane by lane, IEEE float
+// as in scalar code; a comparison gives -1 (true) or 0 in each lane.
+typedef float F4 __attribute__((vector_size(16)));
+typedef int32_t I4 __attribute__((vector_size(16)));
+typedef float F2 __attribute__((vector_size(8)));
+
+// Bit k set where the estimate e[k] of a team (k < TP_TEAM_SIZE) lies within lim2 of p in squared
+// distance, dist2(e[k].pos, p) <= lim2, 4 estimates at a time (lane by lane the same operations): each
+// position loaded whole, four of them split into x and y lanes; the twelfth lane repeats the last one.
+unsigned within(const Estimate *e, Vec2 p, float lim2) {
+    static_assert(TP_TEAM_SIZE <= 12, "three vectors of 4 lanes hold a team");
+    const F4 px = {p.x, p.x, p.x, p.x}, py = {p.y, p.y, p.y, p.y}, l2 = {lim2, lim2, lim2, lim2};
+    unsigned bits = 0;
+    for (int v = 0; v < 3; ++v) {
+        F2 pos[4];
+        for (int l = 0; l < 4; ++l) std::memcpy(&pos[l], &e[std::min(4 * v + l, TP_TEAM_SIZE - 1)].pos, sizeof pos[l]);
+        const F4 p01 = __builtin_shufflevector(pos[0], pos[1], 0, 1, 2, 3);
+        const F4 p23 = __builtin_shufflevector(pos[2], pos[3], 0, 1, 2, 3);
+        const F4 dx = __builtin_shufflevector(p01, p23, 0, 2, 4, 6) - px;
+        const F4 dy = __builtin_shufflevector(p01, p23, 1, 3, 5, 7) - py;
+        const I4 in = dx * dx + dy * dy <= l2;
+#if defined(__SSE__)
+        bits |= unsigned(__builtin_ia32_movmskps(F4(in))) << (4 * v);
+#else
+        for (int l = 0; l < 4; ++l) bits |= unsigned(in[l] & 1) << (4 * v + l);
+#endif
+    }
+    return bits & ((1u << TP_TEAM_SIZE) - 1);
+}
 }  // namespace
 
 void Players::fill_decision(int i, tp_decision &d) {
@@ -206,12 +237,11 @@ void Players::think_player(int i, tp_command &cmd) {
         auto reaches = [&](Vec2 p, int k) { float lim = reach[k] + r; return dist2(p, path.at(k)) <= lim * lim; };
         if (fastest && kmax > 0) {   // (at kmax = 0 no cycle comes before it)
             // First the teammates who can make it by kmax at all, without a jump (most cannot: a jump on
-            // each was a coin toss to the branch predictor), then what else counts for those who can.
+            // each was a coin toss to the branch predictor) and 4 at a time, then what else counts for
+            // those who can.
             const Vec2 bk = path.at(kmax);
             const float lk = reach[kmax] + r;
-            unsigned can = 0;
-            for (int k = 0; k < TP_TEAM_SIZE; ++k)
-                can |= unsigned(dist2(w.player[t * TP_TEAM_SIZE + k].pos, bk) <= lk * lk) << k;
+            unsigned can = within(&w.player[t * TP_TEAM_SIZE], bk, lk * lk);
             can &= ~(1u << (i - t * TP_TEAM_SIZE));
             const int kicker = T.last_kicker - t * TP_TEAM_SIZE;   // its own pass is left to others
             if (now.cycle - T.last_kick_cycle < kChaseCooldown && kicker >= 0 && kicker < TP_TEAM_SIZE)
