@@ -7,9 +7,11 @@ its parameters are tables this module reads at load time, so the ctypes structur
 below are built from the library that was loaded and cannot disagree with it; the few structures needed
 to read the tables are declared here and checked against them. Every function is declared in one table,
 a line each, with an opaque pointer type for the match handle; a failed status becomes
-:class:`CoreError` carrying the C message. :class:`MatchHandle` owns one ``tp_match *`` and is the only
-way to call into it: it refuses use from a thread other than its owner's, and Python integers are
-range-checked before they reach a C integer (ctypes would wrap them silently).
+:class:`CoreError` carrying the C message (the decision loop's four calls, run, decide and the two
+queues, are bound a second time bare: handed ready ctypes arguments, their status checked in line).
+:class:`MatchHandle` owns one ``tp_match *`` and is the only way to call into it: it refuses use from a
+thread other than its owner's, and Python integers are range-checked before they reach a C integer
+(ctypes would wrap them silently).
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import ctypes
 import importlib.resources
 import operator
 import os
+import struct
 import sys
 import threading
 from ctypes import POINTER, c_char_p, c_double, c_float, c_int16, c_int32, c_int64, c_size_t, c_uint64, c_void_p
@@ -325,6 +328,23 @@ DECISION_DTYPE = np.dtype(Decision)
 PASS_NODE_DTYPE = np.dtype(PassModelNode)
 
 
+def _row_struct(dtype: np.dtype) -> struct.Struct:
+    """The struct layout of a record made of int32 and float32 scalars only: unpacking it gives the tuple
+    that ``records.tolist()`` gives (the same ints, each float32 widened exactly), without numpy's
+    per-field scalars."""
+    codes, at = [], 0
+    for name in dtype.names:
+        field_dtype, offset = dtype.fields[name][:2]
+        if field_dtype.base not in (np.dtype(np.int32), np.dtype(np.float32)) or field_dtype.shape:
+            raise TypeError(f"record field {name} is not an int32 or float32 scalar")
+        codes.append("x" * (offset - at) + ("i" if field_dtype == np.int32 else "f"))
+        at = offset + 4
+    return struct.Struct("=" + "".join(codes) + "x" * (dtype.itemsize - at))
+
+
+OUTCOME_ROW = _row_struct(OUTCOME_DTYPE)       # a tp_outcome as a tuple in its field order
+
+
 # ---- the functions ------------------------------------------------------------------------------
 
 class tp_match(ctypes.Structure):
@@ -482,10 +502,22 @@ def int32_array(values, name: str, buf: np.ndarray, n: int) -> None:
 # ---- the match handle ---------------------------------------------------------------------------
 
 _get_ident = threading.get_ident
-_run = lib.tp_match_run
-_decide = lib.tp_match_decide
-_outcomes = lib.tp_match_outcomes
-_events = lib.tp_match_events
+
+
+def _bare(name: str):
+    """A second function object for one of the table's per-decision calls, without argtypes or errcheck:
+    the handle hands it ready ctypes objects, made once, and checks the status itself (_check_match). Each
+    argument converted through argtypes and the errcheck callback cost about a microsecond a call between
+    them (2.4 -> 1.1 us for tp_match_outcomes, at ~1,100 such calls a learning game)."""
+    f = lib[name]                   # indexing makes a new function object; lib.NAME keeps its declaration
+    f.restype = _status
+    return f
+
+
+_run, _decide = _bare("tp_match_run"), _bare("tp_match_decide")
+_outcomes, _events = _bare("tp_match_outcomes"), _bare("tp_match_events")
+_QUEUES = {"events": (_events, EVENT_DTYPE), "outcomes": (_outcomes, OUTCOME_DTYPE)}    # what MatchHandle._take drains
+_COUNTS = tuple(c_int32(n) for n in range(NUM_PLAYERS + 1))     # decide's n, made once
 
 
 class MatchHandle:
@@ -509,10 +541,10 @@ class MatchHandle:
         self._info_ref = ctypes.byref(self.info)
         self.actions = np.zeros(NUM_PLAYERS, np.int32)          # decide's answers, filled by the caller
         self.features = np.zeros(NUM_PLAYERS, np.int32)
-        self._answers = (self.actions.ctypes.data, self.features.ctypes.data)
+        self._answers = (c_void_p(self.actions.ctypes.data), c_void_p(self.features.ctypes.data))
         self._n, self._total = c_int32(), c_int32()
         self._n_ref = ctypes.byref(self._n)
-        self._buffers = {}                                      # (dtype, capacity) -> (buffer, its address)
+        self._buffers = {}    # (queue, capacity) -> (buffer, its address, the capacity, a memoryview of its bytes)
 
     def __del__(self):
         ptr = getattr(self, "ptr", None)
@@ -559,60 +591,72 @@ class MatchHandle:
             self._foreign()
         if max_cycles.__class__ is not int or not INT32_MIN <= max_cycles <= INT32_MAX:
             max_cycles = check_int(max_cycles, "max_cycles")
-        _run(self.ptr, max_cycles, self._info_ref)
+        status = _run(self.ptr, c_int32(max_cycles), self._info_ref)
+        if status:
+            _check_match(status, _run, (self.ptr,))
         return self.info
 
     def decide(self, n: int) -> None:
         """Answers the n pending decisions with actions[:n] and features[:n]."""
         if _get_ident() != self.owner:
             self._foreign()
-        _decide(self.ptr, n, *self._answers)
+        actions, features = self._answers
+        status = _decide(self.ptr, _COUNTS[n] if 0 <= n <= NUM_PLAYERS else c_int32(check_int(n, "n")), actions,
+                         features)
+        if status:
+            _check_match(status, _decide, (self.ptr,))
 
     def pass_attrs(self, k, out: np.ndarray) -> None:
         if _get_ident() != self.owner:
             self._foreign()
         lib.tp_match_pass_attrs(self.ptr, check_int(k, "k"), out.ctypes.data, out.size)
 
-    def _take(self, call, dtype, capacity) -> tuple[np.ndarray, int]:
-        """One call of a queue-draining function into this handle's buffer of (dtype, capacity), made once:
-        (the buffer, how many records the call wrote to its front)."""
+    def _take(self, queue: str, capacity) -> tuple[np.ndarray, int, memoryview]:
+        """One call of a queue's draining function (_QUEUES) into this handle's buffer of that capacity, made
+        once: (the buffer, how many records the call wrote to its front, the buffer's bytes)."""
         if _get_ident() != self.owner:
             self._foreign()
         if capacity.__class__ is not int or not 1 <= capacity <= 1 << 20:
             capacity = check_int(capacity, "capacity", 1, 1 << 20)
-        key = (dtype, capacity)
-        if key not in self._buffers:
+        call, dtype = _QUEUES[queue]
+        key = (queue, capacity)
+        entry = self._buffers.get(key)
+        if entry is None:
             buf = np.zeros(capacity, dtype)
-            self._buffers[key] = (buf, buf.ctypes.data)
-        buf, addr = self._buffers[key]
-        call(self.ptr, addr, capacity, self._n_ref)
-        return buf, self._n.value
+            entry = self._buffers[key] = (buf, c_void_p(buf.ctypes.data), c_int32(capacity),
+                                          memoryview(buf.view(np.uint8)))
+        buf, addr, capacity_arg, data = entry
+        status = call(self.ptr, addr, capacity_arg, self._n_ref)
+        if status:
+            _check_match(status, call, (self.ptr,))
+        return buf, self._n.value, data
 
-    def _drain(self, call, dtype, capacity) -> np.ndarray:
+    def _drain(self, queue: str, capacity) -> np.ndarray:
         """Everything queued, in chunks of capacity, as one new array."""
-        buf, n = self._take(call, dtype, capacity)
+        buf, n, _ = self._take(queue, capacity)
         if n < capacity:
             return buf[:n].copy()
         chunks = [buf.copy()]
         while n == capacity:
-            buf, n = self._take(call, dtype, capacity)
+            buf, n, _ = self._take(queue, capacity)
             chunks.append(buf[:n].copy())
         return np.concatenate(chunks)
 
     def events(self, capacity) -> np.ndarray:
-        return self._drain(_events, EVENT_DTYPE, capacity)
+        return self._drain("events", capacity)
 
     def outcomes(self, capacity) -> np.ndarray:
-        return self._drain(_outcomes, OUTCOME_DTYPE, capacity)
+        return self._drain("outcomes", capacity)
 
     def outcome_rows(self, capacity) -> list[tuple]:
         """Everything queued as plain tuples in tp_outcome's field order (no structured array is built: copying
-        one costs microseconds per record)."""
-        buf, n = self._take(_outcomes, OUTCOME_DTYPE, capacity)
-        rows = buf[:n].tolist()
+        one costs microseconds per record; so does a structured tolist(), which makes a numpy scalar per field)."""
+        size = OUTCOME_ROW.size
+        _, n, data = self._take("outcomes", capacity)
+        rows = list(OUTCOME_ROW.iter_unpack(data[:n * size]))
         while n == capacity:
-            buf, n = self._take(_outcomes, OUTCOME_DTYPE, capacity)
-            rows += buf[:n].tolist()
+            _, n, data = self._take("outcomes", capacity)
+            rows += OUTCOME_ROW.iter_unpack(data[:n * size])
         return rows
 
     def counters(self):
