@@ -141,8 +141,28 @@ class Stats:
             getattr(self, k)[...] = 0
 
 
+class _Viewed:
+    """An attribute whose memory the learner's flat views read (q, visits, stats; see TPOTLearner._flat):
+    setting it drops the views, and the next decision or update binds them again. A decision then only
+    asks whether it has views, not whether each array is still the one they were made of."""
+
+    def __set_name__(self, owner, name):
+        self.key = "_" + name
+
+    def __get__(self, obj, owner=None):
+        return self if obj is None else obj.__dict__[self.key]
+
+    def __set__(self, obj, value):
+        obj.__dict__[self.key] = value
+        obj._bound = None
+
+
 class TPOTLearner:
     """The Q-table of one team: q[P(s), a, e(s, a)], with its counters and action selection."""
+
+    q = _Viewed()          # [P(s), a, e(s, a)] float64
+    visits = _Viewed()     # updates of each cell of q
+    stats = _Viewed()      # the learning counters (Stats)
 
     def __init__(self, config: LearnerConfig, seed: int | None = None):
         self.config = config
@@ -168,14 +188,14 @@ class TPOTLearner:
     def _flat(self) -> tuple:
         """Flat memoryviews of q, visits and the counters (the same memory as the arrays): a decision reads
         and counts at plain-Python speed, where indexing the arrays costs a numpy scalar per access. Bound
-        again whenever an array was replaced (``learner.stats = Stats.from_json(...)``)."""
-        st, q, visits = self.stats, self.q, self.visits
-        bound = self._bound
-        if bound is None or bound[0] is not st or bound[1] is not q or bound[2] is not visits:
-            bound = self._bound = (st, q, visits, *(_flat_view(a) for a in (
-                q, visits, st.decisions, st.reinforcements, st.all_filtered, st.available, st.chosen, st.chosen_empty,
-                st.filtered)))
-        return bound
+        again after an array was replaced (``learner.stats = Stats.from_json(...)``: _Viewed drops them);
+        a decision asks ``self._bound or self._flat()``."""
+        if self._bound is None:
+            st = self.stats
+            self._bound = tuple(_flat_view(a) for a in (
+                self.q, self.visits, st.decisions, st.reinforcements, st.all_filtered, st.available, st.chosen,
+                st.chosen_empty, st.filtered))
+        return self._bound
 
     def _epsilon(self) -> float:
         """exploration_value(), worked out once per game clock (it is asked at every decision)."""
@@ -192,7 +212,7 @@ class TPOTLearner:
             raise IndexError(f"partition {partition} is outside 0..{c.n_partitions - 1}")
         if min(features) < 0:      # (a value beyond U raises IndexError at in_w)
             raise ValueError(f"feature values must lie in U = 0..{n_values - 1}, got {list(features)}")
-        _, _, _, q, _, decisions, _, all_filtered, available, chosen, chosen_empty, filtered = self._flat()
+        q, _, decisions, _, all_filtered, available, chosen, chosen_empty, filtered = self._bound or self._flat()
         in_w = self._in_w
         decisions[partition] += 1
         row = partition * n        # the counters' row of P(s); q's cell (P(s), a, e) is (row + a) * |U| + e
@@ -245,7 +265,7 @@ class TPOTLearner:
         if not (0 <= partition < c.n_partitions and 0 <= action < c.n_actions and 0 <= feature_value < c.n_values):
             raise IndexError(f"(partition, action, feature value) = ({partition}, {action}, {feature_value}) is "
                              f"outside the table's {c.n_partitions} x {c.n_actions} x {c.n_values}")
-        _, _, _, q, visits, _, reinforcements, *_ = self._flat()
+        q, visits, _, reinforcements, *_ = self._bound or self._flat()
         i = (partition * c.n_actions + action) * c.n_values + feature_value
         q[i] += c.alpha * (reward - q[i])
         visits[i] += 1
