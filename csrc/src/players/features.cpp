@@ -88,8 +88,9 @@ struct KickLine {
 constexpr int kLanes = 4;
 typedef float Lanes __attribute__((vector_size(kLanes * sizeof(float))));
 struct BallLanes {
-    float s[kMaxPredict + 1][kLanes];        // m: distance along the line after k cycles, k = 0..kMaxPredict
-                                             // (kick in the first cycle)
+    float s[kMaxPredict + kLanes][kLanes];   // m: distance along the line after k cycles, k = 0..kMaxPredict
+                                             // (kick in the first cycle); the rows past kMaxPredict go on
+                                             // with the run, for searches kLanes cycles at a time
     float gap_min[kMaxPredict + 1][kLanes];  // min over j <= k of s[j] - reach[j]: how far behind the ball a
                                              // chasing player has fallen, at best
 };
@@ -144,6 +145,11 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
             s += v;
             v *= d;
         }
+        for (int k = kMaxPredict + 1; k < kMaxPredict + kLanes; ++k) {
+            std::memcpy(q.s[k], &s, sizeof s);
+            s += v;
+            v *= d;
+        }
     }
     for (int a = 0; a < n; ++a) {
         // Where the line leaves the pitch, as a distance along it from B.
@@ -171,38 +177,70 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
     }
 }
 
-// The first cycle at which a fresh player at along-line position a and offset h from the line (from the
-// ball) can be within radius of the running ball, kNever if not while it is on the pitch. reach[k] is
-// the distance a player covers in k cycles (one lost to turning), the same table the brains use.
-float intercept_cycle(const ReachTable &rt, const BallRun &r, float a, float h) {
+// GCC's and Clang's vector extension (as above): a comparison gives -1 (true) or 0 in each lane.
+typedef int32_t LaneInts __attribute__((vector_size(kLanes * sizeof(int32_t))));
+static_assert(sizeof(ReachTable::lim) / sizeof(float) >= kMaxPredict + kLanes, "lim[] is read kLanes cycles at a time");
+// Bit l set where lane l of a comparison is true.
+unsigned lane_bits(LaneInts m) {
+#if defined(__SSE__)
+    return unsigned(__builtin_ia32_movmskps(Lanes(m)));
+#else
+    return unsigned((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
+#endif
+}
+
+// For n players at along-line positions a[p] and offsets h[p] from the line (from the ball), the first
+// cycle at which a fresh player can be within radius of the running ball, kNever if not while it is on
+// the pitch, into icpt[p]. reach[k] is the distance a player covers in k cycles (one lost to turning), the
+// same table the brains use.
+void intercept_cycles(const ReachTable &rt, const BallRun &r, const float *as, const float *hs, int n, float *icpt) {
     const float radius = rt.radius;
-    // Two bounds on k cut the search short. Both reach[k] and s[k] + reach[k] grow with k, and a player
-    // needs reach[k] + radius >= h (its offset) and s[k] + reach[k] + radius >= a (to meet a ball that has
-    // not passed it yet): the first k that meets both (or k_end + 1) is where the search starts. The
-    // first bound is the reach table's; the second, when the first does not already meet it, a binary
-    // search from there.
-    int lo = std::min(rt.first_within(h), r.k_end + 1);
-    if (lo <= r.k_end && !(r.s(lo) + rt.reach[lo] + radius >= a))
-        lo = first_true(lo + 1, r.k_end + 1, [&](int k) { return r.s(k) + rt.reach[k] + radius >= a; });
-    // A player the ball has passed must catch up with it first: it needs s[k] - reach[k] <= a + radius
-    // (give or take the rounding of the test below: the margin), and gap_min[], which never grows, finds
-    // the first cycle that allows it. Nothing before it meets the ball.
-    const float catch_up = a + radius + r.margin + 1e-4f * std::fabs(a);
-    if (catch_up < 0) lo = first_true(lo, r.k_end + 1, [&](int k) { return r.gap_min(k) <= catch_up; });
-    const float h2 = h * h;
-    int k = lo;
-    for (; k <= r.k_end; ++k) {
-        float ds = r.s(k) - a, lim = rt.lim[k];
-        if (ds * ds + h2 <= lim * lim) break;
+    const LaneInts step = {0, 1, 2, 3};
+    for (int p = 0; p < n; ++p) {
+        const float a = as[p], h = hs[p];
+        // Two bounds on k cut the search short. Both reach[k] and s[k] + reach[k] grow with k, and a
+        // player needs reach[k] + radius >= h (its offset) and s[k] + reach[k] + radius >= a (to meet a
+        // ball that has not passed it yet): the first k that meets both (or k_end + 1) is where the search
+        // starts. The first bound is the reach table's; the second, when the first does not already meet
+        // it, a binary search from there.
+        int lo = std::min(rt.first_within(h), r.k_end + 1);
+        if (lo <= r.k_end && !(r.s(lo) + rt.reach[lo] + radius >= a))
+            lo = first_true(lo + 1, r.k_end + 1, [&](int k) { return r.s(k) + rt.reach[k] + radius >= a; });
+        // A player the ball has passed must catch up with it first: it needs s[k] - reach[k] <= a + radius
+        // (give or take the rounding of the test below: the margin), and gap_min[], which never grows,
+        // finds the first cycle that allows it. Nothing before it meets the ball.
+        const float catch_up = a + radius + r.margin + 1e-4f * std::fabs(a);
+        if (catch_up < 0) lo = first_true(lo, r.k_end + 1, [&](int k) { return r.gap_min(k) <= catch_up; });
+        // The first cycle from lo at which it is there, kLanes cycles at a time (lane by lane the same
+        // test, in the same order, as one cycle at a time; cycles past k_end are masked off, and the
+        // tables they read are padded for it).
+        const Lanes h2 = Lanes{} + h * h, av = Lanes{} + a;
+        int k = lo;
+        unsigned there = 0;
+        for (; k <= r.k_end; k += kLanes) {
+            const Lanes sk = {r.s(k), r.s(k + 1), r.s(k + 2), r.s(k + 3)};
+            Lanes lim;
+            std::memcpy(&lim, rt.lim + k, sizeof lim);
+            const Lanes ds = sk - av;
+            there = lane_bits((ds * ds + h2 <= lim * lim) & (step + k <= r.k_end));
+            if (there) break;
+        }
+        float c = kNever;
+        if (there) {
+            k += __builtin_ctz(there);
+            // And a player behind the ball needs reach[j] - s[j] >= -a - radius at some j >= k to come:
+            // the search gives up at the first cycle after which no j allows that. Such a j is nearly
+            // always k itself (meeting the ball needs it but for rounding), so it is looked for only
+            // here, from k on.
+            const float behind = -a - radius;
+            for (int j = k; j <= r.k_end; ++j)
+                if (rt.reach[j] - r.s(j) >= behind) {
+                    c = float(k);
+                    break;
+                }
+        }
+        icpt[p] = c;
     }
-    if (k > r.k_end) return kNever;
-    // And a player behind the ball needs reach[j] - s[j] >= -a - radius at some j >= k to come: the
-    // search gives up at the first cycle after which no j allows that. Such a j is nearly always k itself
-    // (meeting the ball needs it but for rounding), so it is looked for only here, from k on.
-    const float behind = -a - radius;
-    for (int j = k; j <= r.k_end; ++j)
-        if (rt.reach[j] - r.s(j) >= behind) return float(k);
-    return kNever;
 }
 
 // b where c is false, a where it is true, chosen by bits: a select the compiler keeps as one (it would
@@ -361,10 +399,17 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         }
         atan2_deg_offsets(G.off, G.s, G.ang_k, nk);      // [0, 180]: the angle at B between the line and the player
         atan2_deg_offsets(G.off, G.to_t, G.ang_t, nk);   // the same at T, from the line's back toward B
-        for (int k = 0; k < nk; ++k)
-            G.icpt[k] = q.kick.shot ? intercept_cycle(rt, rn, kn.rx[k] * ua.x + kn.ry[k] * ua.y,
-                                                      std::fabs(kn.rx[k] * ua.y - kn.ry[k] * ua.x))
-                                    : intercept_cycle(rt, rn, G.s[k], G.off[k]);
+        if (q.kick.shot) {
+            // A shot's ball runs along its own line (to the aim point), not toward T.
+            float sa[TP_NUM_PLAYERS], ha[TP_NUM_PLAYERS];
+            for (int k = 0; k < nk; ++k) {
+                sa[k] = kn.rx[k] * ua.x + kn.ry[k] * ua.y;
+                ha[k] = std::fabs(kn.rx[k] * ua.y - kn.ry[k] * ua.x);
+            }
+            intercept_cycles(rt, rn, sa, ha, nk, G.icpt);
+        } else {
+            intercept_cycles(rt, rn, G.s, G.off, nk, G.icpt);
+        }
         int order[TP_NUM_PLAYERS];
         order_by_interception(G, kn, 0, no, order);
         order_by_interception(G, kn, no, nk, order + no);

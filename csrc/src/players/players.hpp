@@ -145,7 +145,8 @@ constexpr int kReachBuckets = 64;
 struct ReachTable {
     float reach[kMaxPredict + 1] = {};   // Players::reach, copied (so that a copy of Players is whole)
     float radius = 0;                // m
-    float lim[kMaxPredict + 1] = {};     // reach[k] + radius (never decreases)
+    float lim[kMaxPredict + 4] = {};     // reach[k] + radius (never decreases); 3 more, lim[kMaxPredict] again,
+                                         // for the searches 4 cycles at a time that read past it (features.cpp)
     float per_bucket = 0;            // buckets per m: lim[kMaxPredict] / kReachBuckets m each (~1.3 m)
     uint8_t first[kReachBuckets + 1] = {};   // the first k with lim[k] >= (bucket b's lower end), kMaxPredict + 1 if none
     void init(const float *reach_k, float radius_m) {
@@ -154,6 +155,7 @@ struct ReachTable {
             reach[k] = reach_k[k];
             lim[k] = reach[k] + radius;
         }
+        for (int k = kMaxPredict + 1; k < kMaxPredict + 4; ++k) lim[k] = lim[kMaxPredict];
         const float bucket = std::max(lim[kMaxPredict], 1e-3f) / kReachBuckets;
         per_bucket = 1.0f / bucket;
         int k = 0;
