@@ -4,6 +4,9 @@
 // All of it is computed from the kicker's own world model, in its team frame.
 #include <algorithm>
 #include <limits>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 #include "players.hpp"
 
@@ -189,13 +192,18 @@ unsigned lane_bits(LaneInts m) {
 #endif
 }
 
+// A count held in lanes, as a float (a whole number: the same as the float sum of ones).
+float lane_sum(LaneInts c) { return float(c[0] + c[1] + c[2] + c[3]); }
+
+static_assert(kLanes == 4, "step and lane_sum below spell out 4 lanes");
+const LaneInts step = {0, 1, 2, 3};   // lane l: l
+
 // For n players at along-line positions a[p] and offsets h[p] from the line (from the ball), the first
 // cycle at which a fresh player can be within radius of the running ball, kNever if not while it is on
 // the pitch, into icpt[p]. reach[k] is the distance a player covers in k cycles (one lost to turning), the
 // same table the brains use.
 void intercept_cycles(const ReachTable &rt, const BallRun &r, const float *as, const float *hs, int n, float *icpt) {
     const float radius = rt.radius;
-    const LaneInts step = {0, 1, 2, 3};
     for (int p = 0; p < n; ++p) {
         const float a = as[p], h = hs[p];
         // Two bounds on k cut the search short. Both reach[k] and s[k] + reach[k] grow with k, and a
@@ -274,17 +282,20 @@ void atan2_deg_offsets(const float *y, const float *x, float *out, int n) {
 // Everyone the kicker knows about, relative to the ball (B) in its team frame: the opponents at
 // [0, no), then the teammates at [no, no + nm), each in shirt order; one array a quantity, so that the
 // geometry of a kick line is worked out for all of them in loops the compiler vectorizes.
+// The arrays read kLanes players at a time (the counts, the records) are padded to whole lanes, the
+// padding zeroed (what it gives is masked off or never read).
+constexpr int kPlayerLanes = (TP_NUM_PLAYERS + kLanes - 1) / kLanes * kLanes;
 struct Known {
     float rx[TP_NUM_PLAYERS], ry[TP_NUM_PLAYERS];   // m: position - B
-    float dk[TP_NUM_PLAYERS];                        // m: distance to B
-    float c[TP_NUM_PLAYERS];                         // confidence of the estimate
+    float dk[kPlayerLanes];                          // m: distance to B
+    float c[kPlayerLanes];                           // confidence of the estimate
     int no = 0, nm = 0;
 };
 
 // The known players' geometry with respect to one kick line, indexed as in Known (m; the angles in deg).
 struct Geometry {
-    float s[TP_NUM_PLAYERS], off[TP_NUM_PLAYERS], to_t[TP_NUM_PLAYERS], dt[TP_NUM_PLAYERS];
-    float ang_k[TP_NUM_PLAYERS], ang_t[TP_NUM_PLAYERS], seg[TP_NUM_PLAYERS], icpt[TP_NUM_PLAYERS];
+    float s[kPlayerLanes], off[kPlayerLanes], to_t[TP_NUM_PLAYERS], dt[kPlayerLanes];
+    float ang_k[kPlayerLanes], ang_t[kPlayerLanes], seg[kPlayerLanes], icpt[kPlayerLanes];
 };
 
 // Known players k0..k1-1 in the order of who gets to the ball first (ties: the nearer first, then shirt
@@ -361,6 +372,7 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         }
     }
     const int no = kn.no, nm = kn.nm, nk = no + nm;
+    for (int k = nk; k % kLanes != 0; ++k) kn.dk[k] = kn.c[k] = 0;
     // The kick skill's power factor of the ball's place relative to the body (the server's kick model).
     const float eff = P.power_max * P.kick_power_rate * kick_power_factor(P, B - S, body_team);
 
@@ -397,6 +409,7 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
             G.s[k] = s; G.off[k] = off; G.to_t[k] = to_t; G.dt[k] = dt;
             G.seg[k] = s < 0 ? kn.dk[k] : (s > L ? dt : off);
         }
+        for (int k = nk; k % kLanes != 0; ++k) G.s[k] = G.off[k] = G.dt[k] = G.ang_k[k] = G.ang_t[k] = G.seg[k] = G.icpt[k] = 0;
         atan2_deg_offsets(G.off, G.s, G.ang_k, nk);      // [0, 180]: the angle at B between the line and the player
         atan2_deg_offsets(G.off, G.to_t, G.ang_t, nk);   // the same at T, from the line's back toward B
         if (q.kick.shot) {
@@ -424,30 +437,53 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         g[12] = float(no); g[13] = float(nm);
         g[14] = pitch.half_wid - std::fabs(T.y); g[15] = pitch.half_len - std::fabs(T.x);
 
-        auto block = [&](float *b, int k) {
-            if (k < 0) {
-                const float sentinel[8] = {150, 180, 150, 180, 150, -100, kNever, 0};
-                std::memcpy(b, sentinel, sizeof sentinel);
-                return;
+        // Each known player's 8 as one record, then a block is a copy of it. The records are made 4 players
+        // at a time by two 4 x 4 transposes of the quantities' lanes.
+        float rec[kPlayerLanes][8];
+        const float *quantity[8] = {kn.dk, G.ang_k, G.dt, G.ang_t, G.seg, G.s, G.icpt, kn.c};
+        int j = 0;
+#if defined(__SSE__)
+        for (; j < nk; j += 4) {
+            for (int half = 0; half < 2; ++half) {
+                __m128 r0 = _mm_loadu_ps(quantity[4 * half] + j), r1 = _mm_loadu_ps(quantity[4 * half + 1] + j);
+                __m128 r2 = _mm_loadu_ps(quantity[4 * half + 2] + j), r3 = _mm_loadu_ps(quantity[4 * half + 3] + j);
+                _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+                _mm_storeu_ps(rec[j] + 4 * half, r0);
+                _mm_storeu_ps(rec[j + 1] + 4 * half, r1);
+                _mm_storeu_ps(rec[j + 2] + 4 * half, r2);
+                _mm_storeu_ps(rec[j + 3] + 4 * half, r3);
             }
-            b[0] = kn.dk[k]; b[1] = G.ang_k[k]; b[2] = G.dt[k]; b[3] = G.ang_t[k]; b[4] = G.seg[k]; b[5] = G.s[k];
-            b[6] = G.icpt[k]; b[7] = kn.c[k];
-        };
-        for (int k = 0; k < TP_TEAM_SIZE; ++k) block(g + 16 + 8 * k, k < no ? order[k] : -1);
-        for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) block(g + 104 + 8 * k, k < nm ? order[no + k] : -1);
+        }
+#endif
+        for (; j < nk; ++j)
+            for (int f = 0; f < 8; ++f) rec[j][f] = quantity[f][j];
+        const float sentinel[8] = {150, 180, 150, 180, 150, -100, kNever, 0};
+        for (int k = 0; k < no; ++k) std::memcpy(g + 16 + 8 * k, rec[order[k]], sizeof sentinel);
+        for (int k = no; k < TP_TEAM_SIZE; ++k) std::memcpy(g + 16 + 8 * k, sentinel, sizeof sentinel);
+        for (int k = 0; k < nm; ++k) std::memcpy(g + 104 + 8 * k, rec[order[no + k]], sizeof sentinel);
+        for (int k = nm; k < TP_TEAM_SIZE - 1; ++k) std::memcpy(g + 104 + 8 * k, sentinel, sizeof sentinel);
 
         // Counts over the known players, in whole numbers (the same in any order), and the opponents'
         // nearest approach to the kick segment.
-        int cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}};
-        float min_seg_opp = 150.0f;
-        for (int k = 0; k < nk; ++k) {
-            const float s = G.s[k], off = G.off[k], dt = G.dt[k];
-            const bool ahead = s > 0 && s < L + 5.0f, opp = k < no;
-            for (int c = 0; c < 3; ++c) cone_opp[c] += int(opp && ahead && off <= s * tan_cone[c]);
-            cone_mate += int(!opp && ahead && off <= s * tan_cone[1]);
-            near_t[opp ? 0 : 1][0] += int(dt <= 5.0f);
-            near_t[opp ? 0 : 1][1] += int(dt <= 10.0f);
+        // nearest approach to the kick segment. The counts take kLanes players at a time in SIMD lanes
+        // (lane by lane the same float tests), each true test subtracting -1.
+        LaneInts cone_opp[3] = {}, cone_mate = {}, near_t[2][2] = {};
+        const float ahead_max = L + 5.0f;
+        for (int k = 0; k < nk; k += kLanes) {
+            Lanes s, off, dt;
+            std::memcpy(&s, G.s + k, sizeof s);
+            std::memcpy(&off, G.off + k, sizeof off);
+            std::memcpy(&dt, G.dt + k, sizeof dt);
+            const LaneInts index = step + k, known = index < nk, opp = index < no, mate = known & ~opp;
+            const LaneInts ahead = (s > 0) & (s < ahead_max);
+            for (int c = 0; c < 3; ++c) cone_opp[c] -= opp & ahead & (off <= s * tan_cone[c]);
+            cone_mate -= mate & ahead & (off <= s * tan_cone[1]);
+            near_t[0][0] -= opp & (dt <= 5.0f);
+            near_t[0][1] -= opp & (dt <= 10.0f);
+            near_t[1][0] -= mate & (dt <= 5.0f);
+            near_t[1][1] -= mate & (dt <= 10.0f);
         }
+        float min_seg_opp = 150.0f;
         for (int k = 0; k < no; ++k) min_seg_opp = std::min(min_seg_opp, G.seg[k]);
 
         // The kick skill's cost: the kicks at the power factor above, and one extra kick when the line from
@@ -456,23 +492,28 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         const float kicks = (eff > 1e-6f ? std::ceil(q.kick.speed / eff - 1e-4f) : 10.0f) + (through_body ? 1.0f : 0.0f);
 
         const float t_opp = no > 0 ? G.icpt[order[0]] : kNever, t_mate = nm > 0 ? G.icpt[order[no]] : kNever;
-        float opp_before_target = 0, mates_before_opp = 0;
-        for (int k = 0; k < no; ++k) opp_before_target += G.icpt[k] < rn.t_target ? 1.0f : 0.0f;
-        for (int k = no; k < nk; ++k) mates_before_opp += G.icpt[k] < t_opp ? 1.0f : 0.0f;
+        LaneInts opp_before_target = {}, mates_before_opp = {};
+        for (int k = 0; k < nk; k += kLanes) {
+            Lanes icpt;
+            std::memcpy(&icpt, G.icpt + k, sizeof icpt);
+            const LaneInts index = step + k, opp = index < no, mate = (index < nk) & ~opp;
+            opp_before_target -= opp & (icpt < rn.t_target);
+            mates_before_opp -= mate & (icpt < t_opp);
+        }
 
         float *c = g + 184;
-        *c++ = float(cone_opp[0]); *c++ = float(cone_opp[1]); *c++ = float(cone_opp[2]);
-        *c++ = float(cone_mate);
-        *c++ = float(near_t[0][0]); *c++ = float(near_t[0][1]);
-        *c++ = float(near_t[1][0]); *c++ = float(near_t[1][1]);
+        *c++ = lane_sum(cone_opp[0]); *c++ = lane_sum(cone_opp[1]); *c++ = lane_sum(cone_opp[2]);
+        *c++ = lane_sum(cone_mate);
+        *c++ = lane_sum(near_t[0][0]); *c++ = lane_sum(near_t[0][1]);
+        *c++ = lane_sum(near_t[1][0]); *c++ = lane_sum(near_t[1][1]);
         *c++ = min_seg_opp;
         *c++ = q.kick.speed;
         *c++ = kicks;
         *c++ = rn.t_target;
         *c++ = rn.t_out;
         *c++ = t_opp - std::min(t_mate, rn.t_target);
-        *c++ = opp_before_target;
-        *c++ = mates_before_opp;
+        *c++ = lane_sum(opp_before_target);
+        *c++ = lane_sum(mates_before_opp);
     }
 }
 

@@ -7,6 +7,7 @@
 // The players answer with commands.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "sensation.hpp"
@@ -145,32 +146,34 @@ constexpr int kReachBuckets = 64;
 struct ReachTable {
     float reach[kMaxPredict + 1] = {};   // Players::reach, copied (so that a copy of Players is whole)
     float radius = 0;                // m
-    float lim[kMaxPredict + 4] = {};     // reach[k] + radius (never decreases); 3 more, lim[kMaxPredict] again,
-                                         // for the searches 4 cycles at a time that read past it (features.cpp)
+    float lim[kMaxPredict + 4] = {};     // reach[k] + radius (never decreases), then 3 more of +inf: the end of
+                                         // first_within's walk, and reads past kMaxPredict (features.cpp)
     float per_bucket = 0;            // buckets per m: lim[kMaxPredict] / kReachBuckets m each (~1.3 m)
-    uint8_t first[kReachBuckets + 1] = {};   // the first k with lim[k] >= (bucket b's lower end), kMaxPredict + 1 if none
+    uint8_t first[kReachBuckets + 1] = {};   // the first k with lim[k] >= (bucket b's lower end, less 1e-5 of
+                                             // it), kMaxPredict + 1 if none
     void init(const float *reach_k, float radius_m) {
         radius = radius_m;
         for (int k = 0; k <= kMaxPredict; ++k) {
             reach[k] = reach_k[k];
             lim[k] = reach[k] + radius;
         }
-        for (int k = kMaxPredict + 1; k < kMaxPredict + 4; ++k) lim[k] = lim[kMaxPredict];
+        for (int k = kMaxPredict + 1; k < kMaxPredict + 4; ++k) lim[k] = std::numeric_limits<float>::infinity();
         const float bucket = std::max(lim[kMaxPredict], 1e-3f) / kReachBuckets;
         per_bucket = 1.0f / bucket;
+        // The lower end is lowered by far more than the rounding of h * per_bucket below can move a
+        // distance across it, so that every h of bucket b has lim[k] < h for all k < first[b].
         int k = 0;
         for (int b = 0; b <= kReachBuckets; ++b) {
-            const float lower = float(b) * bucket;
+            const float lower = float(b) * bucket * (1.0f - 1e-5f);
             while (k <= kMaxPredict && lim[k] < lower) ++k;
             first[b] = uint8_t(k);
         }
     }
-    // The first k with lim[k] >= h, kMaxPredict + 1 if none: a step or two from its bucket's first (any
-    // start gives the same k, the table only shortens the walk).
+    // The first k with lim[k] >= h, kMaxPredict + 1 if none: a step or two up from its bucket's first
+    // (any start at or below it gives the same k, the table only shortens the walk).
     int first_within(float h) const {
         int k = first[int(std::min(std::max(h, 0.0f) * per_bucket, float(kReachBuckets)))];
-        while (k > 0 && lim[k - 1] >= h) --k;
-        while (k <= kMaxPredict && lim[k] < h) ++k;
+        while (lim[k] < h) ++k;
         return k;
     }
 };
