@@ -124,6 +124,37 @@ int first_true(int lo, int hi, Pred pred) {
     return lo;
 }
 
+// The runs of groups g0 .. g0 + G - 1 of a decision's kicks (lanes past n kick at speed 0).
+template <int G>
+void run_lanes(const KickLine *ln, int n, int g0, const float *reach, float d, BallLanes *lanes) {
+    Lanes s[G], v[G], gap[G];
+    for (int g = 0; g < G; ++g) {
+        s[g] = Lanes{};
+        for (int l = 0; l < kLanes; ++l) {
+            const int a = (g0 + g) * kLanes + l;
+            v[g][l] = a < n ? ln[a].kick.speed : 0.0f;
+            gap[g][l] = 1e30f;
+        }
+    }
+    for (int k = 0; k <= kMaxPredict; ++k) {
+        for (int g = 0; g < G; ++g) {
+            const Lanes x = s[g] - reach[k];
+            gap[g] = x < gap[g] ? x : gap[g];            // std::min(gap, x), lane by lane
+            std::memcpy(lanes[g0 + g].s[k], &s[g], sizeof s[g]);
+            std::memcpy(lanes[g0 + g].gap_min[k], &gap[g], sizeof gap[g]);
+            s[g] += v[g];
+            v[g] *= d;
+        }
+    }
+    for (int k = kMaxPredict + 1; k < kMaxPredict + kLanes; ++k) {
+        for (int g = 0; g < G; ++g) {
+            std::memcpy(lanes[g0 + g].s[k], &s[g], sizeof s[g]);
+            s[g] += v[g];
+            v[g] *= d;
+        }
+    }
+}
+
 // The runs of a decision's n kicks, all together: each run's sums (and its running minimum of s - reach)
 // are a chain of dependent operations, computed kLanes runs at a time (lanes past n kick at speed 0).
 // s[] never decreases (kick speeds and the decay are >= 0), so the cycles at which it passes a distance
@@ -132,27 +163,12 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
                BallRun *r) {
     const float hl = m.pitch.half_len, hw = m.pitch.half_wid, d = m.P.ball_decay;
     const float *reach = rt.reach;
-    for (int g = 0; g * kLanes < n; ++g) {
-        BallLanes &q = lanes[g];
-        Lanes s = {}, v = {}, gap;
-        for (int l = 0; l < kLanes; ++l) {
-            const int a = g * kLanes + l;
-            v[l] = a < n ? ln[a].kick.speed : 0.0f;
-            gap[l] = 1e30f;
-        }
-        for (int k = 0; k <= kMaxPredict; ++k) {
-            const Lanes x = s - reach[k];
-            gap = x < gap ? x : gap;            // std::min(gap, x), lane by lane
-            std::memcpy(q.s[k], &s, sizeof s);
-            std::memcpy(q.gap_min[k], &gap, sizeof gap);
-            s += v;
-            v *= d;
-        }
-        for (int k = kMaxPredict + 1; k < kMaxPredict + kLanes; ++k) {
-            std::memcpy(q.s[k], &s, sizeof s);
-            s += v;
-            v *= d;
-        }
+    // Two groups at a time step cycle by cycle together, so that their chains overlap.
+    for (int g = 0; g * kLanes < n; g += 2) {
+        if ((g + 1) * kLanes < n)
+            run_lanes<2>(ln, n, g, reach, d, lanes);
+        else
+            run_lanes<1>(ln, n, g, reach, d, lanes);
     }
     for (int a = 0; a < n; ++a) {
         // Where the line leaves the pitch, as a distance along it from B.
@@ -251,32 +267,19 @@ void intercept_cycles(const ReachTable &rt, const BallRun &r, const float *as, c
     }
 }
 
-// b where c is false, a where it is true, chosen by bits: a select the compiler keeps as one (it would
-// turn `c ? x - r : r` back into a branch, which stops a loop from vectorizing).
-inline float pick(bool c, float a, float b) {
-    uint32_t ua, ub;
-    std::memcpy(&ua, &a, sizeof ua);
-    std::memcpy(&ub, &b, sizeof ub);
-    const uint32_t m = 0u - uint32_t(c), u = (ua & m) | (ub & ~m);
-    float r;
-    std::memcpy(&r, &u, sizeof r);
-    return r;
-}
-
-// out[k] = fast_atan2_deg(y[k], x[k]) for y[k] >= 0 (an offset from a line), k < n: the same arithmetic,
-// bit for bit (its last step, the sign of y, has nothing to do), without branches, so that it vectorizes.
-// Dividing by max(mx, the least positive float) instead of returning early gives atan2(0, 0) = 0.
-void atan2_deg_offsets(const float *y, const float *x, float *out, int n) {
-    for (int k = 0; k < n; ++k) {
-        const float ax = std::fabs(x[k]), ay = y[k];
-        const float mx = std::max(ax, ay), mn = std::min(ax, ay);
-        const float a = mn / std::max(mx, std::numeric_limits<float>::denorm_min()), s = a * a;
-        float r = ((((-0.0117212f * s + 0.05265332f) * s - 0.11643287f) * s + 0.19354346f) * s - 0.33262347f) * s *
-                      a + 0.99997726f * a;
-        r = pick(ay > ax, 1.57079637f - r, r);
-        r = pick(x[k] < 0, 3.14159274f - r, r);
-        out[k] = r * (180.0f / kPi);
-    }
+// fast_atan2_deg(y, x) lane by lane for y >= 0 (an offset from a line): the same arithmetic, bit for
+// bit (its last step, the sign of y, has nothing to do), without branches. Dividing by max(mx, the least
+// positive float) instead of returning early gives atan2(0, 0) = 0.
+Lanes atan2_deg_lanes(Lanes ay, Lanes x) {
+    const Lanes ax = Lanes(LaneInts(x) & 0x7fffffff);   // fabs
+    const Lanes mx = ax < ay ? ay : ax, mn = ay < ax ? ay : ax;   // std::max, std::min
+    const float tiny = std::numeric_limits<float>::denorm_min();
+    const Lanes a = mn / (mx < tiny ? Lanes{} + tiny : mx), s = a * a;
+    Lanes r = ((((-0.0117212f * s + 0.05265332f) * s - 0.11643287f) * s + 0.19354346f) * s - 0.33262347f) * s * a +
+              0.99997726f * a;
+    r = ay > ax ? 1.57079637f - r : r;
+    r = x < 0 ? 3.14159274f - r : r;
+    return r * (180.0f / kPi);
 }
 
 // Everyone the kicker knows about, relative to the ball (B) in its team frame: the opponents at
@@ -294,20 +297,20 @@ struct Known {
 
 // The known players' geometry with respect to one kick line, indexed as in Known (m; the angles in deg).
 struct Geometry {
-    float s[kPlayerLanes], off[kPlayerLanes], to_t[TP_NUM_PLAYERS], dt[kPlayerLanes];
+    float s[kPlayerLanes], off[kPlayerLanes], to_t[kPlayerLanes], dt[kPlayerLanes];
     float ang_k[kPlayerLanes], ang_t[kPlayerLanes], seg[kPlayerLanes], icpt[kPlayerLanes];
 };
 
-// Known players k0..k1-1 in the order of who gets to the ball first (ties: the nearer first, then shirt
-// order): an insertion sort of keys that hold the interception cycle (a whole number up to kNever), the
-// distance's bits (a float >= 0 orders as its bits do) and the index.
-void order_by_interception(const Geometry &g, const Known &kn, int k0, int k1, int *order) {
+// Known players k0..k1-1 nearest to the ball first (ties: shirt order), into by_dist[0, k1 - k0): an
+// insertion sort of keys that hold the distance's bits (a float >= 0 orders as its bits do) above the
+// index. Once a decision: the distances do not depend on the kick.
+void order_by_distance(const Known &kn, int k0, int k1, int *by_dist) {
     uint64_t key[TP_NUM_PLAYERS];
     const int n = k1 - k0;
     for (int j = 0; j < n; ++j) {
         uint32_t bits;
         std::memcpy(&bits, &kn.dk[k0 + j], sizeof bits);
-        key[j] = (uint64_t(g.icpt[k0 + j]) << 40) | (uint64_t(bits) << 8) | uint64_t(k0 + j);
+        key[j] = (uint64_t(bits) << 8) | uint64_t(k0 + j);
     }
     for (int j = 1; j < n; ++j) {
         const uint64_t x = key[j];
@@ -315,7 +318,23 @@ void order_by_interception(const Geometry &g, const Known &kn, int k0, int k1, i
         for (; b > 0 && x < key[b - 1]; --b) key[b] = key[b - 1];
         key[b] = x;
     }
-    for (int j = 0; j < n; ++j) order[j] = int(key[j] & 0xff);
+    for (int j = 0; j < n; ++j) by_dist[j] = int(key[j] & 0xff);
+}
+
+// The n players of by_dist (nearest first) in the order of who gets to the ball first, ties to the
+// nearer (then shirt order, as by_dist has them): an insertion sort of keys that hold the interception
+// cycle (a whole number up to kNever) above the rank by distance. Taken nearest first, the players are
+// mostly in order already.
+void order_by_interception(const Geometry &g, const int *by_dist, int n, int *order) {
+    uint32_t key[TP_NUM_PLAYERS];
+    for (int j = 0; j < n; ++j) key[j] = (uint32_t(int32_t(g.icpt[by_dist[j]])) << 8) | uint32_t(j);
+    for (int j = 1; j < n; ++j) {
+        const uint32_t x = key[j];
+        int b = j;
+        for (; b > 0 && x < key[b - 1]; --b) key[b] = key[b - 1];
+        key[b] = x;
+    }
+    for (int j = 0; j < n; ++j) order[j] = by_dist[key[j] & 0xff];
 }
 
 }  // namespace
@@ -373,6 +392,9 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
     }
     const int no = kn.no, nm = kn.nm, nk = no + nm;
     for (int k = nk; k % kLanes != 0; ++k) kn.dk[k] = kn.c[k] = 0;
+    int by_dist[TP_NUM_PLAYERS];
+    order_by_distance(kn, 0, no, by_dist);
+    order_by_distance(kn, no, nk, by_dist + no);
     // The kick skill's power factor of the ball's place relative to the body (the server's kick model).
     const float eff = P.power_max * P.kick_power_rate * kick_power_factor(P, B - S, body_team);
 
@@ -409,9 +431,17 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
             G.s[k] = s; G.off[k] = off; G.to_t[k] = to_t; G.dt[k] = dt;
             G.seg[k] = s < 0 ? kn.dk[k] : (s > L ? dt : off);
         }
-        for (int k = nk; k % kLanes != 0; ++k) G.s[k] = G.off[k] = G.dt[k] = G.ang_k[k] = G.ang_t[k] = G.seg[k] = G.icpt[k] = 0;
-        atan2_deg_offsets(G.off, G.s, G.ang_k, nk);      // [0, 180]: the angle at B between the line and the player
-        atan2_deg_offsets(G.off, G.to_t, G.ang_t, nk);   // the same at T, from the line's back toward B
+        for (int k = nk; k % kLanes != 0; ++k) G.s[k] = G.off[k] = G.to_t[k] = G.dt[k] = G.seg[k] = G.icpt[k] = 0;
+        for (int k = 0; k < nk; k += kLanes) {
+            Lanes off, s, to_t;
+            std::memcpy(&off, G.off + k, sizeof off);
+            std::memcpy(&s, G.s + k, sizeof s);
+            std::memcpy(&to_t, G.to_t + k, sizeof to_t);
+            const Lanes ang_k = atan2_deg_lanes(off, s);      // [0, 180]: the angle at B between the line and the player
+            const Lanes ang_t = atan2_deg_lanes(off, to_t);   // the same at T, from the line's back toward B
+            std::memcpy(G.ang_k + k, &ang_k, sizeof ang_k);
+            std::memcpy(G.ang_t + k, &ang_t, sizeof ang_t);
+        }
         if (q.kick.shot) {
             // A shot's ball runs along its own line (to the aim point), not toward T.
             float sa[TP_NUM_PLAYERS], ha[TP_NUM_PLAYERS];
@@ -424,8 +454,8 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
             intercept_cycles(rt, rn, G.s, G.off, nk, G.icpt);
         }
         int order[TP_NUM_PLAYERS];
-        order_by_interception(G, kn, 0, no, order);
-        order_by_interception(G, kn, no, nk, order + no);
+        order_by_interception(G, by_dist, no, order);
+        order_by_interception(G, by_dist + no, nm, order + no);
 
         float *g = out + a * TP_NUM_PASS_ATTRS;
         g[0] = S.x; g[1] = S.y; g[2] = T.x; g[3] = T.y; g[4] = L;
