@@ -96,11 +96,15 @@ struct BallLanes {
                                              // with the run, for searches kLanes cycles at a time
     float gap_min[kMaxPredict + 1][kLanes];  // min over j <= k of s[j] - reach[j]: how far behind the ball a
                                              // chasing player has fallen, at best
+    float s_run[kLanes][kMaxPredict + kLanes];   // s, run by run (lane by lane), for the scans that read
+                                                 // kLanes cycles of one run at once; NaN for the kLanes - 1
+                                                 // cycles after the ball leaves the pitch (no test passes)
 };
 
 // One kicked ball's run (a lane of a BallLanes), and what an interception search reads of it.
 struct BallRun {
     const float *s_lane, *gap_lane;   // &s[0][lane], &gap_min[0][lane] of its BallLanes (cycle k: kLanes k floats on)
+    const float *s_run;               // s_run[lane] of its BallLanes (cycle k: k floats on)
     float margin;     // m: more than the rounding of an interception test can move it, besides 1e-4 of |a|
     int k_end;        // last cycle the ball is still on the pitch (<= kMaxPredict)
     float t_out;      // cycles until it leaves the pitch, kNever if it stays on within the horizon
@@ -112,13 +116,14 @@ struct BallRun {
 // The first k in [lo, hi) where pred(k) holds, hi if none, for a pred that is false up to some k and
 // true from there on (which the searches below rely on): a binary search whose steps are selects rather
 // than branches, since which way a step goes is a coin toss to the processor's branch predictor.
+// (The length is unsigned, so that halving it is one shift.)
 template <class Pred>
 int first_true(int lo, int hi, Pred pred) {
-    int len = hi - lo;
+    unsigned len = unsigned(std::max(hi - lo, 0));
     while (len > 0) {
-        const int half = len / 2;
-        const bool right = !pred(lo + half);
-        lo = right ? lo + half + 1 : lo;
+        const unsigned half = len / 2;
+        const bool right = !pred(lo + int(half));
+        lo = right ? lo + int(half) + 1 : lo;
         len = right ? len - half - 1 : half;
     }
     return lo;
@@ -170,6 +175,25 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
         else
             run_lanes<1>(ln, n, g, reach, d, lanes);
     }
+    // The runs one by one: 4 x 4 transposes of the lanes.
+    for (int g = 0; g * kLanes < n; ++g) {
+        BallLanes &q = lanes[g];
+        for (int k = 0; k < kMaxPredict + kLanes; k += kLanes) {
+#if defined(__SSE__)
+            static_assert(kLanes == 4, "a 4 x 4 transpose");
+            __m128 r0 = _mm_loadu_ps(q.s[k]), r1 = _mm_loadu_ps(q.s[k + 1]);
+            __m128 r2 = _mm_loadu_ps(q.s[k + 2]), r3 = _mm_loadu_ps(q.s[k + 3]);
+            _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+            _mm_storeu_ps(q.s_run[0] + k, r0);
+            _mm_storeu_ps(q.s_run[1] + k, r1);
+            _mm_storeu_ps(q.s_run[2] + k, r2);
+            _mm_storeu_ps(q.s_run[3] + k, r3);
+#else
+            for (int j = k; j < k + kLanes; ++j)
+                for (int l = 0; l < kLanes; ++l) q.s_run[l][j] = q.s[j][l];
+#endif
+        }
+    }
     for (int a = 0; a < n; ++a) {
         // Where the line leaves the pitch, as a distance along it from B.
         const Vec2 u = ln[a].ua;
@@ -182,6 +206,8 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
         BallRun &q = r[a];
         q.s_lane = &lanes[a / kLanes].s[0][a % kLanes];
         q.gap_lane = &lanes[a / kLanes].gap_min[0][a % kLanes];
+        float *s_run = lanes[a / kLanes].s_run[a % kLanes];
+        q.s_run = s_run;
         // The ball is out in the first cycle (after the kick's) it is past s_out.
         const int k_out = first_true(1, kMaxPredict + 1, [&](int k) { return q.s(k) > s_out; });
         q.k_end = k_out - 1;
@@ -190,6 +216,7 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
         const int last = std::min(k_out, kMaxPredict);
         const int k_target = first_true(0, last + 1, [&](int k) { return q.s(k) >= ln[a].La; });
         q.t_target = k_target <= last ? float(k_target) : kNever;
+        for (int k = q.k_end + 1; k < q.k_end + kLanes; ++k) s_run[k] = std::numeric_limits<float>::quiet_NaN();
         // Float rounding moves a test by a few parts in 10^7 of the distances in it (s, reach + radius and
         // a, each at most its largest): 1e-4 of them is far more than that.
         q.margin = 1e-4f * (1.0f + q.s(q.k_end) + rt.lim[kMaxPredict]);
@@ -236,17 +263,16 @@ void intercept_cycles(const ReachTable &rt, const BallRun &r, const float *as, c
         const float catch_up = a + radius + r.margin + 1e-4f * std::fabs(a);
         if (catch_up < 0) lo = first_true(lo, r.k_end + 1, [&](int k) { return r.gap_min(k) <= catch_up; });
         // The first cycle from lo at which it is there, kLanes cycles at a time (lane by lane the same
-        // test, in the same order, as one cycle at a time; cycles past k_end are masked off, and the
-        // tables they read are padded for it).
+        // test, in the same order, as one cycle at a time; past k_end the run is NaN, and no test passes).
         const Lanes h2 = Lanes{} + h * h, av = Lanes{} + a;
         int k = lo;
         unsigned there = 0;
         for (; k <= r.k_end; k += kLanes) {
-            const Lanes sk = {r.s(k), r.s(k + 1), r.s(k + 2), r.s(k + 3)};
-            Lanes lim;
+            Lanes sk, lim;
+            std::memcpy(&sk, r.s_run + k, sizeof sk);
             std::memcpy(&lim, rt.lim + k, sizeof lim);
             const Lanes ds = sk - av;
-            there = lane_bits((ds * ds + h2 <= lim * lim) & (step + k <= r.k_end));
+            there = lane_bits(ds * ds + h2 <= lim * lim);
             if (there) break;
         }
         float c = kNever;
