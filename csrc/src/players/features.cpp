@@ -114,9 +114,10 @@ struct BallRun {
 };
 
 // The first k in [lo, hi) where pred(k) holds, hi if none, for a pred that is false up to some k and
-// true from there on (which the searches below rely on): a binary search whose steps are selects rather
-// than branches, since which way a step goes is a coin toss to the processor's branch predictor.
-// (The length is unsigned, so that halving it is one shift.)
+// true from there on (which the searches below rely on): a binary search. GCC turns its selects into
+// jumps; a search of fixed halvings that adds half by a mask (no jumps) made decision_eval_us ~3 us
+// slower: each of its steps waits for the last one's load, where a predicted jump does not. (The length
+// is unsigned, so that halving it is one shift.)
 template <class Pred>
 int first_true(int lo, int hi, Pred pred) {
     unsigned len = unsigned(std::max(hi - lo, 0));
