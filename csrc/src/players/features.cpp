@@ -4,6 +4,9 @@
 // All of it is computed from the kicker's own world model, in its team frame.
 #include <algorithm>
 #include <limits>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 #include "players.hpp"
 
@@ -88,15 +91,20 @@ struct KickLine {
 constexpr int kLanes = 4;
 typedef float Lanes __attribute__((vector_size(kLanes * sizeof(float))));
 struct BallLanes {
-    float s[kMaxPredict + 1][kLanes];        // m: distance along the line after k cycles, k = 0..kMaxPredict
-                                             // (kick in the first cycle)
+    float s[kMaxPredict + kLanes][kLanes];   // m: distance along the line after k cycles, k = 0..kMaxPredict
+                                             // (kick in the first cycle); the rows past kMaxPredict go on
+                                             // with the run, for searches kLanes cycles at a time
     float gap_min[kMaxPredict + 1][kLanes];  // min over j <= k of s[j] - reach[j]: how far behind the ball a
                                              // chasing player has fallen, at best
+    float s_run[kLanes][kMaxPredict + kLanes];   // s, run by run (lane by lane), for the scans that read
+                                                 // kLanes cycles of one run at once; NaN for the kLanes - 1
+                                                 // cycles after the ball leaves the pitch (no test passes)
 };
 
 // One kicked ball's run (a lane of a BallLanes), and what an interception search reads of it.
 struct BallRun {
     const float *s_lane, *gap_lane;   // &s[0][lane], &gap_min[0][lane] of its BallLanes (cycle k: kLanes k floats on)
+    const float *s_run;               // s_run[lane] of its BallLanes (cycle k: k floats on)
     float margin;     // m: more than the rounding of an interception test can move it, besides 1e-4 of |a|
     int k_end;        // last cycle the ball is still on the pitch (<= kMaxPredict)
     float t_out;      // cycles until it leaves the pitch, kNever if it stays on within the horizon
@@ -106,18 +114,51 @@ struct BallRun {
 };
 
 // The first k in [lo, hi) where pred(k) holds, hi if none, for a pred that is false up to some k and
-// true from there on (which the searches below rely on): a binary search whose steps are selects rather
-// than branches, since which way a step goes is a coin toss to the processor's branch predictor.
+// true from there on (which the searches below rely on): a binary search. GCC turns its selects into
+// jumps; a search of fixed halvings that adds half by a mask (no jumps) made decision_eval_us ~3 us
+// slower: each of its steps waits for the last one's load, where a predicted jump does not. (The length
+// is unsigned, so that halving it is one shift.)
 template <class Pred>
 int first_true(int lo, int hi, Pred pred) {
-    int len = hi - lo;
+    unsigned len = unsigned(std::max(hi - lo, 0));
     while (len > 0) {
-        const int half = len / 2;
-        const bool right = !pred(lo + half);
-        lo = right ? lo + half + 1 : lo;
+        const unsigned half = len / 2;
+        const bool right = !pred(lo + int(half));
+        lo = right ? lo + int(half) + 1 : lo;
         len = right ? len - half - 1 : half;
     }
     return lo;
+}
+
+// The runs of groups g0 .. g0 + G - 1 of a decision's kicks (lanes past n kick at speed 0).
+template <int G>
+void run_lanes(const KickLine *ln, int n, int g0, const float *reach, float d, BallLanes *lanes) {
+    Lanes s[G], v[G], gap[G];
+    for (int g = 0; g < G; ++g) {
+        s[g] = Lanes{};
+        for (int l = 0; l < kLanes; ++l) {
+            const int a = (g0 + g) * kLanes + l;
+            v[g][l] = a < n ? ln[a].kick.speed : 0.0f;
+            gap[g][l] = 1e30f;
+        }
+    }
+    for (int k = 0; k <= kMaxPredict; ++k) {
+        for (int g = 0; g < G; ++g) {
+            const Lanes x = s[g] - reach[k];
+            gap[g] = x < gap[g] ? x : gap[g];            // std::min(gap, x), lane by lane
+            std::memcpy(lanes[g0 + g].s[k], &s[g], sizeof s[g]);
+            std::memcpy(lanes[g0 + g].gap_min[k], &gap[g], sizeof gap[g]);
+            s[g] += v[g];
+            v[g] *= d;
+        }
+    }
+    for (int k = kMaxPredict + 1; k < kMaxPredict + kLanes; ++k) {
+        for (int g = 0; g < G; ++g) {
+            std::memcpy(lanes[g0 + g].s[k], &s[g], sizeof s[g]);
+            s[g] += v[g];
+            v[g] *= d;
+        }
+    }
 }
 
 // The runs of a decision's n kicks, all together: each run's sums (and its running minimum of s - reach)
@@ -128,21 +169,30 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
                BallRun *r) {
     const float hl = m.pitch.half_len, hw = m.pitch.half_wid, d = m.P.ball_decay;
     const float *reach = rt.reach;
+    // Two groups at a time step cycle by cycle together, so that their chains overlap.
+    for (int g = 0; g * kLanes < n; g += 2) {
+        if ((g + 1) * kLanes < n)
+            run_lanes<2>(ln, n, g, reach, d, lanes);
+        else
+            run_lanes<1>(ln, n, g, reach, d, lanes);
+    }
+    // The runs one by one: 4 x 4 transposes of the lanes.
     for (int g = 0; g * kLanes < n; ++g) {
         BallLanes &q = lanes[g];
-        Lanes s = {}, v = {}, gap;
-        for (int l = 0; l < kLanes; ++l) {
-            const int a = g * kLanes + l;
-            v[l] = a < n ? ln[a].kick.speed : 0.0f;
-            gap[l] = 1e30f;
-        }
-        for (int k = 0; k <= kMaxPredict; ++k) {
-            const Lanes x = s - reach[k];
-            gap = x < gap ? x : gap;            // std::min(gap, x), lane by lane
-            std::memcpy(q.s[k], &s, sizeof s);
-            std::memcpy(q.gap_min[k], &gap, sizeof gap);
-            s += v;
-            v *= d;
+        for (int k = 0; k < kMaxPredict + kLanes; k += kLanes) {
+#if defined(__SSE__)
+            static_assert(kLanes == 4, "a 4 x 4 transpose");
+            __m128 r0 = _mm_loadu_ps(q.s[k]), r1 = _mm_loadu_ps(q.s[k + 1]);
+            __m128 r2 = _mm_loadu_ps(q.s[k + 2]), r3 = _mm_loadu_ps(q.s[k + 3]);
+            _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+            _mm_storeu_ps(q.s_run[0] + k, r0);
+            _mm_storeu_ps(q.s_run[1] + k, r1);
+            _mm_storeu_ps(q.s_run[2] + k, r2);
+            _mm_storeu_ps(q.s_run[3] + k, r3);
+#else
+            for (int j = k; j < k + kLanes; ++j)
+                for (int l = 0; l < kLanes; ++l) q.s_run[l][j] = q.s[j][l];
+#endif
         }
     }
     for (int a = 0; a < n; ++a) {
@@ -157,6 +207,8 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
         BallRun &q = r[a];
         q.s_lane = &lanes[a / kLanes].s[0][a % kLanes];
         q.gap_lane = &lanes[a / kLanes].gap_min[0][a % kLanes];
+        float *s_run = lanes[a / kLanes].s_run[a % kLanes];
+        q.s_run = s_run;
         // The ball is out in the first cycle (after the kick's) it is past s_out.
         const int k_out = first_true(1, kMaxPredict + 1, [&](int k) { return q.s(k) > s_out; });
         q.k_end = k_out - 1;
@@ -165,100 +217,127 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
         const int last = std::min(k_out, kMaxPredict);
         const int k_target = first_true(0, last + 1, [&](int k) { return q.s(k) >= ln[a].La; });
         q.t_target = k_target <= last ? float(k_target) : kNever;
+        for (int k = q.k_end + 1; k < q.k_end + kLanes; ++k) s_run[k] = std::numeric_limits<float>::quiet_NaN();
         // Float rounding moves a test by a few parts in 10^7 of the distances in it (s, reach + radius and
         // a, each at most its largest): 1e-4 of them is far more than that.
         q.margin = 1e-4f * (1.0f + q.s(q.k_end) + rt.lim[kMaxPredict]);
     }
 }
 
-// The first cycle at which a fresh player at along-line position a and offset h from the line (from the
-// ball) can be within radius of the running ball, kNever if not while it is on the pitch. reach[k] is
-// the distance a player covers in k cycles (one lost to turning), the same table the brains use.
-float intercept_cycle(const ReachTable &rt, const BallRun &r, float a, float h) {
+// GCC's and Clang's vector extension (as above): a comparison gives -1 (true) or 0 in each lane.
+typedef int32_t LaneInts __attribute__((vector_size(kLanes * sizeof(int32_t))));
+static_assert(sizeof(ReachTable::lim) / sizeof(float) >= kMaxPredict + kLanes, "lim[] is read kLanes cycles at a time");
+// Bit l set where lane l of a comparison is true.
+unsigned lane_bits(LaneInts m) {
+#if defined(__SSE__)
+    return unsigned(__builtin_ia32_movmskps(Lanes(m)));
+#else
+    return unsigned((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
+#endif
+}
+
+// A count held in lanes, as a float (a whole number: the same as the float sum of ones).
+float lane_sum(LaneInts c) { return float(c[0] + c[1] + c[2] + c[3]); }
+
+static_assert(kLanes == 4, "step and lane_sum below spell out 4 lanes");
+const LaneInts step = {0, 1, 2, 3};   // lane l: l
+
+// For n players at along-line positions a[p] and offsets h[p] from the line (from the ball), the first
+// cycle at which a fresh player can be within radius of the running ball, kNever if not while it is on
+// the pitch, into icpt[p]. reach[k] is the distance a player covers in k cycles (one lost to turning), the
+// same table the brains use.
+void intercept_cycles(const ReachTable &rt, const BallRun &r, const float *as, const float *hs, int n, float *icpt) {
     const float radius = rt.radius;
-    // Two bounds on k cut the search short. Both reach[k] and s[k] + reach[k] grow with k, and a player
-    // needs reach[k] + radius >= h (its offset) and s[k] + reach[k] + radius >= a (to meet a ball that has
-    // not passed it yet): the first k that meets both (or k_end + 1) is where the search starts. The
-    // first bound is the reach table's; the second, when the first does not already meet it, a binary
-    // search from there.
-    int lo = std::min(rt.first_within(h), r.k_end + 1);
-    if (lo <= r.k_end && !(r.s(lo) + rt.reach[lo] + radius >= a))
-        lo = first_true(lo + 1, r.k_end + 1, [&](int k) { return r.s(k) + rt.reach[k] + radius >= a; });
-    // A player the ball has passed must catch up with it first: it needs s[k] - reach[k] <= a + radius
-    // (give or take the rounding of the test below: the margin), and gap_min[], which never grows, finds
-    // the first cycle that allows it. Nothing before it meets the ball.
-    const float catch_up = a + radius + r.margin + 1e-4f * std::fabs(a);
-    if (catch_up < 0) lo = first_true(lo, r.k_end + 1, [&](int k) { return r.gap_min(k) <= catch_up; });
-    const float h2 = h * h;
-    int k = lo;
-    for (; k <= r.k_end; ++k) {
-        float ds = r.s(k) - a, lim = rt.lim[k];
-        if (ds * ds + h2 <= lim * lim) break;
+    for (int p = 0; p < n; ++p) {
+        const float a = as[p], h = hs[p];
+        // Two bounds on k cut the search short. Both reach[k] and s[k] + reach[k] grow with k, and a
+        // player needs reach[k] + radius >= h (its offset) and s[k] + reach[k] + radius >= a (to meet a
+        // ball that has not passed it yet): the first k that meets both (or k_end + 1) is where the search
+        // starts. The first bound is the reach table's; the second, when the first does not already meet
+        // it, a binary search from there.
+        int lo = std::min(rt.first_within(h), r.k_end + 1);
+        if (lo <= r.k_end && !(r.s(lo) + rt.reach[lo] + radius >= a))
+            lo = first_true(lo + 1, r.k_end + 1, [&](int k) { return r.s(k) + rt.reach[k] + radius >= a; });
+        // A player the ball has passed must catch up with it first: it needs s[k] - reach[k] <= a + radius
+        // (give or take the rounding of the test below: the margin), and gap_min[], which never grows,
+        // finds the first cycle that allows it. Nothing before it meets the ball.
+        const float catch_up = a + radius + r.margin + 1e-4f * std::fabs(a);
+        if (catch_up < 0) lo = first_true(lo, r.k_end + 1, [&](int k) { return r.gap_min(k) <= catch_up; });
+        // The first cycle from lo at which it is there, kLanes cycles at a time (lane by lane the same
+        // test, in the same order, as one cycle at a time; past k_end the run is NaN, and no test passes).
+        const Lanes h2 = Lanes{} + h * h, av = Lanes{} + a;
+        int k = lo;
+        unsigned there = 0;
+        for (; k <= r.k_end; k += kLanes) {
+            Lanes sk, lim;
+            std::memcpy(&sk, r.s_run + k, sizeof sk);
+            std::memcpy(&lim, rt.lim + k, sizeof lim);
+            const Lanes ds = sk - av;
+            there = lane_bits(ds * ds + h2 <= lim * lim);
+            if (there) break;
+        }
+        float c = kNever;
+        if (there) {
+            k += __builtin_ctz(there);
+            // And a player behind the ball needs reach[j] - s[j] >= -a - radius at some j >= k to come:
+            // the search gives up at the first cycle after which no j allows that. Such a j is nearly
+            // always k itself (meeting the ball needs it but for rounding), so it is looked for only
+            // here, from k on.
+            const float behind = -a - radius;
+            for (int j = k; j <= r.k_end; ++j)
+                if (rt.reach[j] - r.s(j) >= behind) {
+                    c = float(k);
+                    break;
+                }
+        }
+        icpt[p] = c;
     }
-    if (k > r.k_end) return kNever;
-    // And a player behind the ball needs reach[j] - s[j] >= -a - radius at some j >= k to come: the
-    // search gives up at the first cycle after which no j allows that. Such a j is nearly always k itself
-    // (meeting the ball needs it but for rounding), so it is looked for only here, from k on.
-    const float behind = -a - radius;
-    for (int j = k; j <= r.k_end; ++j)
-        if (rt.reach[j] - r.s(j) >= behind) return float(k);
-    return kNever;
 }
 
-// b where c is false, a where it is true, chosen by bits: a select the compiler keeps as one (it would
-// turn `c ? x - r : r` back into a branch, which stops a loop from vectorizing).
-inline float pick(bool c, float a, float b) {
-    uint32_t ua, ub;
-    std::memcpy(&ua, &a, sizeof ua);
-    std::memcpy(&ub, &b, sizeof ub);
-    const uint32_t m = 0u - uint32_t(c), u = (ua & m) | (ub & ~m);
-    float r;
-    std::memcpy(&r, &u, sizeof r);
-    return r;
-}
-
-// out[k] = fast_atan2_deg(y[k], x[k]) for y[k] >= 0 (an offset from a line), k < n: the same arithmetic,
-// bit for bit (its last step, the sign of y, has nothing to do), without branches, so that it vectorizes.
-// Dividing by max(mx, the least positive float) instead of returning early gives atan2(0, 0) = 0.
-void atan2_deg_offsets(const float *y, const float *x, float *out, int n) {
-    for (int k = 0; k < n; ++k) {
-        const float ax = std::fabs(x[k]), ay = y[k];
-        const float mx = std::max(ax, ay), mn = std::min(ax, ay);
-        const float a = mn / std::max(mx, std::numeric_limits<float>::denorm_min()), s = a * a;
-        float r = ((((-0.0117212f * s + 0.05265332f) * s - 0.11643287f) * s + 0.19354346f) * s - 0.33262347f) * s *
-                      a + 0.99997726f * a;
-        r = pick(ay > ax, 1.57079637f - r, r);
-        r = pick(x[k] < 0, 3.14159274f - r, r);
-        out[k] = r * (180.0f / kPi);
-    }
+// fast_atan2_deg(y, x) lane by lane for y >= 0 (an offset from a line): the same arithmetic, bit for
+// bit (its last step, the sign of y, has nothing to do), without branches. Dividing by max(mx, the least
+// positive float) instead of returning early gives atan2(0, 0) = 0.
+Lanes atan2_deg_lanes(Lanes ay, Lanes x) {
+    const Lanes ax = Lanes(LaneInts(x) & 0x7fffffff);   // fabs
+    const Lanes mx = ax < ay ? ay : ax, mn = ay < ax ? ay : ax;   // std::max, std::min
+    const float tiny = std::numeric_limits<float>::denorm_min();
+    const Lanes a = mn / (mx < tiny ? Lanes{} + tiny : mx), s = a * a;
+    Lanes r = ((((-0.0117212f * s + 0.05265332f) * s - 0.11643287f) * s + 0.19354346f) * s - 0.33262347f) * s * a +
+              0.99997726f * a;
+    r = ay > ax ? 1.57079637f - r : r;
+    r = x < 0 ? 3.14159274f - r : r;
+    return r * (180.0f / kPi);
 }
 
 // Everyone the kicker knows about, relative to the ball (B) in its team frame: the opponents at
 // [0, no), then the teammates at [no, no + nm), each in shirt order; one array a quantity, so that the
 // geometry of a kick line is worked out for all of them in loops the compiler vectorizes.
+// The arrays read kLanes players at a time (the counts, the records) are padded to whole lanes, the
+// padding zeroed (what it gives is masked off or never read).
+constexpr int kPlayerLanes = (TP_NUM_PLAYERS + kLanes - 1) / kLanes * kLanes;
 struct Known {
     float rx[TP_NUM_PLAYERS], ry[TP_NUM_PLAYERS];   // m: position - B
-    float dk[TP_NUM_PLAYERS];                        // m: distance to B
-    float c[TP_NUM_PLAYERS];                         // confidence of the estimate
+    float dk[kPlayerLanes];                          // m: distance to B
+    float c[kPlayerLanes];                           // confidence of the estimate
     int no = 0, nm = 0;
 };
 
 // The known players' geometry with respect to one kick line, indexed as in Known (m; the angles in deg).
 struct Geometry {
-    float s[TP_NUM_PLAYERS], off[TP_NUM_PLAYERS], to_t[TP_NUM_PLAYERS], dt[TP_NUM_PLAYERS];
-    float ang_k[TP_NUM_PLAYERS], ang_t[TP_NUM_PLAYERS], seg[TP_NUM_PLAYERS], icpt[TP_NUM_PLAYERS];
+    float s[kPlayerLanes], off[kPlayerLanes], to_t[kPlayerLanes], dt[kPlayerLanes];
+    float ang_k[kPlayerLanes], ang_t[kPlayerLanes], seg[kPlayerLanes], icpt[kPlayerLanes];
 };
 
-// Known players k0..k1-1 in the order of who gets to the ball first (ties: the nearer first, then shirt
-// order): an insertion sort of keys that hold the interception cycle (a whole number up to kNever), the
-// distance's bits (a float >= 0 orders as its bits do) and the index.
-void order_by_interception(const Geometry &g, const Known &kn, int k0, int k1, int *order) {
+// Known players k0..k1-1 nearest to the ball first (ties: shirt order), into by_dist[0, k1 - k0): an
+// insertion sort of keys that hold the distance's bits (a float >= 0 orders as its bits do) above the
+// index. Once a decision: the distances do not depend on the kick.
+void order_by_distance(const Known &kn, int k0, int k1, int *by_dist) {
     uint64_t key[TP_NUM_PLAYERS];
     const int n = k1 - k0;
     for (int j = 0; j < n; ++j) {
         uint32_t bits;
         std::memcpy(&bits, &kn.dk[k0 + j], sizeof bits);
-        key[j] = (uint64_t(g.icpt[k0 + j]) << 40) | (uint64_t(bits) << 8) | uint64_t(k0 + j);
+        key[j] = (uint64_t(bits) << 8) | uint64_t(k0 + j);
     }
     for (int j = 1; j < n; ++j) {
         const uint64_t x = key[j];
@@ -266,7 +345,23 @@ void order_by_interception(const Geometry &g, const Known &kn, int k0, int k1, i
         for (; b > 0 && x < key[b - 1]; --b) key[b] = key[b - 1];
         key[b] = x;
     }
-    for (int j = 0; j < n; ++j) order[j] = int(key[j] & 0xff);
+    for (int j = 0; j < n; ++j) by_dist[j] = int(key[j] & 0xff);
+}
+
+// The n players of by_dist (nearest first) in the order of who gets to the ball first, ties to the
+// nearer (then shirt order, as by_dist has them): an insertion sort of keys that hold the interception
+// cycle (a whole number up to kNever) above the rank by distance. Taken nearest first, the players are
+// mostly in order already.
+void order_by_interception(const Geometry &g, const int *by_dist, int n, int *order) {
+    uint32_t key[TP_NUM_PLAYERS];
+    for (int j = 0; j < n; ++j) key[j] = (uint32_t(int32_t(g.icpt[by_dist[j]])) << 8) | uint32_t(j);
+    for (int j = 1; j < n; ++j) {
+        const uint32_t x = key[j];
+        int b = j;
+        for (; b > 0 && x < key[b - 1]; --b) key[b] = key[b - 1];
+        key[b] = x;
+    }
+    for (int j = 0; j < n; ++j) order[j] = by_dist[key[j] & 0xff];
 }
 
 }  // namespace
@@ -323,6 +418,10 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         }
     }
     const int no = kn.no, nm = kn.nm, nk = no + nm;
+    for (int k = nk; k % kLanes != 0; ++k) kn.dk[k] = kn.c[k] = 0;
+    int by_dist[TP_NUM_PLAYERS];
+    order_by_distance(kn, 0, no, by_dist);
+    order_by_distance(kn, no, nk, by_dist + no);
     // The kick skill's power factor of the ball's place relative to the body (the server's kick model).
     const float eff = P.power_max * P.kick_power_rate * kick_power_factor(P, B - S, body_team);
 
@@ -359,15 +458,31 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
             G.s[k] = s; G.off[k] = off; G.to_t[k] = to_t; G.dt[k] = dt;
             G.seg[k] = s < 0 ? kn.dk[k] : (s > L ? dt : off);
         }
-        atan2_deg_offsets(G.off, G.s, G.ang_k, nk);      // [0, 180]: the angle at B between the line and the player
-        atan2_deg_offsets(G.off, G.to_t, G.ang_t, nk);   // the same at T, from the line's back toward B
-        for (int k = 0; k < nk; ++k)
-            G.icpt[k] = q.kick.shot ? intercept_cycle(rt, rn, kn.rx[k] * ua.x + kn.ry[k] * ua.y,
-                                                      std::fabs(kn.rx[k] * ua.y - kn.ry[k] * ua.x))
-                                    : intercept_cycle(rt, rn, G.s[k], G.off[k]);
+        for (int k = nk; k % kLanes != 0; ++k) G.s[k] = G.off[k] = G.to_t[k] = G.dt[k] = G.seg[k] = G.icpt[k] = 0;
+        for (int k = 0; k < nk; k += kLanes) {
+            Lanes off, s, to_t;
+            std::memcpy(&off, G.off + k, sizeof off);
+            std::memcpy(&s, G.s + k, sizeof s);
+            std::memcpy(&to_t, G.to_t + k, sizeof to_t);
+            const Lanes ang_k = atan2_deg_lanes(off, s);      // [0, 180]: the angle at B between the line and the player
+            const Lanes ang_t = atan2_deg_lanes(off, to_t);   // the same at T, from the line's back toward B
+            std::memcpy(G.ang_k + k, &ang_k, sizeof ang_k);
+            std::memcpy(G.ang_t + k, &ang_t, sizeof ang_t);
+        }
+        if (q.kick.shot) {
+            // A shot's ball runs along its own line (to the aim point), not toward T.
+            float sa[TP_NUM_PLAYERS], ha[TP_NUM_PLAYERS];
+            for (int k = 0; k < nk; ++k) {
+                sa[k] = kn.rx[k] * ua.x + kn.ry[k] * ua.y;
+                ha[k] = std::fabs(kn.rx[k] * ua.y - kn.ry[k] * ua.x);
+            }
+            intercept_cycles(rt, rn, sa, ha, nk, G.icpt);
+        } else {
+            intercept_cycles(rt, rn, G.s, G.off, nk, G.icpt);
+        }
         int order[TP_NUM_PLAYERS];
-        order_by_interception(G, kn, 0, no, order);
-        order_by_interception(G, kn, no, nk, order + no);
+        order_by_interception(G, by_dist, no, order);
+        order_by_interception(G, by_dist + no, nm, order + no);
 
         float *g = out + a * TP_NUM_PASS_ATTRS;
         g[0] = S.x; g[1] = S.y; g[2] = T.x; g[3] = T.y; g[4] = L;
@@ -379,30 +494,53 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         g[12] = float(no); g[13] = float(nm);
         g[14] = pitch.half_wid - std::fabs(T.y); g[15] = pitch.half_len - std::fabs(T.x);
 
-        auto block = [&](float *b, int k) {
-            if (k < 0) {
-                const float sentinel[8] = {150, 180, 150, 180, 150, -100, kNever, 0};
-                std::memcpy(b, sentinel, sizeof sentinel);
-                return;
+        // Each known player's 8 as one record, then a block is a copy of it. The records are made 4 players
+        // at a time by two 4 x 4 transposes of the quantities' lanes.
+        float rec[kPlayerLanes][8];
+        const float *quantity[8] = {kn.dk, G.ang_k, G.dt, G.ang_t, G.seg, G.s, G.icpt, kn.c};
+        int j = 0;
+#if defined(__SSE__)
+        for (; j < nk; j += 4) {
+            for (int half = 0; half < 2; ++half) {
+                __m128 r0 = _mm_loadu_ps(quantity[4 * half] + j), r1 = _mm_loadu_ps(quantity[4 * half + 1] + j);
+                __m128 r2 = _mm_loadu_ps(quantity[4 * half + 2] + j), r3 = _mm_loadu_ps(quantity[4 * half + 3] + j);
+                _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+                _mm_storeu_ps(rec[j] + 4 * half, r0);
+                _mm_storeu_ps(rec[j + 1] + 4 * half, r1);
+                _mm_storeu_ps(rec[j + 2] + 4 * half, r2);
+                _mm_storeu_ps(rec[j + 3] + 4 * half, r3);
             }
-            b[0] = kn.dk[k]; b[1] = G.ang_k[k]; b[2] = G.dt[k]; b[3] = G.ang_t[k]; b[4] = G.seg[k]; b[5] = G.s[k];
-            b[6] = G.icpt[k]; b[7] = kn.c[k];
-        };
-        for (int k = 0; k < TP_TEAM_SIZE; ++k) block(g + 16 + 8 * k, k < no ? order[k] : -1);
-        for (int k = 0; k < TP_TEAM_SIZE - 1; ++k) block(g + 104 + 8 * k, k < nm ? order[no + k] : -1);
+        }
+#endif
+        for (; j < nk; ++j)
+            for (int f = 0; f < 8; ++f) rec[j][f] = quantity[f][j];
+        const float sentinel[8] = {150, 180, 150, 180, 150, -100, kNever, 0};
+        for (int k = 0; k < no; ++k) std::memcpy(g + 16 + 8 * k, rec[order[k]], sizeof sentinel);
+        for (int k = no; k < TP_TEAM_SIZE; ++k) std::memcpy(g + 16 + 8 * k, sentinel, sizeof sentinel);
+        for (int k = 0; k < nm; ++k) std::memcpy(g + 104 + 8 * k, rec[order[no + k]], sizeof sentinel);
+        for (int k = nm; k < TP_TEAM_SIZE - 1; ++k) std::memcpy(g + 104 + 8 * k, sentinel, sizeof sentinel);
 
         // Counts over the known players, in whole numbers (the same in any order), and the opponents'
         // nearest approach to the kick segment.
-        int cone_opp[3] = {0, 0, 0}, cone_mate = 0, near_t[2][2] = {{0, 0}, {0, 0}};
-        float min_seg_opp = 150.0f;
-        for (int k = 0; k < nk; ++k) {
-            const float s = G.s[k], off = G.off[k], dt = G.dt[k];
-            const bool ahead = s > 0 && s < L + 5.0f, opp = k < no;
-            for (int c = 0; c < 3; ++c) cone_opp[c] += int(opp && ahead && off <= s * tan_cone[c]);
-            cone_mate += int(!opp && ahead && off <= s * tan_cone[1]);
-            near_t[opp ? 0 : 1][0] += int(dt <= 5.0f);
-            near_t[opp ? 0 : 1][1] += int(dt <= 10.0f);
+        // nearest approach to the kick segment. The counts take kLanes players at a time in SIMD lanes
+        // (lane by lane the same float tests), each true test subtracting -1.
+        LaneInts cone_opp[3] = {}, cone_mate = {}, near_t[2][2] = {};
+        const float ahead_max = L + 5.0f;
+        for (int k = 0; k < nk; k += kLanes) {
+            Lanes s, off, dt;
+            std::memcpy(&s, G.s + k, sizeof s);
+            std::memcpy(&off, G.off + k, sizeof off);
+            std::memcpy(&dt, G.dt + k, sizeof dt);
+            const LaneInts index = step + k, known = index < nk, opp = index < no, mate = known & ~opp;
+            const LaneInts ahead = (s > 0) & (s < ahead_max);
+            for (int c = 0; c < 3; ++c) cone_opp[c] -= opp & ahead & (off <= s * tan_cone[c]);
+            cone_mate -= mate & ahead & (off <= s * tan_cone[1]);
+            near_t[0][0] -= opp & (dt <= 5.0f);
+            near_t[0][1] -= opp & (dt <= 10.0f);
+            near_t[1][0] -= mate & (dt <= 5.0f);
+            near_t[1][1] -= mate & (dt <= 10.0f);
         }
+        float min_seg_opp = 150.0f;
         for (int k = 0; k < no; ++k) min_seg_opp = std::min(min_seg_opp, G.seg[k]);
 
         // The kick skill's cost: the kicks at the power factor above, and one extra kick when the line from
@@ -411,23 +549,28 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
         const float kicks = (eff > 1e-6f ? std::ceil(q.kick.speed / eff - 1e-4f) : 10.0f) + (through_body ? 1.0f : 0.0f);
 
         const float t_opp = no > 0 ? G.icpt[order[0]] : kNever, t_mate = nm > 0 ? G.icpt[order[no]] : kNever;
-        float opp_before_target = 0, mates_before_opp = 0;
-        for (int k = 0; k < no; ++k) opp_before_target += G.icpt[k] < rn.t_target ? 1.0f : 0.0f;
-        for (int k = no; k < nk; ++k) mates_before_opp += G.icpt[k] < t_opp ? 1.0f : 0.0f;
+        LaneInts opp_before_target = {}, mates_before_opp = {};
+        for (int k = 0; k < nk; k += kLanes) {
+            Lanes icpt;
+            std::memcpy(&icpt, G.icpt + k, sizeof icpt);
+            const LaneInts index = step + k, opp = index < no, mate = (index < nk) & ~opp;
+            opp_before_target -= opp & (icpt < rn.t_target);
+            mates_before_opp -= mate & (icpt < t_opp);
+        }
 
         float *c = g + 184;
-        *c++ = float(cone_opp[0]); *c++ = float(cone_opp[1]); *c++ = float(cone_opp[2]);
-        *c++ = float(cone_mate);
-        *c++ = float(near_t[0][0]); *c++ = float(near_t[0][1]);
-        *c++ = float(near_t[1][0]); *c++ = float(near_t[1][1]);
+        *c++ = lane_sum(cone_opp[0]); *c++ = lane_sum(cone_opp[1]); *c++ = lane_sum(cone_opp[2]);
+        *c++ = lane_sum(cone_mate);
+        *c++ = lane_sum(near_t[0][0]); *c++ = lane_sum(near_t[0][1]);
+        *c++ = lane_sum(near_t[1][0]); *c++ = lane_sum(near_t[1][1]);
         *c++ = min_seg_opp;
         *c++ = q.kick.speed;
         *c++ = kicks;
         *c++ = rn.t_target;
         *c++ = rn.t_out;
         *c++ = t_opp - std::min(t_mate, rn.t_target);
-        *c++ = opp_before_target;
-        *c++ = mates_before_opp;
+        *c++ = lane_sum(opp_before_target);
+        *c++ = lane_sum(mates_before_opp);
     }
 }
 
