@@ -70,7 +70,7 @@ def script(seed: int, cycles: int = CYCLES) -> np.ndarray:
 def box2d_as_it_comes():
     """Box2D's own profiling timers running, as Box2D 2.4.1 comes. The floors are measured so: the fixed
     reference every target was set against. The core itself runs Box2D without them (docs/core.md, Box2D's
-    timers), so it gains from them where a floor does not."""
+    timers): a match saves what they cost, a floor does not."""
     _core.box2d_timers(True)
     try:
         yield
