@@ -8,6 +8,7 @@
 #include <xmmintrin.h>
 #endif
 
+#include "lanes.hpp"
 #include "players.hpp"
 
 namespace tp {
@@ -87,9 +88,9 @@ struct KickLine {
 
 // The kicked balls of kLanes kicks side by side, cycle by cycle: one cycle of all of them is one SIMD
 // operation (the numbers are those of one run at a time, in the same order).
-// (GCC's and Clang's vector extension: each operator works lane by lane, IEEE float as in scalar code.)
+// (lanes.hpp: each operator works lane by lane, IEEE float as in scalar code.)
 constexpr int kLanes = 4;
-typedef float Lanes __attribute__((vector_size(kLanes * sizeof(float))));
+typedef F4 Lanes;
 struct BallLanes {
     float s[kMaxPredict + kLanes][kLanes];   // m: distance along the line after k cycles, k = 0..kMaxPredict
                                              // (kick in the first cycle); the rows past kMaxPredict go on
@@ -224,17 +225,9 @@ void run_balls(const Players &m, Vec2 B, const KickLine *ln, int n, const ReachT
     }
 }
 
-// GCC's and Clang's vector extension (as above): a comparison gives -1 (true) or 0 in each lane.
-typedef int32_t LaneInts __attribute__((vector_size(kLanes * sizeof(int32_t))));
+// A comparison gives -1 (true) or 0 in each lane; lane_bits (lanes.hpp) makes a bit of each.
+typedef I4 LaneInts;
 static_assert(sizeof(ReachTable::lim) / sizeof(float) >= kMaxPredict + kLanes, "lim[] is read kLanes cycles at a time");
-// Bit l set where lane l of a comparison is true.
-unsigned lane_bits(LaneInts m) {
-#if defined(__SSE__)
-    return unsigned(__builtin_ia32_movmskps(Lanes(m)));
-#else
-    return unsigned((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
-#endif
-}
 
 // A count held in lanes, as a float (a whole number: the same as the float sum of ones).
 float lane_sum(LaneInts c) { return float(c[0] + c[1] + c[2] + c[3]); }

@@ -3,29 +3,12 @@
 // and body sense.
 #include <algorithm>
 
+#include "lanes.hpp"
 #include "players.hpp"
 
 namespace tp {
 
 namespace {
-// GCC's and Clang's vector extension (as in features.cpp): each operator works lane by lane, IEEE float
-// as in scalar code; a comparison gives -1 (true) or 0 in each lane.
-typedef float F4 __attribute__((vector_size(16)));
-typedef int32_t I4 __attribute__((vector_size(16)));
-F4 load4(const float *p) {
-    F4 v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-}
-F4 splat4(float x) { return F4{x, x, x, x}; }
-// Bit l set where lane l of a comparison is true.
-unsigned lane_bits(I4 m) {
-#if defined(__SSE__)
-    return unsigned(__builtin_ia32_movmskps(F4(m)));
-#else
-    return unsigned((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
-#endif
-}
 // How many of 4 lanes are off, from their bits: a table of 16 nibbles (__builtin_popcount is a library
 // call without -mpopcnt).
 int lanes_off(unsigned bits) { return int(0x0112122312232334ull >> (4 * bits) & 15u); }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "lanes.hpp"
 #include "players.hpp"
 
 namespace tp {
@@ -27,12 +28,6 @@ struct LastTried {
 };
 constexpr LastTried kLastTried;
 
-// GCC's and Clang's vector extension (as in features.cpp): each operator works lane by lane, IEEE float
-// as in scalar code; a comparison gives -1 (true) or 0 in each lane.
-typedef float F4 __attribute__((vector_size(16)));
-typedef int32_t I4 __attribute__((vector_size(16)));
-typedef float F2 __attribute__((vector_size(8)));
-
 // Bit k set where the estimate e[k] of a team (k < TP_TEAM_SIZE) lies within lim2 of p in squared
 // distance, dist2(e[k].pos, p) <= lim2, 4 estimates at a time (lane by lane the same operations): each
 // position loaded whole, four of them split into x and y lanes; the twelfth lane repeats the last one.
@@ -47,12 +42,7 @@ unsigned within(const Estimate *e, Vec2 p, float lim2) {
         const F4 p23 = __builtin_shufflevector(pos[2], pos[3], 0, 1, 2, 3);
         const F4 dx = __builtin_shufflevector(p01, p23, 0, 2, 4, 6) - px;
         const F4 dy = __builtin_shufflevector(p01, p23, 1, 3, 5, 7) - py;
-        const I4 in = dx * dx + dy * dy <= l2;
-#if defined(__SSE__)
-        bits |= unsigned(__builtin_ia32_movmskps(F4(in))) << (4 * v);
-#else
-        for (int l = 0; l < 4; ++l) bits |= unsigned(in[l] & 1) << (4 * v + l);
-#endif
+        bits |= lane_bits(dx * dx + dy * dy <= l2) << (4 * v);
     }
     return bits & ((1u << TP_TEAM_SIZE) - 1);
 }

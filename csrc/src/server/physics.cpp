@@ -1,8 +1,8 @@
 // physics.cpp -- the soccer server's command and motion model on Box2D.
 #include <algorithm>
-#include <cstring>
 #include <limits>
 
+#include "lanes.hpp"
 #include "server.hpp"
 
 namespace tp {
@@ -28,15 +28,6 @@ inline Vec2 noisy(Vec2 v, float rand, bool polar_noise, Rng &rng) {
     if (r <= 0) return v;
     if (polar_noise) return v + polar(rng.uniform(0, r), rng.uniform(-180, 180));
     return {v.x + rng.uniform(-r, r), v.y + rng.uniform(-r, r)};
-}
-
-typedef float F4 __attribute__((vector_size(16)));
-typedef int32_t I4 __attribute__((vector_size(16)));
-inline F4 splat4(float v) { return F4{v, v, v, v}; }
-inline F4 load4(const float *p) {
-    F4 v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
 }
 
 inline Vec2 clip_len(Vec2 v, float max) {
