@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "lanes.hpp"
 #include "players.hpp"
 
 namespace tp {
@@ -163,9 +164,10 @@ namespace {
 constexpr int kKeyLanes = 4, kKeyVecs = 3;   // 12 lanes, at least TP_TEAM_SIZE
 constexpr int kKeys = kKeyLanes * kKeyVecs;
 static_assert(kKeys > TP_TEAM_SIZE && kKeys <= 32, "a team's keys fill their lanes, a bit each");
-typedef float KeyF __attribute__((vector_size(kKeyLanes * sizeof(float))));
-typedef int32_t KeyI __attribute__((vector_size(kKeyLanes * sizeof(int32_t))));
-typedef float KeyXY __attribute__((vector_size(2 * sizeof(float))));
+static_assert(kKeyLanes == 4, "a key vector is lanes.hpp's four lanes");
+typedef F4 KeyF;
+typedef I4 KeyI;
+typedef F2 KeyXY;
 
 struct TeamKeys {
     KeyF x[kKeyVecs], y[kKeyVecs];
