@@ -509,7 +509,9 @@ def _bare(name: str):
     """A second function object for one of the table's per-decision calls, without argtypes or errcheck:
     the handle hands it ready ctypes objects, made once, and checks the status itself (_check_match). Each
     argument converted through argtypes and the errcheck callback cost about a microsecond a call between
-    them (2.4 -> 1.1 us for tp_match_outcomes, at ~1,100 such calls a learning game)."""
+    them (2.4 -> 1.1 us for tp_match_outcomes, at ~1,100 such calls a learning game). A count goes as a
+    plain Python int, which a call without argtypes passes as a C int (int32 here, the range the handle
+    checks): a c_int32 object costs an argument object per call (tp_match_run 1.13 -> 0.83 us a call)."""
     f = lib[name]                   # indexing makes a new function object; lib.NAME keeps its declaration
     f.restype = _status
     return f
@@ -518,7 +520,6 @@ def _bare(name: str):
 _run, _decide = _bare("tp_match_run"), _bare("tp_match_decide")
 _outcomes, _events = _bare("tp_match_outcomes"), _bare("tp_match_events")
 _QUEUES = {"events": (_events, EVENT_DTYPE), "outcomes": (_outcomes, OUTCOME_DTYPE)}    # what MatchHandle._take drains
-_COUNTS = tuple(c_int32(n) for n in range(NUM_PLAYERS + 1))     # decide's n, made once
 
 
 class MatchHandle:
@@ -545,7 +546,7 @@ class MatchHandle:
         self._answers = (c_void_p(self.actions.ctypes.data), c_void_p(self.features.ctypes.data))
         self._n, self._total = c_int32(), c_int32()
         self._n_ref = ctypes.byref(self._n)
-        self._buffers = {}    # (queue, capacity) -> (buffer, its address, the capacity, a memoryview of its bytes)
+        self._buffers = {}    # (queue, capacity) -> (buffer, its address, a memoryview of its bytes)
 
     def __del__(self):
         ptr = getattr(self, "ptr", None)
@@ -592,7 +593,7 @@ class MatchHandle:
             self._foreign()
         if max_cycles.__class__ is not int or not INT32_MIN <= max_cycles <= INT32_MAX:
             max_cycles = check_int(max_cycles, "max_cycles")
-        status = _run(self.ptr, c_int32(max_cycles), self._info_ref)
+        status = _run(self.ptr, max_cycles, self._info_ref)
         if status:
             _check_match(status, _run, (self.ptr,))
         return self.info
@@ -601,9 +602,10 @@ class MatchHandle:
         """Answers the n pending decisions with actions[:n] and features[:n]."""
         if _get_ident() != self.owner:
             self._foreign()
+        if n.__class__ is not int or not 0 <= n <= NUM_PLAYERS:
+            n = check_int(n, "n")
         actions, features = self._answers
-        status = _decide(self.ptr, _COUNTS[n] if 0 <= n <= NUM_PLAYERS else c_int32(check_int(n, "n")), actions,
-                         features)
+        status = _decide(self.ptr, n, actions, features)
         if status:
             _check_match(status, _decide, (self.ptr,))
 
@@ -624,10 +626,9 @@ class MatchHandle:
         entry = self._buffers.get(key)
         if entry is None:
             buf = np.zeros(capacity, dtype)
-            entry = self._buffers[key] = (buf, c_void_p(buf.ctypes.data), c_int32(capacity),
-                                          memoryview(buf.view(np.uint8)))
-        buf, addr, capacity_arg, data = entry
-        status = call(self.ptr, addr, capacity_arg, self._n_ref)
+            entry = self._buffers[key] = (buf, c_void_p(buf.ctypes.data), memoryview(buf.view(np.uint8)))
+        buf, addr, data = entry
+        status = call(self.ptr, addr, capacity, self._n_ref)
         if status:
             _check_match(status, call, (self.ptr,))
         return buf, self._n.value, data
