@@ -129,14 +129,14 @@ class Team:
         f = np.asarray(formation, np.float64)
         if f.shape != (_core.TEAM_SIZE, 2):
             raise ValueError(f"formation must be 11 (x, y) positions, got shape {f.shape}")
-        for k in range(_core.TEAM_SIZE):
-            td.formation[k][0], td.formation[k][1] = float(f[k, 0]), float(f[k, 1])
+        for row, (x, y) in zip(td.formation, f.tolist()):   # plain floats: f[k, 0] makes a numpy scalar
+            row[0], row[1] = x, y
         t = np.asarray(targets, np.float64)
         if t.ndim != 2 or t.shape[1] != 2 or not 1 <= len(t) <= _core.MAX_TARGETS:
             raise ValueError(f"targets must be 1..{_core.MAX_TARGETS} (x, y) points, got shape {t.shape}")
         td.n_targets = len(t)
-        for k in range(len(t)):
-            td.targets[k][0], td.targets[k][1] = float(t[k, 0]), float(t[k, 1])
+        for row, (x, y) in zip(td.targets, t.tolist()):
+            row[0], row[1] = x, y
 
 
 @dataclass
