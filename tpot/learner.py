@@ -235,7 +235,7 @@ class TPOTLearner:
             B = list(range(n))    # rough estimates: the filtered actions' own Q-values
         x = self._epsilon()
         if c.exploration == "epsilon" and x > 0.0 and rng.random() < x:
-            a = B[rng.randrange(len(B))]
+            a = rng.choice(B)
         else:
             values = [q[(row + a) * n_values + features[a]] for a in B]    # Q(f(s), a) = q[P(s), a, e(s, a)]
             a = self._boltzmann(B, values, x) if c.exploration == "boltzmann" and x > 0.0 else self._argmax(B, values)
@@ -248,7 +248,7 @@ class TPOTLearner:
         if values.count(best) == 1:
             return B[values.index(best)]
         ties = [a for a, v in zip(B, values) if v == best]
-        return ties[self._rng.randrange(len(ties))]
+        return self._rng.choice(ties)
 
     def _boltzmann(self, B, values, temperature) -> int:
         vals = [v / temperature for v in values]
