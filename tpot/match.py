@@ -178,7 +178,7 @@ class Match:
         self._run_info = self._handle.info
         self._actions = self._handle.actions
         self._features = self._handle.features
-        self.state = MatchState(self._state)
+        self._views = None        # the state property's MatchState, made when first asked (a game never asks)
 
     # ---- closing ----
     def close(self) -> None:
@@ -189,7 +189,16 @@ class Match:
         self._state = _core.CLOSED
         self._decisions = None
         self._slots = None
-        self.state._close()
+        if self._views is not None:
+            self._views._close()
+
+    @property
+    def state(self) -> "MatchState":
+        """The live tp_state: read-only numpy views of its arrays (:class:`MatchState`), bound once, on first use
+        (binding its 13 views costs ~25 us, a tenth of making the match)."""
+        if self._views is None:
+            self._views = MatchState(self._state)     # after close: the closed handle raises
+        return self._views
 
     @property
     def closed(self) -> bool:
