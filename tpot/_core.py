@@ -599,11 +599,11 @@ class MatchHandle:
         return self.info
 
     def decide(self, n: int) -> None:
-        """Answers the n pending decisions with actions[:n] and features[:n]."""
+        """Answers the n pending decisions with actions[:n] and features[:n] (n within 0..22, else ValueError)."""
         if _get_ident() != self.owner:
             self._foreign()
         if n.__class__ is not int or not 0 <= n <= NUM_PLAYERS:
-            n = check_int(n, "n")
+            n = check_int(n, "n", 0, NUM_PLAYERS)
         actions, features = self._answers
         status = _decide(self.ptr, n, actions, features)
         if status:

@@ -304,9 +304,8 @@ class Match:
         return memoryview(self._actions), memoryview(self._features)
 
     def decide_buffered(self, n: int) -> None:
-        """Answers the n pending decisions with what :meth:`answer_buffers` hold in their first n slots."""
-        if n.__class__ is not int or not 0 <= n <= _core.NUM_PLAYERS:
-            n = _core.check_int(n, "n", 0, _core.NUM_PLAYERS)
+        """Answers the n pending decisions with what :meth:`answer_buffers` hold in their first n slots (the
+        handle checks n)."""
         self._handle.decide(n)
 
     def pass_attributes(self, k: int) -> np.ndarray:
