@@ -129,14 +129,14 @@ class Team:
         f = np.asarray(formation, np.float64)
         if f.shape != (_core.TEAM_SIZE, 2):
             raise ValueError(f"formation must be 11 (x, y) positions, got shape {f.shape}")
-        for k in range(_core.TEAM_SIZE):
-            td.formation[k][0], td.formation[k][1] = float(f[k, 0]), float(f[k, 1])
+        for row, (x, y) in zip(td.formation, f.tolist()):   # plain floats: f[k, 0] makes a numpy scalar
+            row[0], row[1] = x, y
         t = np.asarray(targets, np.float64)
         if t.ndim != 2 or t.shape[1] != 2 or not 1 <= len(t) <= _core.MAX_TARGETS:
             raise ValueError(f"targets must be 1..{_core.MAX_TARGETS} (x, y) points, got shape {t.shape}")
         td.n_targets = len(t)
-        for k in range(len(t)):
-            td.targets[k][0], td.targets[k][1] = float(t[k, 0]), float(t[k, 1])
+        for row, (x, y) in zip(td.targets, t.tolist()):
+            row[0], row[1] = x, y
 
 
 @dataclass
@@ -178,7 +178,7 @@ class Match:
         self._run_info = self._handle.info
         self._actions = self._handle.actions
         self._features = self._handle.features
-        self.state = MatchState(self._state)
+        self._views = None        # the state property's MatchState, made when first asked (a game never asks)
 
     # ---- closing ----
     def close(self) -> None:
@@ -189,7 +189,16 @@ class Match:
         self._state = _core.CLOSED
         self._decisions = None
         self._slots = None
-        self.state._close()
+        if self._views is not None:
+            self._views._close()
+
+    @property
+    def state(self) -> "MatchState":
+        """The live tp_state: read-only numpy views of its arrays (:class:`MatchState`), bound once, on first use
+        (binding its 13 views costs ~25 us, a tenth of making the match)."""
+        if self._views is None:
+            self._views = MatchState(self._state)     # after close: the closed handle raises
+        return self._views
 
     @property
     def closed(self) -> bool:
@@ -295,9 +304,8 @@ class Match:
         return memoryview(self._actions), memoryview(self._features)
 
     def decide_buffered(self, n: int) -> None:
-        """Answers the n pending decisions with what :meth:`answer_buffers` hold in their first n slots."""
-        if n.__class__ is not int or not 0 <= n <= _core.NUM_PLAYERS:
-            n = _core.check_int(n, "n", 0, _core.NUM_PLAYERS)
+        """Answers the n pending decisions with what :meth:`answer_buffers` hold in their first n slots (the
+        handle checks n)."""
         self._handle.decide(n)
 
     def pass_attributes(self, k: int) -> np.ndarray:
