@@ -42,10 +42,13 @@ inline F4 sqrt4(F4 v) {
 }
 
 // common.hpp's round_f, four at a time and without its jump (which a sign that comes at random guesses
-// wrong half the time): the same sum, then the truncation in 32 bits, the same integer while |v| < 2^31.
+// wrong half the time): the same sum t, then its truncation, as round_f's for every finite v: below 2^23
+// through 32-bit integers, and from 2^23 up t itself, which is then already whole.
 inline F4 round4(F4 v) {
     const F4 t = v + (v >= 0.0f ? splat4(0.5f) : splat4(-0.5f));
-    return __builtin_convertvector(__builtin_convertvector(t, I4), F4);
+    const I4 sign = {INT32_MAX, INT32_MAX, INT32_MAX, INT32_MAX};
+    const F4 truncated = __builtin_convertvector(__builtin_convertvector(t, I4), F4);
+    return F4(I4(t) & sign) < 8388608.0f ? truncated : t;
 }
 
 // common.hpp's fast_atan2_deg, four at a time: the same operations in the same order, each of its tests a
