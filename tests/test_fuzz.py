@@ -33,6 +33,9 @@ TOURNAMENTS = ROOT / "tournaments"
 SHIPPED = sorted(p.relative_to(TOURNAMENTS).as_posix() for p in TOURNAMENTS.rglob("*.yaml"))
 LEAGUES = [f for f in SHIPPED if "/" not in f]
 ONE_LINE = re.compile(r"[^\n]+\n")
+# What a resume repaired before it stopped (tournament.py: a half-written last line dropped, its game to be
+# played again): a notice of its own line, before the one line that says what is wrong.
+RESUME_NOTICES = re.compile(r"(resume: [^\n]+\n)*")
 _BASE = settings(deadline=None, database=None, print_blob=True,
                  suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 
@@ -83,7 +86,7 @@ pairings:
 def no_traceback(rc: int, err: str) -> None:
     assert "Traceback" not in err, err
     if rc != 0:
-        assert ONE_LINE.fullmatch(err), err
+        assert ONE_LINE.fullmatch(err[RESUME_NOTICES.match(err).end():]), err
 
 
 # ---- mutations -----------------------------------------------------------------------------------
