@@ -514,10 +514,10 @@ GOLDEN_SCRIPTED_HASH = 12003468492588730882
 GOLDEN_GAME = ((0, 3), 8517438272106575769)
 
 
-def test_sight_rounds_the_finest_directions_as_the_scalar_code_did():
-    # docs/core.md: a sight rounds its objects' directions four at a time (lanes.hpp's round4, the twin of
-    # common.hpp's round_f). Rounded to 1e-8 degrees, a direction over dir_quantize passes 2^31, beyond a
-    # 32-bit integer; round4 still gives round_f's number. Pinned: this game from the scalar sight (a1d8068).
+def test_sight_rounds_the_finest_directions():
+    # Rounded to 1e-8 degrees, a direction over dir_quantize passes 2^31, beyond a 32-bit integer: round_f
+    # works in 64 bits (a four-lane twin truncating in 32 bits once changed this game; docs/core.md).
+    # Pinned: this game from the scalar sight (a1d8068).
     m = Match(Team("random"), Team("switching"), seed=5, params={"dir_quantize": 1e-8, "half_cycles": 1000})
     m.play()
     assert (m.score, m.hash) == ((0, 2), 17070609746802242938)

@@ -140,43 +140,21 @@ void Senses::sight(const Server &s, int i, See &out) {
     uint32_t shown = 0;
     for (int j = 0; j < TP_NUM_PLAYERS; ++j)
         shown |= uint32_t(-(visible[j] & int32_t(st.player_active[j] != 0))) & kPlayerBits.bit[j];
-    // The objects this sight shows, in the order the message lists them (the ball, then the players by
-    // index); past the last, the ball again, to fill the last four lanes.
-    constexpr int kBall = TP_NUM_PLAYERS;
-    int order[kBall + 1 + 3];
-    int n_shown = 0;
-    if (visible[kBall]) order[n_shown++] = kBall;
-    for (uint32_t b = shown; b; b &= b - 1) order[n_shown++] = __builtin_ctz(b);
-    for (int k = n_shown; k < n_shown + 3; ++k) order[k] = kBall;
-    // The server's view of each of them, four at a time: the distance d, and the position that the
-    // quantised distance and direction put it at. (One at a time, its square root, divisions and
-    // arctangent waited on each other, and the rounding and arctangent jumped on signs that come at random.)
-    float seen_x[kBall + 1 + 3], seen_y[kBall + 1 + 3], seen_d[kBall + 1 + 3];
-    const bool round_dir = dq > 0;
-    for (int c = 0; c < n_shown; c += 4) {
-        const int *o = order + c;
-        const F4 x = {rx[o[0]], rx[o[1]], rx[o[2]], rx[o[3]]}, y = {ry[o[0]], ry[o[1]], ry[o[2]], ry[o[3]]};
-        const F4 d2 = {rd2[o[0]], rd2[o[1]], rd2[o[2]], rd2[o[3]]};
-        const F4 d = sqrt4(d2);
-        const F4 q = quantized_distance(d2) / d;
-        F4 qx = x * q, qy = y * q;
-        if (round_dir) {
-            // The direction relative to the face: atan2 of rel in the face's own frame, rounded to dq;
-            // the rounding (at most dq/2) is a small-angle rotation.
-            const F4 ang = fast_atan2_deg4(x * -fy + y * fx, x * fx + y * fy);
-            const F4 delta = (round4(ang * inv_dq) * dq - ang) * kDeg;
-            const F4 cs = 1.0f - 0.5f * delta * delta;
-            const F4 tx = cs * qx - delta * qy, ty = delta * qx + cs * qy;
-            qx = tx;
-            qy = ty;
+    // The server's view of object j, at distance d from the player: quantised distance and direction.
+    auto observe = [&](int j, float d) {
+        Vec2 rel(rx[j], ry[j]);
+        float d2 = rd2[j];
+        if (d < 1e-4f) return self + rel;
+        Vec2 r = rel * (quantized_distance(d2) / d);
+        if (dq > 0) {
+            // The direction relative to the face: atan2 of rel in the face's own frame.
+            float ang = fast_atan2_deg(rel.x * -fdir.y + rel.y * fdir.x, rel.x * fdir.x + rel.y * fdir.y);
+            float delta = (round_f(ang * inv_dq) * dq - ang) * kDeg;  // at most dq/2: small-angle rotation
+            float cs = 1.0f - 0.5f * delta * delta;
+            r = Vec2(cs * r.x - delta * r.y, delta * r.x + cs * r.y);
         }
-        // An object on the player's own spot is where it is (no direction to quantise).
-        const I4 at_self = d < 1e-4f;
-        const F4 px = sx + (at_self ? x : qx), py = sy + (at_self ? y : qy);
-        std::memcpy(seen_x + c, &px, sizeof px);
-        std::memcpy(seen_y + c, &py, sizeof py);
-        std::memcpy(seen_d + c, &d, sizeof d);
-    }
+        return self + r;
+    };
     auto noisy_vel = [&](Vec2 v, float d) {
         float r = P.vel_noise_rate * d;
         if (r <= 0) return v;
@@ -185,14 +163,12 @@ void Senses::sight(const Server &s, int i, See &out) {
 
     // The ball; its velocity only in the cone and near enough (outside the cone, within visible_distance,
     // the server sends its distance and direction only: sendHighBall, closeName).
-    int k = 0;
-    out.ball = visible[kBall] != 0;
+    out.ball = visible[TP_NUM_PLAYERS] != 0;
     if (out.ball) {
-        const float d = seen_d[k];
+        const float d = std::sqrt(rd2[TP_NUM_PLAYERS]);
         Seen &b = out.ball_seen;
-        b.pos = Vec2(seen_x[k], seen_y[k]);
-        ++k;
-        b.near_only = !cone[kBall];
+        b.pos = observe(TP_NUM_PLAYERS, d);
+        b.near_only = !cone[TP_NUM_PLAYERS];
         b.has_vel = !b.near_only && d <= P.team_far_length;
         if (b.has_vel) b.vel = noisy_vel(s.bvel(), d);
     }
@@ -200,16 +176,15 @@ void Senses::sight(const Server &s, int i, See &out) {
     // number up to unum_far_length (and by chance up to unum_too_far_length).
     out.n_players = 0;
     out.n_near = 0;
-    for (; k < n_shown; ++k) {
-        const int j = order[k];
-        const float d = seen_d[k];
-        const Vec2 pos(seen_x[k], seen_y[k]);
+    for (; shown; shown &= shown - 1) {
+        const int j = __builtin_ctz(shown);
+        float d = std::sqrt(rd2[j]);
         if (!cone[j]) {
             // Outside the cone, within visible_distance: a player of no known team or number, distance and
             // direction only (visualsenderplayer.cpp sendHighPlayer: closeName).
             Seen &e = out.near[out.n_near++];
             e.near_only = true;
-            e.pos = pos;
+            e.pos = observe(j, d);
             continue;
         }
         bool team_known = d <= P.team_far_length ||
@@ -217,6 +192,7 @@ void Senses::sight(const Server &s, int i, See &out) {
                            noise.uniform() * (P.team_too_far_length - P.team_far_length) <
                                P.team_too_far_length - d);
         if (!team_known) continue;  // an unidentified shape: not told
+        Vec2 pos = observe(j, d);
         bool unum_known = d <= P.unum_far_length ||
                           (d < P.unum_too_far_length &&
                            noise.uniform() * (P.unum_too_far_length - P.unum_far_length) <

@@ -5,7 +5,6 @@
 
 #include <vector>
 
-#include "lanes.hpp"
 #include "sensation.hpp"
 #include "server.hpp"
 
@@ -19,8 +18,6 @@ struct DistanceTable {
     int n, k_lo;
     float inv_step;
     float operator()(float d2) const;
-    F4 operator()(F4 d2) const;   // four at a time: the same guess and the same bins
-    int settle(int k, float d2) const;
 };
 
 struct Senses {
@@ -58,25 +55,10 @@ inline float DistanceTable::operator()(float d2) const {
     std::memcpy(&m, &mb, 4);
     float log2_d2 = float(int((bits >> 23) & 0xFF) - 127) + (-0.34484843f * m + 2.02466578f) * m - 1.67487759f;
     int k = int(round_f(0.5f * 0.69314718f * log2_d2 * inv_step)) - k_lo;
-    return value[settle(k, d2)];
-}
-
-// From a guessed bin to d2's: the exact bounds.
-inline int DistanceTable::settle(int k, float d2) const {
     k = clampi(k, 0, n - 1);
     while (k > 0 && d2 <= bound2[k - 1]) --k;
     while (k < n - 1 && d2 > bound2[k]) ++k;
-    return k;
-}
-
-inline F4 DistanceTable::operator()(F4 d2) const {
-    const I4 bits = I4(d2);
-    const F4 m = F4((bits & 0x007FFFFF) | 0x3F800000);
-    const F4 e = __builtin_convertvector(((bits >> 23) & 0xFF) - 127, F4);
-    const F4 log2_d2 = e + (-0.34484843f * m + 2.02466578f) * m - 1.67487759f;
-    const I4 k = __builtin_convertvector(round4(0.5f * 0.69314718f * log2_d2 * inv_step), I4) - k_lo;
-    return F4{value[settle(k[0], d2[0])], value[settle(k[1], d2[1])], value[settle(k[2], d2[2])],
-              value[settle(k[3], d2[3])]};
+    return value[k];
 }
 
 inline DistanceTable Senses::distance_table() const {
