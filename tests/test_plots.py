@@ -236,3 +236,13 @@ def test_tools_refuse_a_missing_or_partial_folder(league_dir, tmp_path, capsys):
     (part / "league.resolved.yaml").unlink()
     with pytest.raises(ResultsError, match="no league.resolved.yaml"):
         LeagueResults.load(part, allow_partial=True)
+
+
+def test_reproduce_report_only_refuses_a_folder_not_played(tmp_path, capsys):
+    doc = tmp_path / "doc" / "reproduction.md"
+    assert _main("reproduce", "--report-only", "--out", tmp_path / "nowhere", "--doc", doc) == 2
+    assert capsys.readouterr().err == (
+        f"reproduce: {tmp_path / 'nowhere'}: leagues fig2a, fig2b, baselines, sens-r-o, sens-switching, "
+        f"sens-actions, sens-formation, sens-empty-heur, sens-pass-model not finished there; play them first: "
+        f"python tools/reproduce.py --out {tmp_path / 'nowhere'}\n")
+    assert not (tmp_path / "nowhere").exists() and not doc.parent.exists()

@@ -517,11 +517,16 @@ def main(argv=None) -> int:
     ap.add_argument("--doc", default="docs/reproduction.md")
     args = ap.parse_args(argv)
     out_root = (ROOT / args.out).resolve()
-    out_root.mkdir(parents=True, exist_ok=True)
     t0 = time.time()
     fig2_s = None
     if not args.report_only:
+        out_root.mkdir(parents=True, exist_ok=True)
         fig2_s = play_all(out_root, args.jobs, args.leagues_at_once)
+    unfinished = [name for name, _, _ in LEAGUES if not league_done(out_root / name)]
+    if unfinished:    # --report-only on a folder not (fully) played: one line, not a traceback
+        print(f"reproduce: {out_root}: league{'s' if len(unfinished) > 1 else ''} {', '.join(unfinished)} "
+              f"not finished there; play them first: python tools/reproduce.py --out {args.out}", file=sys.stderr)
+        return 2
     report(out_root, ROOT / args.doc)
     if not args.report_only:
         if any(n in WALL for n in ("fig2a", "fig2b")):
