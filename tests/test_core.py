@@ -511,14 +511,15 @@ def test_golden_hash():
 
 
 GOLDEN_SCRIPTED_HASH = 12003468492588730882
-GOLDEN_GAME = ((0, 3), 8517438272106575769)
+GOLDEN_GAME = ((0, 2), 838372155394636888)
 
 
 def test_sight_rounds_the_finest_directions():
     # Rounded to 1e-8 degrees, a direction over dir_quantize passes 2^31, beyond a 32-bit integer: round_f
     # works in 64 bits (a four-lane twin truncating in 32 bits once changed this game; docs/core.md).
-    # Pinned: this game from the scalar sight (a1d8068).
-    m = Match(Team("random"), Team("switching"), seed=5, params={"dir_quantize": 1e-8, "half_cycles": 1000})
+    # Pinned: this game from the scalar sight (a1d8068), in the world of then (players decided at once).
+    m = Match(Team("random"), Team("switching"), seed=5,
+              params={"dir_quantize": 1e-8, "half_cycles": 1000, "hold_contested": 0})
     m.play()
     assert (m.score, m.hash) == ((0, 2), 17070609746802242938)
 
@@ -565,10 +566,11 @@ def test_quiet_cycles_move_the_bodies_as_box2d_steps_them():
 
 
 def test_box2d_every_cycle_plays_the_games_of_the_core_before_quiet_cycles():
-    # Pinned: the hash of this game from the core before quiet cycles (commit 3025101), and with them. The
-    # two part when one island holds two touching contacts: Box2D solves them in another order.
+    # Pinned: the hash of this game from the core before quiet cycles (commit 3025101), and with them, in the
+    # world of then (players decided at once). The two part when one island holds two touching contacts:
+    # Box2D solves them in another order.
     def game(params):
-        m = Match(Team("random"), Team("switching"), seed=0, params=params)
+        m = Match(Team("random"), Team("switching"), seed=0, params={**params, "hold_contested": 0})
         m.play()
         return m.score, m.hash, m.counters()["box2d_cycles"]
     assert game({"box2d_every_cycle": 1}) == ((0, 5), 15142379420599823676, 6245)

@@ -132,8 +132,11 @@ def test_both_teams_attack_plus_x_in_their_own_frames():
 
 # ---- rewards and the end of the game ---------------------------------------------------------------
 
-def test_each_action_is_rewarded_once_when_its_record_closes():
-    env = parallel_env(params={"half_cycles": 600})
+@pytest.mark.parametrize("hold", [0, None])
+def test_each_action_is_rewarded_once_when_its_record_closes(hold):
+    # hold None: the preset's hold_contested (a player may first secure a ball that comes back to it, and
+    # decide a few cycles later); 0: it decides at once, as the record of its last action closes.
+    env = parallel_env(params={"half_cycles": 600, **({} if hold is None else {"hold_contested": hold})})
     steps = play(env, seed=3)
     actions, outcomes = {}, {}
     for k, (acts, _, rewards, _, _, infos) in enumerate(steps):
@@ -144,7 +147,7 @@ def test_each_action_is_rewarded_once_when_its_record_closes():
             assert rewards.get(a, 0.0) == pytest.approx(sum(o["reward"] for o in outs))
             for o in outs:
                 outcomes.setdefault(a, []).append(o["action"])
-                if o["case"] == "return":
+                if o["case"] == "return" and hold == 0:
                     # the ball came back to the player: the record closes as it decides again
                     assert info["deciding"] or a in acts
     assert actions == outcomes           # one record per action, in order, none lost at the game's end
@@ -165,7 +168,7 @@ def test_truncation_at_the_games_end():
 
 def test_infos_carry_the_score_from_each_sides_view():
     env = parallel_env(params={"half_cycles": 1000}, opponent="forward", side="right")   # home: forward
-    steps = play(env, seed=6)                          # a seed in which the forward team scores (2-0)
+    steps = play(env, seed=0)                          # a seed in which the forward team scores (2-0)
     home, away = env.match.score
     assert home > away                                 # the forward team scores, so the two views differ
     *_, infos = steps[-1]

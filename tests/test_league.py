@@ -77,7 +77,13 @@ ERRORS = [
      "teams/learner.yaml:4: teams.learner: unknown key 'alpah' for a tpot-rl team (did you mean 'alpha'?)"),
     ("key of another kind", [("{kind: random}", "{kind: random, alpha: 0.1}")], None, {}, [],
      "league.yaml:6: teams.random: unknown key 'alpha' for a random team (its keys: switch_interval_cycles, shoot_range, "
-     "heur_threshold, formation, targets, goalie, view)"),
+     "heur_threshold, passing, pass_model, formation, targets, goalie, view)"),
+    ("a switching team's passing", [("{kind: random}", "{kind: switching, passing: dt}")], None, {}, [],
+     "league.yaml:6: teams.random.passing: must be one of clear-line, pass-model, got 'dt'"),
+    ("a switching team's pass model", [("{kind: random}", "{kind: switching, passing: pass-model, pass_model: no.json}")],
+     None, {}, [],
+     "league.yaml:6: teams.random.pass_model: cannot load pass model 'no.json': pass model 'no.json' not found (give a "
+     "model file written by tpot-train-pass-dt, or 'default' for the shipped one)"),
     ("wrong type", [("{games: 3}", "{games: three}")], None, {}, [],
      "league.yaml:8: phases.training.games: must be an integer, got 'three'"),
     ("wrong type in a team file", [], LEARNER.replace("0.02", "fast"), {}, [],

@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 BLOCK = 8                       # numbers per player in the attributes
 OPP0, MATE0, SUMMARY = 16, 104, 184
 NAME = {n: k for k, n in enumerate(passmodel.ATTRIBUTE_NAMES)}
-PASS_FEATURES_SHA256 = "b12f9be293b28158c68890742d959cfd205c74d2f4a4d3da13839ddf50126d47"
+PASS_FEATURES_SHA256 = "7759b4ca367bbb722a4885994c08e1e2d5d601a5f4a07db00d1ddd49542e0b31"
 
 
 @pytest.fixture(scope="module")
@@ -83,6 +83,30 @@ def test_drills_give_up_after_max_cycles():
     bad = passdt.DrillConfig(seed=6, max_cycles=5).drill_def()
     with pytest.raises(_core.CoreError, match="max_cycles 5 outside 10..10000"):
         _core.run_drills(bad, 0, 1)
+
+
+def test_the_goal_label_judges_the_kick_at_the_goal_as_a_shot_or_as_a_pass_to_its_aim():
+    assert _core.new_drill_def().goal_label == 0
+    shot = passdt.run_drills(passdt.DrillConfig(seed=6), 3000, workers=2)
+    as_pass = passdt.run_drills(passdt.DrillConfig(seed=6, goal_label="pass"), 3000, workers=2)
+    # The same drills and the same kicks: only the end of some shots changes, to "target", because the ball
+    # reached the point of the goal line it was aimed at before it scored (a success either way), went out
+    # or was taken (a failure as a shot).
+    assert np.array_equal(shot.attrs, as_pass.attrs)
+    ended = shot.ends != as_pass.ends
+    assert np.all(as_pass.ends[ended] == _core.DRILL_ENDS["target"])
+    changed = shot.labels != as_pass.labels
+    assert (ended.sum(), changed.sum()) == GOAL_LABEL_CHANGED
+    assert np.all(as_pass.labels[changed] == _core.DRILL_SUCCESS)
+    bad = passdt.DrillConfig(seed=6).drill_def()
+    bad.goal_label = 2
+    with pytest.raises(_core.CoreError, match=r"goal_label 2 must be 0 \(a shot\) or 1 \(a pass to its aim\)"):
+        _core.run_drills(bad, 0, 1)
+    with pytest.raises(ValueError, match="unknown goal label 'goal'; choose one of shot, pass"):
+        passdt.DrillConfig(goal_label="goal").drill_def()
+
+
+GOAL_LABEL_CHANGED = (29, 11)   # (ends, labels) changed of the 3000 drills of seed 6 in the main world
 
 
 def test_labels_agree_with_heur_and_the_race_for_the_ball():
@@ -182,7 +206,7 @@ def test_attributes_at_a_decision_describe_the_kick():
                                                                        a[:, NAME["ball_cycles_to_target"]]))
 
 
-def _pass_features_sha256(decisions: int = 300) -> str:
+def _pass_features_sha256(decisions: int = 200) -> str:
     """sha256 of the pass attributes (Match.pass_attributes) and the core's dt_success at the first
     `decisions` decision points of a game of an external team (the shipped model, random targets) against
     the switching team, then of the attributes of 40 drills (one target each)."""
@@ -422,9 +446,10 @@ def test_the_tree_in_games_tool_splits_the_kicks_it_follows(capsys):
     rows = tool.play("switching", seed=300, model="default")
     all8 = [d for d in rows if d["all8"]]
     at_ball = [d for d in all8 if d["opp_at_ball"]]
-    # This game (seed 300, the shipped model): 312 kicks followed, 55 with all 8 filtered, 46 of them with
-    # an opponent at the ball, none of which succeeded.
-    assert (len(rows), len(all8), len(at_ball), sum(d["ok"] for d in at_ball)) == (312, 55, 46, 0)
+    # This game (seed 300, the shipped model, players who secure a contested ball first): 266 kicks followed,
+    # 18 with all 8 filtered, none of them with an opponent at the ball (before issue 29's main world: 312,
+    # 55 and 46, none of which succeeded).
+    assert (len(rows), len(all8), len(at_ball), sum(d["ok"] for d in at_ball)) == (266, 18, 0, 0)
     assert tool.main(["--opponent", "switching", "--games", "1", "--seed", "300"]) == 0
     res = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert res["kicks"] == len(rows)

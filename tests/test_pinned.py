@@ -25,8 +25,8 @@ ROOT = Path(__file__).resolve().parents[1]
 QUICKSTART = ROOT / "tournaments" / "quickstart.yaml"
 TIMING_KEYS = {"seconds", "wall_s", "elapsed_s", "started", "finished", "time"}
 
-SHORT_SHA256 = "5bf31f00458f7ce52095b338951cdee7bad425e9b202567843acec6c83a0b696"
-FULL_SHA256 = "093c782fef9e2575ed1c9d076e8cba8171865465e0946d456136dff9861bf682"
+SHORT_SHA256 = "978f03a19b34bf800faf5954971e51d85d3326808a1e4c658f81aeed51bf0275"
+FULL_SHA256 = "78df596ccbc836d97b8bb5d20cb66da1f0204b73b0b15a3a1537b4f7fa1c9d2b"
 
 
 def results_sha256(path: Path) -> str:

@@ -223,8 +223,9 @@ def test_shot_goes_in_an_empty_goal():
 
 
 def _shot_kicks(preset="rcss-1998", opponent_at=None):
-    """The kicks of one shot from 15 m with the ball at rest 1.2 m ahead (noise off): (kicks, launch speed)."""
-    noise = {"ball_rand": 0.0, "player_rand": 0.0}
+    """The kicks of one shot from 15 m with the ball at rest 1.2 m ahead (noise off): (kicks, launch speed).
+    The player decides at once (hold_contested 0), so that an opponent near the ball meets the shot itself."""
+    noise = {"ball_rand": 0.0, "player_rand": 0.0, "hold_contested": 0}
     m = Match(Team("external", active=[9], perfect_vision=True), Team("idle", active=[3]), preset=preset,
               seed=2, params=noise)
     m.set_play_mode("play_on")
@@ -253,6 +254,72 @@ def test_a_shot_adds_kicks_up_to_cmuniteds_shot_speed():
     # rcss-19: one kick gives up to 2.7 (kick_power_rate 0.027); from this place a second kick adds the rest.
     n, speed = _shot_kicks("rcss-19")
     assert n == 2 and speed == pytest.approx(2.7341, abs=1e-3)
+
+
+def _contested(hold, opponents):
+    """Player 9 with the ball at its feet and idle opponents 14-16 at `opponents` (noise off): (what ended the
+    run, the cycle, player 9's kicks before it, the ball's distance to each opponent then)."""
+    m = Match(Team("external", active=[9], perfect_vision=True), Team("idle", active=[3, 4, 5]), seed=2,
+              params={"ball_rand": 0.0, "player_rand": 0.0, "hold_contested": hold})
+    m.set_play_mode("play_on")
+    for j, (x, y) in zip((14, 15, 16), opponents):
+        m.place_player(j, x, y)
+    m.place_player(9, 10, 0, body=0)
+    m.place_ball(11.2, 0.3)
+    m.events(1 << 12)                       # drain
+    r = m.run(10)
+    kicks = [e for e in m.events(1 << 12) if e["kind"] == _core.EVENT["kick"] and e["player"] == 9]
+    ball = m.state.ball_pos
+    return r.reason, m.cycle, len(kicks), [round(dist(ball, m.state.player_pos[j]), 3) for j in (14, 15, 16)]
+
+
+def test_a_contested_ball_is_turned_away_before_the_decision():
+    # Opponent 14 stands 2.25 m from the ball: within the kickable area (1.885 m in rcss-1998) plus one dash
+    # (1.0 m), so it could take the ball within a cycle. hold_contested 0: the decision comes at once.
+    one = [(12, 2.4), (40, 30), (40, -30)]
+    assert _contested(0, one) == ("decision", 0, 0, [2.247, 41.371, 41.803])
+    # hold_contested 4 (CMUnited's hold_ball): one kick takes the ball round to the far side, 3.67 m from the
+    # opponent, and the decision comes then, with room.
+    assert _contested(4, one) == ("decision", 1, 1, [3.669, 42.743, 41.367])
+    # Hemmed in by three opponents, there is no room to be had: the player holds for hold_contested cycles and
+    # then decides anyway.
+    three = [(12, 2.4), (12, -2.4), (8.2, 0)]
+    assert _contested(4, three)[:3] == ("decision", 4, 4)
+    assert _contested(8, three)[:3] == ("decision", 8, 8)
+
+
+def _switching_receiver_kick(choice, p_success):
+    """The direction (deg) of the first kick of switching midfielder 5 at (0, 0), ball at (1, 0): teammate 9
+    is ahead at (25, 0) behind opponent 14 at (12, 0), teammate 8 at (15, 10) has a clear line; the team's
+    pass model is one leaf of p_success (None: no model loaded)."""
+    m = Match(Team("switching", active=[5, 8, 9], perfect_vision=True, pass_choice=choice), Team("idle", active=[3]),
+              seed=2, params={"ball_rand": 0.0, "player_rand": 0.0})
+    if p_success is not None:
+        leaf = np.zeros(1, _core.PASS_NODE_DTYPE)
+        leaf["left"], leaf["right"], leaf["p_success"] = -1, -1, p_success
+        m.set_pass_model(0, leaf)
+    m.set_play_mode("play_on")
+    m.place_player(14, 12, 0)
+    m.place_player(5, 0, 0, body=0)
+    m.place_player(9, 25, 0)
+    m.place_player(8, 15, 10)
+    m.place_ball(1.0, 0)
+    m.step(None, 1)
+    return round(float(np.degrees(np.arctan2(m.state.ball_vel[1], m.state.ball_vel[0]))), 2)
+
+
+def test_the_switching_team_chooses_its_receiver_by_a_clear_line_or_by_its_pass_model():
+    # clear-line: the most advanced teammate ahead whose line is clear, 8 (aimed 1.5 m ahead of it, at
+    # (16.5, 10): atan2(10, 15.5) = 32.83 deg).
+    assert _switching_receiver_kick("clear-line", None) == 32.83
+    # pass-model (PC_DT_Thresh): the most advanced teammate the model rates a success; a model that rates
+    # every pass a success passes to 9 straight ahead, one that rates none kicks far up its side, to (25, 20):
+    # atan2(20, 24) = 39.81 deg. Without a model loaded it chooses as clear-line does.
+    assert _switching_receiver_kick("pass-model", 1.0) == 0.0
+    assert _switching_receiver_kick("pass-model", 0.0) == 39.81
+    assert _switching_receiver_kick("pass-model", None) == 32.83
+    with pytest.raises(ValueError, match="unknown pass_choice 'dt'"):
+        Match(Team("switching", pass_choice="dt"), Team("idle"))
 
 
 # ---- decision points ---------------------------------------------------------------------------------

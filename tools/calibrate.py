@@ -30,6 +30,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
 sys.path.insert(0, str(ROOT))
 
+import worlds  # noqa: E402
 from reproduce import by_run, goals, league_done, learner_stats, play  # noqa: E402
 from tpot.league.results import load_results  # noqa: E402
 
@@ -39,10 +40,21 @@ TARGETS = {
     "test_goals_per_game": (7.1, (5.0, 9.0)),
     "dt_filtered_share": (0.396, (0.30, 0.45)),
     "dt_all_filtered_share": (0.0, (0.0, 0.005)),
-    "reinforcements_per_player_per_game": (9.3, (7.0, 12.0)),
     "actions_per_team_per_game": (260.0, (200.0, 320.0)),
     "forward_share": (0.646, (0.55, 0.75)),
 }
+
+
+# Reinforcements per player per game (paper 9.3) is reported, not aimed for: the paper's 9.3 a player and
+# 260 actions a team cannot both hold (every action is reinforced once; docs/fidelity.md), and issue 29
+# retired its 7-12 band for the 200-320 of actions per team.
+
+
+def band_distance(s: dict) -> float:
+    """How far the figures lie outside their bands: the sum over TARGETS of the distance outside each band
+    in units of its width (0 when every figure is inside). Issue 29's main world is the nearest world by
+    it when none reaches every band."""
+    return sum(max(0.0, lo - s[k], s[k] - hi) / (hi - lo) for k, (_, (lo, hi)) in TARGETS.items())
 
 
 def statistics(fig2a: Path, fig2b: Path) -> dict:
@@ -78,14 +90,24 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=ROOT / "out" / "calibration", help="results folders (default out/calibration)")
     ap.add_argument("--jobs", type=int, default=2, help="games played at once (default 2)")
     ap.add_argument("--read-only", action="store_true", help="only read finished folders")
+    ap.add_argument("--world", default="", help="a world of tools/worlds.py by name, or key=value,... over the "
+                                                 "main world (default: the main world, the shipped files)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a further override of both leagues (tpot-tournament --set), e.g. physics.hold_contested=10")
     args = ap.parse_args(argv)
+    try:
+        world = worlds.parse(args.world)
+    except ValueError as e:
+        ap.error(str(e))
     args.out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
+    models = worlds.ensure_models([world["goal_label"]], args.out / "models", args.jobs) if not args.read_only else {}
     folders = {}
-    for name, file in (("fig2b", "tournaments/paper-fig2b.yaml"), ("fig2a", "tournaments/paper-fig2a.yaml")):
+    for name, file, teams in (("fig2b", "tournaments/paper-fig2b.yaml", set(CONFIGS) | {"switching"}),
+                              ("fig2a", "tournaments/paper-fig2a.yaml", {"tpot-u1", "random"})):
         folders[name] = args.out / name
         if not args.read_only:
-            play(name, file, ["repeats=1"], args.out, args.jobs)
+            play(name, file, ["repeats=1", *worlds.league_sets(world, teams, models), *args.set], args.out, args.jobs)
         elif not league_done(folders[name]):
             sys.exit(f"calibrate: {folders[name]} is not a finished league")
     wall = time.perf_counter() - t0
@@ -98,8 +120,11 @@ def main(argv=None) -> int:
     for k in s:
         if k not in TARGETS:
             print(f"{k:38s} {s[k]:9.3f}")
+    print(f"{'distance outside the bands':38s} {band_distance(s):9.3f}")
     print(f"wall {wall:.0f} s")
-    print(json.dumps({"benchmark": "calibrate", **{k: round(float(v), 4) for k, v in s.items()}, "wall_s": round(wall, 1)}))
+    print(json.dumps({"benchmark": "calibrate", "world": worlds.name(world),
+                      **{k: round(float(v), 4) for k, v in s.items()},
+                      "band_distance": round(band_distance(s), 4), "wall_s": round(wall, 1)}))
     return 0
 
 

@@ -429,12 +429,12 @@ def report(out_root: Path, doc_path: Path) -> None:
          ["tpot-u1", "tpot-dt-w1"]),
         ("action set (Fig. 1(a))", "16 kick targets instead of 8", "sens-actions", ["tpot-u1", "tpot-dt-w1"]),
         ("formation", "the learners in a 4-4-2", "sens-formation", ["tpot-u1", "tpot-dt-w1"]),
-        ("empty B(s)", "a random action (not the rough estimates)", "sens-empty-heur", ["dt-w1-empty-random"]),
+        ("empty B(s)", "the rough estimates (not a random action)", "sens-empty-heur", ["dt-w1-empty-estimate"]),
         ("heur threshold", "0.3 instead of 0.5", "sens-empty-heur", ["heur-t03"]),
         ("heur threshold", "0.7 instead of 0.5", "sens-empty-heur", ["heur-t07"]),
         ("DT drills", "no pressing opponent in the drills", "sens-pass-model", ["dt-w1-no-pressure"]),
     ]
-    ref_of = {"tpot-u1": "tpot-u1", "tpot-dt-w1": "tpot-dt-w1", "dt-w1-empty-random": "tpot-dt-w1",
+    ref_of = {"tpot-u1": "tpot-u1", "tpot-dt-w1": "tpot-dt-w1", "dt-w1-empty-estimate": "tpot-dt-w1",
               "heur-t03": "tpot-heur", "heur-t07": "tpot-heur", "dt-w1-no-pressure": "tpot-dt-w1"}
     for what, variant, league, teams in sens:
         for t in teams:

@@ -29,7 +29,7 @@ from typing import Iterator, NamedTuple
 
 import numpy as np
 
-ABI_VERSION = 6          # the tpot.h this binding is written for (TP_ABI_VERSION)
+ABI_VERSION = 7          # the tpot.h this binding is written for (TP_ABI_VERSION)
 LIB_NAME = "libtpot_core.so"
 INT32_MIN, INT32_MAX = -2 ** 31, 2 ** 31 - 1
 UINT64_MAX = 2 ** 64 - 1

@@ -71,6 +71,10 @@ Params = _core.Params
 _DEFAULT_TEAM = _core.new_match_def().team[0]
 DEFAULT_FORMATION = np.array([list(p) for p in _DEFAULT_TEAM.formation], np.float32)
 DEFAULT_TARGETS = np.array([list(p) for p in _DEFAULT_TEAM.targets][:_DEFAULT_TEAM.n_targets], np.float32)
+# The switching team's choice of receiver up its side (tp_team_def.pass_choice): the most advanced teammate
+# ahead whose kick line is clear (heur_threshold), or the most advanced one its pass model rates a likely
+# success (CMUnited's PC_DT_Thresh; the team needs a pass model, tpot.teams loads it).
+PASS_CHOICES = {"clear-line": 0, "pass-model": 1}
 
 
 @dataclass
@@ -97,6 +101,7 @@ class Team:
     sample_cycles: int = 10
     shoot_range: float = 20.0
     heur_threshold: float = 0.5
+    pass_choice: str = "clear-line"    # switching: its receiver by a clear kick line, or by the pass model
     name: str = ""
 
     def fill(self, td: _core.TeamDef, pitch_scale: tuple[float, float]) -> None:
@@ -115,6 +120,9 @@ class Team:
         td.sample_cycles = _core.check_int(self.sample_cycles, "sample_cycles")
         td.shoot_range = _core.check_float(self.shoot_range, "shoot_range")
         td.heur_threshold = _core.check_float(self.heur_threshold, "heur_threshold")
+        if self.pass_choice not in PASS_CHOICES:
+            raise ValueError(f"unknown pass_choice {self.pass_choice!r}{_suggest(self.pass_choice, PASS_CHOICES)}")
+        td.pass_choice = PASS_CHOICES[self.pass_choice]
         if self.active is not None:
             mask = 0
             for f in self.active:

@@ -54,6 +54,9 @@ DEFAULT_CHUNK = 1000
 DEFAULT_ALPHAS = (2e-5, 5e-5, 1e-4, 2e-4, 3e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2)
 HEUR_THRESHOLD = 0.5   # e = heur calls a kick a success at this obstruction-free index or more (features.py)
 TARGET_MODES = {"targets": 0, "mixed": 1}
+# tp_drill_def.goal_label: what success means for the kick at the opponent goal (a shot in games and drills):
+# a goal (as a shot), or the ball reaching the point of the goal line the shot is aimed at (as a pass).
+GOAL_LABELS = {"shot": 0, "pass": 1}
 
 
 def split_seed(seed: int) -> tuple[int, int]:
@@ -77,6 +80,8 @@ class DrillConfig:
     target_mode: str = "targets"               # "targets": a kick target; "mixed": a teammate half the time
     pressure_percent: int | None = None        # share of drills with an opponent 1.5..4.5 m from the passer (20)
     max_cycles: int | None = None              # a drill gives up this many cycles after the kick (120)
+    goal_label: str = "shot"                   # the kick at the goal as the label sees it: "shot" (success: a
+                                               # goal) or "pass" (success: the ball reaches the shot's aim point)
 
     def drill_def(self) -> _core.DrillDef:
         if self.preset not in _core.PRESETS:
@@ -98,6 +103,9 @@ class DrillConfig:
         if self.max_cycles is not None:
             d.max_cycles = _core.check_int(self.max_cycles, "max_cycles")
         d.target_mode = TARGET_MODES[self.target_mode]
+        if self.goal_label not in GOAL_LABELS:
+            raise ValueError(f"unknown goal label {self.goal_label!r}; choose one of {', '.join(GOAL_LABELS)}")
+        d.goal_label = GOAL_LABELS[self.goal_label]
         return d
 
     def describe(self) -> dict:
@@ -109,7 +117,8 @@ class DrillConfig:
                 "region_max": [round(float(v), 4) for v in d.region_max],
                 "warmup_cycles": d.warmup_cycles, "target_mode": self.target_mode,
                 "pressure_percent": d.pressure_percent,
-                "reach_radius_m": d.reach_radius_x100 / 100.0, "max_cycles": int(d.max_cycles)}
+                "reach_radius_m": d.reach_radius_x100 / 100.0, "max_cycles": int(d.max_cycles),
+                "goal_label": self.goal_label}
 
 
 @dataclass
@@ -374,6 +383,8 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--max-cycles", type=int, help="a drill gives up this many cycles after the kick (120)")
     ap.add_argument("--target-mode", choices=sorted(TARGET_MODES), default="targets",
                     help="kick targets only, or a teammate half the time")
+    ap.add_argument("--goal-label", choices=sorted(GOAL_LABELS), default="shot",
+                    help="the kick at the goal succeeds when it scores (shot, default) or reaches its aim (pass)")
     ap.add_argument("--min-samples-leaf", type=int, default=TrainConfig.min_samples_leaf)
     ap.add_argument("--out", default="pass_dt.json", help="model file to write (default ./pass_dt.json)")
     ap.add_argument("--report", help="report file (default: the model's name with .report.json)")
@@ -393,7 +404,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                             n_mates=tuple(args.mates) if args.mates else None,
                             n_opps=tuple(args.opps) if args.opps else None, radius_m=args.radius,
                             warmup_cycles=args.warmup_cycles, target_mode=args.target_mode,
-                            pressure_percent=args.pressure, max_cycles=args.max_cycles)
+                            pressure_percent=args.pressure, max_cycles=args.max_cycles,
+                            goal_label=args.goal_label)
     train_cfg = TrainConfig(seed=args.seed, min_samples_leaf=args.min_samples_leaf)
     try:
         drill_def = drill_cfg.drill_def()

@@ -18,7 +18,7 @@ import numpy as np
 from . import _core
 from .features import FEATURES, make_feature
 from .learner import PAPER_SCHEDULE, LearnerConfig, Schedule, TPOTLearner
-from .match import DEFAULT_TARGETS, Team
+from .match import DEFAULT_TARGETS, PASS_CHOICES, Team
 from .reward import RewardConfig
 
 SCRIPTED_KINDS = _core.SCRIPTED_KINDS      # the core's own teams (tp_team_kind): idle, random, switching, ...
@@ -35,6 +35,8 @@ class ScriptedSpec:
     switch_interval_cycles: int = 0
     shoot_range: float = 20.0          # m: switching: its players shoot from this distance to the goal or closer
     heur_threshold: float = 0.5        # forward, switching: a kick line is clear when its heur index is at least this
+    passing: str = "pass-model"        # switching: its receiver by its pass model, or by a clear kick line (tpot.match.PASS_CHOICES)
+    pass_model: str = "default"        # the pass model of passing: pass-model (tpot.passmodel.load_nodes)
     formation: tuple | None = None
     targets: tuple | None = None
     goalie: int = 0
@@ -43,6 +45,8 @@ class ScriptedSpec:
     def check(self) -> None:
         if self.kind not in SCRIPTED_KINDS:
             raise ValueError(f"kind {self.kind!r} is not a scripted team kind ({', '.join(SCRIPTED_KINDS)})")
+        if self.passing not in PASS_CHOICES:
+            raise ValueError(f"passing {self.passing!r} is not one of {', '.join(PASS_CHOICES)}")
 
     def runtime(self, seed: int = 0) -> "ScriptedRuntime":
         return ScriptedRuntime(self)
@@ -143,7 +147,7 @@ def spec_team(spec) -> Team:
     if isinstance(spec, ScriptedSpec):
         return Team(spec.kind, formation=spec.formation, targets=spec.targets, goalie=spec.goalie, view=spec.view,
                     switch_interval_cycles=spec.switch_interval_cycles, shoot_range=spec.shoot_range,
-                    heur_threshold=spec.heur_threshold, name=spec.name)
+                    heur_threshold=spec.heur_threshold, pass_choice=spec.passing, name=spec.name)
     return spec.team()
 
 
@@ -153,12 +157,18 @@ class ScriptedRuntime:
     def __init__(self, spec: ScriptedSpec):
         self.spec = spec
         self.learner = None
+        self._pass_nodes = None
 
     def team(self) -> Team:
         return spec_team(self.spec)
 
     def begin_game(self, match, side: int, game: float, seed: int) -> None:
-        pass
+        """Before each game: the pass model of a team that chooses its receivers with it."""
+        if self.spec.kind == "switching" and self.spec.passing == "pass-model":
+            if self._pass_nodes is None:
+                from .passmodel import load_nodes
+                self._pass_nodes = load_nodes(self.spec.pass_model)
+            match.set_pass_model(side, self._pass_nodes)
 
 
 class TPOTRuntime:

@@ -75,7 +75,7 @@ constexpr int32_t extent_of(M S::*, int dim) {
     F(tp_team_def, record_outcomes, "") F(tp_team_def, perfect_vision, "") F(tp_team_def, active, "")      \
     F(tp_team_def, t_lim_cycles, "cycles") F(tp_team_def, sample_cycles, "cycles")                         \
     F(tp_team_def, formation, "m") F(tp_team_def, targets, "m") F(tp_team_def, shoot_range, "m")             \
-    F(tp_team_def, heur_threshold, "")
+    F(tp_team_def, heur_threshold, "") F(tp_team_def, pass_choice, "")
 
 #define TP_FIELDS_tp_match_def(F)                                                                          \
     F(tp_match_def, params, "") F(tp_match_def, team, "") F(tp_match_def, seed, "")                        \
@@ -144,7 +144,7 @@ constexpr int32_t extent_of(M S::*, int dim) {
     F(tp_drill_def, region_min, "m") F(tp_drill_def, region_max, "m") F(tp_drill_def, radius, "m")         \
     F(tp_drill_def, n_targets, "") F(tp_drill_def, targets, "m") F(tp_drill_def, target_mode, "")          \
     F(tp_drill_def, warmup_cycles, "cycles") F(tp_drill_def, reach_radius_x100, "cm")                      \
-    F(tp_drill_def, pressure_percent, "%") F(tp_drill_def, max_cycles, "cycles")
+    F(tp_drill_def, pressure_percent, "%") F(tp_drill_def, max_cycles, "cycles") F(tp_drill_def, goal_label, "")
 
 #define TP_FIELDS_tp_pass_model_node(F)                                                                    \
     F(tp_pass_model_node, feature, "") F(tp_pass_model_node, left, "") F(tp_pass_model_node, right, "")    \

@@ -11,7 +11,8 @@
 // game's skills. The label is the paper's (section 4: "likely success (ball reaches its destination or a
 // teammate gets it) or likely failure (opponent intercepts the ball)"), decided by the first of these:
 // success: a teammate gets the ball (within its kickable area), the ball comes within reach_radius of the
-// target, the passer's team scores, or the ball goes out and the passer's team restarts; failure: an
+// target (of a shot's aim point on the goal line, where goal_label says a shot is judged as a pass to it),
+// the passer's team scores, or the ball goes out and the passer's team restarts; failure: an
 // opponent gets it, the opponents restart (out, their goalie's catch, offside) or score. Neither: a miss --
 // the passer gets it back and nobody else had it (a kick beyond its range that stopped short), or nothing
 // of the above within drill_max_cycles. The end (tp_drill_end) says which; docs/pass-dt.md gives the reasons.
@@ -76,6 +77,7 @@ static bool validate_drill(const tp_drill_def &d, char *err, size_t n) {
     if (d.reach_radius_x100 < 10 || d.reach_radius_x100 > 2000) { fmt(err, n, "reach_radius_x100 %d outside 10..2000 cm", d.reach_radius_x100); return false; }
     if (d.pressure_percent < 0 || d.pressure_percent > 100) { fmt(err, n, "pressure_percent %d outside 0..100", d.pressure_percent); return false; }
     if (d.max_cycles < 10 || d.max_cycles > 10000) { fmt(err, n, "max_cycles %d outside 10..10000", d.max_cycles); return false; }
+    if (d.goal_label & ~1) { fmt(err, n, "goal_label %d must be 0 (a shot) or 1 (a pass to its aim)", d.goal_label); return false; }
     return true;
 }
 
@@ -257,7 +259,13 @@ static int run_drill(const tp_drill_def &d, int64_t index, float *attrs, float *
         }
         if (st.play_mode != TP_MODE_PLAY_ON) break;   // play stopped for another reason (a half's end)
         const Vec2 b(st.ball_pos[0], st.ball_pos[1]);
-        if (!kick.shot && dist2(b, target) <= reach2) { end = TP_DRILL_END_TARGET; break; }
+        // A point target is reached when the ball comes within reach_radius of it. A shot's destination is
+        // the point of the goal line it is aimed at: as a pass (goal_label 1) the shot succeeds when the ball
+        // gets there, as a shot (0) only when it scores.
+        if ((!kick.shot || d.goal_label == 1) && dist2(b, kick.shot ? kick.aim : target) <= reach2) {
+            end = TP_DRILL_END_TARGET;
+            break;
+        }
         // Who gets the ball first: a teammate, an opponent, or the passer once the ball has left it (nobody
         // else took it and it did not reach the target).
         const bool passer_has = dist2(ppos(passer), b) <= ka2;

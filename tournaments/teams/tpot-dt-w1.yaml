@@ -5,9 +5,8 @@ feature: dt
 n_values: 2
 W: [1]
 pass_model: default                # tpot.passmodel's default decision tree
-# B(s) empty: the paper offers a random action or "rough Q-value estimates ... stored using sparse training
-# data"; it never met the case (0 of 10,400 actions). Here the tree filters out all 8 kicks at about one
-# decision in ten (mostly with an opponent within 4 m), so the choice matters: the rough estimates (the
-# Q-values of the filtered actions, learned only from such decisions). docs/reproduction.md has the
-# random variant beside it.
-empty: estimate
+# B(s) empty: the paper offers "either a random action ..., or rough Q-value estimates ... stored using
+# sparse training data"; it never met the case (0 of 10,400 actions). The first, a random action (issue 29's
+# main world: the earlier default, the rough estimates, had followed a pilot league's test scores).
+# docs/reproduction.md has the rough estimates beside it, docs/claims-map.md both in every world.
+empty: random

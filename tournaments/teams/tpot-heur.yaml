@@ -5,4 +5,4 @@ feature: heur
 n_values: 2
 W: [1]
 heur_threshold: 0.5
-empty: estimate                    # B(s) empty (rare with heur): as for e = dt, the rough Q estimates
+empty: random                      # B(s) empty (rare with heur): as for e = dt, a random action

@@ -2,4 +2,4 @@
 # at random.
 include: tpot-rand-w2.yaml
 W: [1]
-empty: estimate                    # B(s) empty (one decision in 256 with |W| = 1 of 2): as for e = dt
+empty: random                      # B(s) empty (one decision in 256 with |W| = 1 of 2): as for e = dt

@@ -19,6 +19,7 @@ from .. import _core, baselines, learner
 from ..features import FEATURES, n_values_problem
 from ..learner import read_table
 from ..teams import SCRIPTED_KINDS, ScriptedSpec, TPOTSpec, load_frozen_spec
+from ..match import PASS_CHOICES
 from .fields import Context, KindRules, in_range, non_empty, one_of, points_on_pitch
 from .yamlio import ConfigError, YDict, YList, display_path, suggest
 
@@ -137,9 +138,19 @@ TPOT_RULES = KindRules(fields={
     **_PLACES,
 }, checks=[_tpot_check], hidden={"frozen_from"})
 
+def _scripted_check(spec, body: YDict, where: str, ctx: Context) -> None:
+    if spec.kind == "switching" and spec.passing == "pass-model":
+        problem = pass_model_problem(spec.pass_model)
+        if problem:
+            key = "pass_model" if "pass_model" in body else "passing"
+            raise ConfigError(body.value_loc(key), f"{where}.{key}", problem)
+
+
 SCRIPTED_RULES = KindRules(fields={"switch_interval_cycles": in_range(0, 10_000_000, "cycles"),
                                    "shoot_range": in_range(0.0, 150.0, "m"),
-                                   "heur_threshold": in_range(0.0, 1.0), **_PLACES})
+                                   "heur_threshold": in_range(0.0, 1.0),
+                                   "passing": one_of(tuple(PASS_CHOICES)),
+                                   "pass_model": non_empty, **_PLACES}, checks=[_scripted_check])
 
 
 # ---- frozen ---------------------------------------------------------------------------------------

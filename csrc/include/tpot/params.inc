@@ -96,6 +96,7 @@ TP_PARAM(F, formation_shift_x,       0.5f,    0.5f,    0.0f,     1.0f, "", "home
 TP_PARAM(F, formation_shift_y,       0.25f,   0.25f,   0.0f,     1.0f, "", "home positions move this fraction of the ball's y")
 TP_PARAM(F, home_tolerance,          2.0f,    2.0f,    0.1f,    20.0f, "m", "a player this close to its home position stops and watches")
 TP_PARAM(F, pass_end_speed,          0.5f,    0.5f,    0.0f,     3.0f, "m/cycle", "speed a pass to a teammate should still have on arrival")
+TP_PARAM(I, hold_contested,          4,       4,       0,       20,    "cycles", "a player whose ball an opponent can reach within a cycle first turns it away from that opponent (CMUnited's hold_ball) for up to this many cycles, and decides once it has room; 0 = it decides at once")
 TP_PARAM(F, heur_base_width,         1.0f,    1.0f,    0.0f,    20.0f, "m", "heur: an opponent nearer the kick line than this at the kicker obstructs it")
 TP_PARAM(F, heur_width_slope,        0.35f,   0.35f,   0.0f,     5.0f, "m/m", "heur: the obstructing width grows by this per metre along the line")
 TP_PARAM(F, heur_max_length,        40.0f,   40.0f,    1.0f,   200.0f, "m", "heur: only this first stretch of the kick line is examined")

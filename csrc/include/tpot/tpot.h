@@ -29,7 +29,7 @@
 extern "C" {
 #endif
 
-#define TP_ABI_VERSION 6        /* bumped whenever a struct layout or a signature changes */
+#define TP_ABI_VERSION 7        /* bumped whenever a struct layout or a signature changes */
 #define TP_TEAM_SIZE 11         /* players per team; also m, the number of formation positions */
 #define TP_NUM_PLAYERS 22       /* players in a match */
 #define TP_MAX_TARGETS 16       /* most kick targets (actions) a team may have */
@@ -217,6 +217,10 @@ typedef struct tp_team_def {
                                        closer, [0, 150] (default 28) */
     float heur_threshold;           /* a kick line counts as clear when its heur index is at least this: the
                                        forward and switching teams' passes, [0, 1] (default 0.5) */
+    int32_t pass_choice;            /* switching team, how it picks a receiver up its side: 0 = the most advanced
+                                       teammate ahead whose kick line is clear (heur_threshold); 1 = the most
+                                       advanced one the team's pass model rates a likely success (CMUnited's
+                                       PC_DT_Thresh; needs tp_match_set_pass_model) */
 } tp_team_def;
 
 typedef struct tp_match_def {
@@ -569,6 +573,10 @@ typedef struct tp_drill_def {
     int32_t pressure_percent;           /* in this share of drills one opponent presses the passer: it stands
                                            1.5..4.5 m away, facing it, as possession starts in a game (20) */
     int32_t max_cycles;                 /* a drill gives up this many cycles after the kick, 10..10000 (120) */
+    int32_t goal_label;                 /* the kick at the opponent goal, as the label sees it: 0 = a shot
+                                           (success: a goal, a teammate's ball or our restart); 1 = a pass
+                                           to the goal's centre (kicked to stop there; success also when
+                                           the ball comes within reach_radius of it) */
 } tp_drill_def;
 
 /* The paper's labels (section 4): success, the ball reaches its destination or a teammate gets it; failure,

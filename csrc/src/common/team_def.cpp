@@ -67,6 +67,9 @@ bool validate_team(const tp_team_def &t, int k, const tp_params &p, char *err, s
     if (!finite(t.heur_threshold) || t.heur_threshold < 0 || t.heur_threshold > 1) {
         fmt(err, n, "team %d: heur_threshold %g outside [0, 1]", k, double(t.heur_threshold)); return false;
     }
+    if (t.pass_choice & ~1) {
+        fmt(err, n, "team %d: pass_choice %d must be 0 (clear line) or 1 (pass model)", k, t.pass_choice); return false;
+    }
     Pitch pitch;
     pitch.init(p);
     for (int f = 0; f < TP_TEAM_SIZE; ++f) {

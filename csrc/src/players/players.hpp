@@ -75,10 +75,12 @@ struct Brain {
     Vec2 kick_target;        // field frame
     float kick_speed = 0;    // m/cycle wanted right after the kick
     int kick_info = 0;       // TP_KICK_SHOT / TP_KICK_DRIBBLE of the kick being carried out (its events)
+    bool one_kick = false;   // the kick ends after its first cycle (hold_ball's)
     // Decision protocol with the caller (TP_TEAM_EXTERNAL).
     bool pending = false;
     int answer = -1, answer_feature = 0;
     OpenRecord record;
+    int hold_cycles = 0;     // cycles this possession has been held away from an opponent (hold_contested)
     int search_sign = 0;     // sense of rotation while searching for the ball, 0 = not searching
     // The face (body + neck, deg) at the last sight that missed the ball, and polar(1, face_deg): the
     // same numbers again while the face has not turned (NaN: none yet).
@@ -275,6 +277,8 @@ struct Players {
     int own_intercept(int i, BallPath &path) const;
     Vec2 home_position(int i) const;     // field frame
     tp_command goalie_play(int i, bool fastest);
+    int contesting_opponent(int i) const;   // the nearest opponent who can reach i's ball within a cycle, or -1
+    tp_command hold_ball(int i, int opponent);
     float neck_toward(int i, tp_command body_cmd);   // by value: the command stays in registers
     bool wm_kickable(int i) const {
         const WorldModel &w = brain[i].wm;

@@ -168,6 +168,7 @@ void Players::start_kick(int i, Vec2 target, float speed) {
     b.kick_target = target;
     b.kick_speed = speed;
     b.kick_info = 0;
+    b.one_kick = false;
 }
 
 // Kick the ball toward kick_target so that it leaves with kick_speed. When the straight path runs
@@ -269,6 +270,46 @@ bool Players::hard_kick_plan(int i, Vec2 u, float want, float best_now, float ef
         }
     }
     return found;
+}
+
+// The nearest opponent (by i's world model) who can reach i's ball within a cycle: within the kickable
+// area plus one full dash from rest of it (reach[2]: reach counts a cycle for a turn first). -1 if none.
+int Players::contesting_opponent(int i) const {
+    const int t = team_of(i);
+    const WorldModel &w = brain[i].wm;
+    const float lim = pitch.kickable_area + reach[2];
+    float best = lim * lim;
+    int who = -1;
+    for (int k = 0; k < TP_TEAM_SIZE; ++k) {
+        const int j = (1 - t) * TP_TEAM_SIZE + k;
+        const Estimate &e = w.player[j];
+        if (conf(e.seen) < P.wm_min_conf) continue;
+        const float d2 = dist2(e.pos, w.ball.pos);
+        if (d2 <= best) { best = d2; who = j; }
+    }
+    return who;
+}
+
+// CMUnited's hold_ball (behave.C), reconstructed: the ball is kicked to the spot at the optimal control
+// distance from where the holder will be next cycle, straight away from the opponent (kept on the pitch);
+// kick_skill takes it round the body where the straight way runs through it. The optimal control distance
+// is player_size + ball_size + 0.7 kickable_margin: 1.585 m in rcss-1998, where CMUnited's CP_opt_ctrl_dist
+// for the 4.06 server was 1.6.
+tp_command Players::hold_ball(int i, int opponent) {
+    Brain &b = brain[i];
+    const WorldModel &w = b.wm;
+    const Vec2 S1 = w.self_pos + w.self_vel, O = w.player[opponent].pos;
+    Vec2 away = S1 - O;
+    const float l = away.len();
+    away = l > 1e-3f ? away * (1.0f / l) : polar(1.0f, w.self_body + 180.0f);
+    Vec2 q = S1 + away * (P.player_size + P.ball_size + 0.7f * P.kickable_margin);
+    q.x = clampf(q.x, -pitch.half_len + 0.5f, pitch.half_len - 0.5f);
+    q.y = clampf(q.y, -pitch.half_wid + 0.5f, pitch.half_wid - 0.5f);
+    start_kick(i, q, dist(q, w.ball.pos));   // the ball there next cycle
+    const tp_command c = kick_skill(i);
+    b.kick_cycles = 1;
+    b.one_kick = true;                       // one kick; the next cycle looks again
+    return c;
 }
 
 tp_command Players::goalie_play(int i, bool fastest) {

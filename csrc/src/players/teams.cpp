@@ -84,10 +84,12 @@ KickChoice switching_kick(Players &p, int i) {
         k.dribble = true;  // the kicker chases its own ball
         return k;
     }
-    // Pass up the side: the most advanced teammate ahead whose pass line is clear.
-    int best = -1;
-    float best_x = -1e9f;
-    bool best_clear = false;
+    // Pass up the side: the most advanced teammate ahead whose pass is good -- its kick line clear
+    // (pass_choice 0), or rated a likely success by the team's pass model (pass_choice 1: CMUnited's
+    // PC_DT_Thresh, its players choosing receivers with their pass tree). With no good one, the most
+    // advanced teammate ahead (pass_choice 0) or none (1: the kick far up the side).
+    int cand[TP_TEAM_SIZE], n_cand = 0;
+    Vec2 cand_at[TP_TEAM_SIZE];
     for (int m = 0; m < TP_TEAM_SIZE; ++m) {
         int j = t * TP_TEAM_SIZE + m;
         if (j == i || j == T.sheet.goalie_player) continue;
@@ -96,9 +98,27 @@ KickChoice switching_kick(Players &p, int i) {
         Vec2 q = p.to_team(t, e.pos);
         float dq = dist(q, S);
         if (q.x < S.x + 4.0f || dq > 40.0f) continue;
-        bool clear = p.heur_index(i, B, q) >= def.heur_threshold;
-        if ((clear && !best_clear) || (clear == best_clear && q.x > best_x)) {
-            best = j; best_x = q.x; best_clear = clear;
+        cand[n_cand] = j;
+        cand_at[n_cand++] = q;
+    }
+    bool good[TP_TEAM_SIZE];
+    const bool by_model = def.pass_choice == 1 && !T.pass_model.empty();
+    if (by_model && n_cand > 0) {
+        Vec2 to[TP_TEAM_SIZE];
+        float attrs[TP_TEAM_SIZE][TP_NUM_PASS_ATTRS];
+        for (int c = 0; c < n_cand; ++c) to[c] = cand_at[c] + Vec2(1.5f, 0);
+        p.pass_attributes_all(i, to, n_cand, attrs[0]);
+        for (int c = 0; c < n_cand; ++c) good[c] = p.pass_model_eval(t, attrs[c]) >= 0.5f;
+    } else {
+        for (int c = 0; c < n_cand; ++c) good[c] = p.heur_index(i, B, cand_at[c]) >= def.heur_threshold;
+    }
+    int best = -1;
+    float best_x = -1e9f;
+    bool best_clear = false;
+    for (int c = 0; c < n_cand; ++c) {
+        if (by_model && !good[c]) continue;
+        if ((good[c] && !best_clear) || (good[c] == best_clear && cand_at[c].x > best_x)) {
+            best = cand[c]; best_x = cand_at[c].x; best_clear = good[c];
         }
     }
     if (best >= 0) {

@@ -102,7 +102,7 @@ void Players::think_player(int i, tp_command &cmd) {
     if (ball_fresh) b.search_sign = 0;
 
     if (b.kicking) {
-        if (kick_now && b.kick_cycles < kMaxKickCycles) {
+        if (kick_now && !b.one_kick && b.kick_cycles < kMaxKickCycles) {
             c = kick_skill(i);
             b.kick_cycles += 1;
             cmd = c;
@@ -119,6 +119,20 @@ void Players::think_player(int i, tp_command &cmd) {
         c.b = norm_deg(angle_deg(w.ball.pos - w.self_pos) - w.self_body);
         cmd = c;
         return;
+    }
+    if (!kick_now) b.hold_cycles = 0;
+    // A contested ball (an opponent can reach it within a cycle) is first turned away from that opponent,
+    // for up to hold_contested cycles; the decision comes once the player has room (or time is up). A
+    // decision already handed to the caller is carried out as it would have been in the core.
+    if (kick_now && mode == TP_MODE_PLAY_ON && !b.pending && b.hold_cycles < P.hold_contested) {
+        const int o = contesting_opponent(i);
+        if (o >= 0) {
+            b.hold_cycles += 1;
+            c = hold_ball(i, o);
+            cmd = c;
+            cmd.neck = neck_toward(i, c);
+            return;
+        }
     }
     if (kick_now) {
         // Possession starts: a decision point.
@@ -155,6 +169,7 @@ void Players::think_player(int i, tp_command &cmd) {
             target = plan.aim;
             speed = plan.speed;
         }
+        b.hold_cycles = 0;
         if (T.sheet.def.record_outcomes) open_record(i, action, feature);
         decided[n_decided++] = Decided{i, action};
         start_kick(i, to_field(t, target), speed);
