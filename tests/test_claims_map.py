@@ -119,3 +119,13 @@ def test_a_worlds_claims_are_welch_intervals_signed_to_the_papers_side():
     assert fig["env"]["dt_all_filtered_share"] == 0.1
     assert fig["env"]["dt_filtered_share"] == round(5 / 80, 4)
     assert fig["env"]["forward_share"] == round(4 / 15, 4)
+
+
+def test_the_map_of_unfinished_leagues_is_one_line_and_exit_2(tmp_path, capsys):
+    assert claims_map.main(["--report-only", "--out", str(tmp_path / "map"), "--main", str(tmp_path / "fig2b"),
+                            "--doc", str(tmp_path / "claims-map.md")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"claims_map: not finished: {tmp_path / 'fig2b'}, map-hold-line, map-hold-model-pass, "
+                   f"map-hold-model-shot, map-once-line, map-once-model-pass, map-once-model-shot; play them: python "
+                   f"tools/claims_map.py --out {tmp_path / 'map'} --main {tmp_path / 'fig2b'}"]
+    assert not (tmp_path / "claims-map.md").exists()
