@@ -3,6 +3,7 @@
 #
 #   bash tools/bootstrap.sh league [ARGS...]   the default league (tournaments/quickstart.yaml)
 #   bash tools/bootstrap.sh test [PYTEST ARGS...]   the whole test suite, the core's tests also under ASan/UBSan
+#   bash tools/bootstrap.sh rcssserver   the real RoboCup soccer server, built from source into .venv/bin (optional)
 #
 # It installs Debian's Box2D (and, for the tests, Chromium), makes a virtual environment in .venv, and
 # builds and installs the package with its native library into it, with the extras the docs use: env
@@ -12,6 +13,66 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-league}"
 shift || true
+
+# rcssserver 19.0.0 (LGPL-3.0), which neither Debian nor PyPI packages: built from its source, found in
+# RCSSSERVER_SOURCE (a tarball or a folder), else in ../shared/vendor/ beside the checkout, else downloaded
+# from RCSSSERVER_URL (the release tag's archive). rcss_source prints the source it finds, "" if none
+# (with allow_download=0: no download).
+rcss_version=19.0.0
+rcss_url_default="https://github.com/rcsoccersim/rcssserver/archive/refs/tags/rcssserver-$rcss_version.tar.gz"
+rcss_source() {
+  local allow_download=$1
+  if [ -n "${RCSSSERVER_SOURCE:-}" ]; then echo "$RCSSSERVER_SOURCE"; return; fi
+  local vendored="../shared/vendor/rcssserver-$rcss_version.tar.gz"
+  if [ -f "$vendored" ]; then echo "$(cd ../shared/vendor && pwd)/rcssserver-$rcss_version.tar.gz"; return; fi
+  if [ "$allow_download" = 1 ]; then echo "${RCSSSERVER_URL:-$rcss_url_default}"; return; fi
+  echo ""
+}
+rcss_install() {
+  local src=$1
+  if [ -x .venv/bin/rcssserver ]; then
+    echo "bootstrap: rcssserver $rcss_version is already installed (.venv/bin/rcssserver)"
+    return
+  fi
+  local deps=(bison flex libfl-dev libboost-system-dev zlib1g-dev cmake g++ make) need=()
+  for p in "${deps[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || need+=("$p"); done
+  if [ "${#need[@]}" -gt 0 ]; then
+    if [ "$(id -u)" -ne 0 ]; then
+      echo "bootstrap: rcssserver needs the Debian packages ${need[*]}: run as root, or apt-get install them first" >&2
+      exit 1
+    fi
+    DEBIAN_FRONTEND=noninteractive apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
+  fi
+  if [ ! -x .venv/bin/python ]; then "${PYTHON:-python3}" -m venv .venv; fi
+  # Built outside the checkout (only the installed server lands in .venv); the folder goes when it is done.
+  local work
+  work=$(mktemp -d "${TMPDIR:-/tmp}/tpot-rcssserver.XXXXXX")
+  case "$src" in
+    http://*|https://*)
+      .venv/bin/python -c 'import sys, urllib.request; urllib.request.urlretrieve(sys.argv[1], sys.argv[2])' \
+        "$src" "$work/src.tar.gz" 2>/dev/null \
+        || { echo "bootstrap: could not download rcssserver from $src (set RCSSSERVER_SOURCE to a tarball or folder)" >&2; exit 1; }
+      src="$work/src.tar.gz" ;;
+  esac
+  if [ -d "$src" ]; then cp -r "$src" "$work/src"
+  elif [ -f "$src" ]; then mkdir -p "$work/src" && tar -xzf "$src" -C "$work/src" --strip-components=1
+  else echo "bootstrap: RCSSSERVER_SOURCE=$src is neither a folder nor a tarball" >&2; exit 1
+  fi
+  local log="$work/build.log"
+  if ! { cmake -S "$work/src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$PWD/.venv" \
+           -DCMAKE_INSTALL_RPATH='$ORIGIN/../lib' && cmake --build "$work/build" -j"$(nproc)" \
+           && cmake --install "$work/build"; } >"$log" 2>&1; then
+    echo "bootstrap: building rcssserver failed; the log is $log" >&2
+    exit 1
+  fi
+  rm -rf "$work"
+  echo "bootstrap: rcssserver $rcss_version built from $src into .venv/bin/rcssserver"
+}
+if [ "$mode" = rcssserver ]; then
+  rcss_install "$(rcss_source 1)"
+  exit 0
+fi
 
 apt_packages=(libbox2d-dev)
 if [ "$mode" = test ]; then apt_packages+=(chromium patch); fi
@@ -42,6 +103,9 @@ if [ "$mode" = test ]; then extras="[test]"; fi
 echo "bootstrap: building and installing tpot-rl$extras"
 "${pip[@]}" install --no-build-isolation ".$extras"
 
+# The real-server tests (tests/test_rcss*.py) need rcssserver: built when its source is at hand.
+if [ "$mode" = test ] && [ -n "$(rcss_source 0)" ]; then rcss_install "$(rcss_source 0)"; fi
+
 case "$mode" in
   league)
     exec .venv/bin/tpot-tournament tournaments/quickstart.yaml "$@"
@@ -59,7 +123,7 @@ case "$mode" in
     exec .venv/bin/pytest -q "$@"
     ;;
   *)
-    echo "bootstrap: unknown mode '$mode' (league or test)" >&2
+    echo "bootstrap: unknown mode '$mode' (league, test or rcssserver)" >&2
     exit 2
     ;;
 esac
