@@ -55,6 +55,18 @@ add_library(tpot_players OBJECT
   csrc/src/players/world_model.cpp)
 target_include_directories(tpot_players PRIVATE ${TPOT_PLAYERS_INCLUDES})
 
+# The real server's side (rcss/: rcssserver's messages, self-localisation, commands as text) and the game
+# that drives the players on it: built, like players/, without the core's server on the include path.
+set(TPOT_RCSS_INCLUDES ${TPOT_PLAYERS_INCLUDES} ${TPOT_SRC})
+add_library(tpot_rcss OBJECT
+  csrc/src/rcss/commands.cpp
+  csrc/src/rcss/localise.cpp
+  csrc/src/rcss/parse.cpp
+  csrc/src/rcss/server_params.cpp
+  csrc/src/rcss_api.cpp
+  csrc/src/rcss_game.cpp)
+target_include_directories(tpot_rcss PRIVATE ${TPOT_RCSS_INCLUDES})
+
 add_library(tpot_core SHARED
   csrc/src/abi_tables.cpp
   csrc/src/api.cpp
@@ -63,7 +75,8 @@ add_library(tpot_core SHARED
   csrc/src/match.cpp
   $<TARGET_OBJECTS:tpot_common>
   $<TARGET_OBJECTS:tpot_server>
-  $<TARGET_OBJECTS:tpot_players>)
+  $<TARGET_OBJECTS:tpot_players>
+  $<TARGET_OBJECTS:tpot_rcss>)
 target_include_directories(tpot_core PUBLIC ${TPOT_INCLUDE})
 target_include_directories(tpot_core PRIVATE ${TPOT_SERVER_INCLUDES} ${TPOT_SRC}/players)
 target_link_libraries(tpot_core PRIVATE box2d::box2d)
@@ -71,7 +84,7 @@ target_link_libraries(tpot_core PRIVATE box2d::box2d)
 # files, as they did when they were one file (results are unchanged: the golden hashes).
 include(CheckIPOSupported)
 check_ipo_supported(RESULT TPOT_IPO LANGUAGES CXX)
-foreach(t tpot_common tpot_server tpot_players tpot_core)
+foreach(t tpot_common tpot_server tpot_players tpot_rcss tpot_core)
   set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${t} PRIVATE ${TPOT_CXX_OPTIONS})
   if(TPOT_IPO AND NOT TPOT_SANITIZE)

@@ -117,7 +117,7 @@ case "$mode" in
     .venv/bin/cmake --build build/asan >/dev/null
     TPOT_CORE_LIB="$PWD/build/asan/libtpot_core.so" LD_PRELOAD="$(gcc -print-file-name=libasan.so)" \
       ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-      .venv/bin/pytest -q -p no:cacheprovider tests/test_core.py tests/test_players.py tests/test_abi.py tests/test_stats.py tests/test_passdt.py \
+      .venv/bin/pytest -q -p no:cacheprovider tests/test_core.py tests/test_players.py tests/test_abi.py tests/test_stats.py tests/test_passdt.py tests/test_rcss_parse.py \
       "tests/test_fuzz.py::test_a_damaged_pass_model" "tests/test_fuzz.py::test_a_damaged_replay"
     echo "bootstrap: the whole test suite"
     exec .venv/bin/pytest -q "$@"

@@ -354,6 +354,13 @@ class tp_match(ctypes.Structure):
 MatchPtr = POINTER(tp_match)
 
 
+class tp_rcss(ctypes.Structure):
+    """The opaque game on rcssserver (only ever handled by pointer)."""
+
+
+RcssPtr = POINTER(tp_rcss)
+
+
 def _status_name(status: int) -> str:
     return STATUS_NAMES.get(status, str(status))
 
@@ -416,6 +423,20 @@ _FUNCTIONS = [
      _check_plain),
     ("tp_box2d_timers", _status, [c_int32, POINTER(c_int32)], _check_plain),
     ("tp_clock_seconds", c_double, [], None),
+    ("tp_rcss_create", _status, [POINTER(MatchDef), c_char_p, c_int32, c_int32, c_char_p, c_char_p, c_int32,
+                                 POINTER(RcssPtr), c_char_p, c_size_t], None),
+    ("tp_rcss_destroy", None, [RcssPtr], None),
+    ("tp_rcss_last_error", c_char_p, [RcssPtr], None),
+    ("tp_rcss_run", _status, [RcssPtr, c_int32, POINTER(RunInfo)], None),
+    ("tp_rcss_decisions", POINTER(Decision * NUM_PLAYERS), [RcssPtr], None),
+    ("tp_rcss_decide", _status, [RcssPtr, c_int32, _buf, _buf], None),
+    ("tp_rcss_pass_attrs", _status, [RcssPtr, c_int32, _buf, c_int32], None),
+    ("tp_rcss_outcomes", _status, [RcssPtr, _buf, c_int32, POINTER(c_int32)], None),
+    ("tp_rcss_world_model", _status, [RcssPtr, c_int32, POINTER(WorldModel)], None),
+    ("tp_rcss_score", _status, [RcssPtr, POINTER(c_int32), POINTER(c_int32), POINTER(c_int32)], None),
+    ("tp_rcss_conf", _status, [POINTER(Params), c_int32, c_char_p, c_size_t, POINTER(c_size_t), c_char_p, c_size_t],
+     None),
+    ("tp_rcss_parse", _status, [c_char_p, c_size_t, POINTER(c_int32), c_char_p, c_size_t], None),
 ]
 
 for _name, _res, _args, _errcheck in _FUNCTIONS:
@@ -735,6 +756,105 @@ class _Closed:
 
 
 CLOSED = _Closed()
+
+
+# ---- a game on rcssserver -----------------------------------------------------------------------
+
+class RcssHandle:
+    """Owns one tp_rcss * (a game on the real server, tpot/rcss.py): the same run / decide / outcomes
+    calls as MatchHandle. A failure of the game raises CoreError with the bridge's one-line reason."""
+
+    __slots__ = ("ptr", "info", "actions", "features", "_answers", "decisions", "_outbuf", "_n")
+
+    def __init__(self, match_def, host: str, port: int, sides: int, names: tuple[str, str], timeout_ms: int):
+        ptr = RcssPtr()
+        err = ctypes.create_string_buffer(ERROR_LEN)
+        status = lib.tp_rcss_create(ctypes.byref(match_def), host.encode(), check_int(port, "port"),
+                                    check_int(sides, "sides"), names[0].encode(), names[1].encode(),
+                                    check_int(timeout_ms, "timeout_ms"), ctypes.byref(ptr), err, ERROR_LEN)
+        if status != TP_OK:
+            raise CoreError(_status_name(status), err.value.decode(errors="replace"))
+        self.ptr = ptr
+        self.info = RunInfo()
+        self.actions = np.zeros(NUM_PLAYERS, np.int32)
+        self.features = np.zeros(NUM_PLAYERS, np.int32)
+        self._answers = (c_void_p(self.actions.ctypes.data), c_void_p(self.features.ctypes.data))
+        self.decisions = np.ctypeslib.as_array(lib.tp_rcss_decisions(ptr).contents).view(DECISION_DTYPE).reshape(-1)
+        self.decisions.flags.writeable = False
+        self._outbuf = np.zeros(256, OUTCOME_DTYPE)
+        self._n = c_int32()
+
+    def _check(self, status):
+        if status != TP_OK:
+            raise CoreError(_status_name(status), lib.tp_rcss_last_error(self.ptr).decode(errors="replace"))
+
+    def close(self) -> None:
+        if self.ptr:
+            lib.tp_rcss_destroy(self.ptr)
+            self.ptr = None
+
+    def __del__(self):
+        if getattr(self, "ptr", None):
+            self.close()
+
+    def run(self, max_cycles: int):
+        self._check(lib.tp_rcss_run(self.ptr, check_int(max_cycles, "max_cycles"), ctypes.byref(self.info)))
+        return self.info
+
+    def decide(self, n: int) -> None:
+        self._check(lib.tp_rcss_decide(self.ptr, check_int(n, "n", 0, NUM_PLAYERS), *self._answers))
+
+    def pass_attrs(self, k: int, out: np.ndarray) -> None:
+        self._check(lib.tp_rcss_pass_attrs(self.ptr, check_int(k, "k"), out.ctypes.data, out.size))
+
+    def outcome_rows(self) -> list[tuple]:
+        rows = []
+        while True:
+            self._check(lib.tp_rcss_outcomes(self.ptr, self._outbuf.ctypes.data, len(self._outbuf), ctypes.byref(self._n)))
+            n = self._n.value
+            rows += OUTCOME_ROW.iter_unpack(self._outbuf.tobytes()[:n * OUTCOME_ROW.size])
+            if n < len(self._outbuf):
+                return rows
+
+    def world_model(self, player: int):
+        wm = WorldModel()
+        if not self.ptr:
+            raise CoreError("TP_ERR_STATE", "the game is closed")
+        status = lib.tp_rcss_world_model(self.ptr, check_int(player, "player"), ctypes.byref(wm))
+        if status != TP_OK:
+            raise CoreError(_status_name(status), f"player {player} out of range 0..{NUM_PLAYERS - 1}")
+        return wm
+
+    def score(self) -> tuple[int, int, int]:
+        if not self.ptr:
+            raise CoreError("TP_ERR_STATE", "the game is closed")
+        a, b, c = c_int32(), c_int32(), c_int32()
+        lib.tp_rcss_score(self.ptr, ctypes.byref(a), ctypes.byref(b), ctypes.byref(c))
+        return a.value, b.value, c.value
+
+
+def rcss_conf(params, which: int) -> str:
+    """The preset's parameters as rcssserver's server.conf (0) or player.conf (1); ValueError where the
+    server cannot express one."""
+    needed = c_size_t()
+    err = ctypes.create_string_buffer(ERROR_LEN)
+    status = lib.tp_rcss_conf(ctypes.byref(params), which, None, 0, ctypes.byref(needed), err, ERROR_LEN)
+    if status != TP_OK:
+        raise ValueError(err.value.decode() or _status_name(status))
+    buf = ctypes.create_string_buffer(needed.value)
+    lib.tp_rcss_conf(ctypes.byref(params), which, buf, needed.value, ctypes.byref(needed), err, ERROR_LEN)
+    return buf.value.decode()
+
+
+def rcss_parse(msg: bytes) -> int:
+    """Parses one rcssserver message as the bridge would: its kind (tp_rcss_parse), ValueError with the
+    reason for a malformed one."""
+    kind = c_int32()
+    err = ctypes.create_string_buffer(ERROR_LEN)
+    status = lib.tp_rcss_parse(msg, len(msg), ctypes.byref(kind), err, ERROR_LEN)
+    if status != TP_OK:
+        raise ValueError(err.value.decode(errors="replace") or _status_name(status))
+    return kind.value
 
 
 def view(ctypes_array, dtype=None) -> np.ndarray:

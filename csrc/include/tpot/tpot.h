@@ -653,6 +653,42 @@ TP_API tp_status tp_box2d_timers(int32_t on, int32_t *interposed);
 /* Seconds of a monotonic clock, for benchmarks. */
 TP_API double tp_clock_seconds(void);
 
+/* ------------------------------------------------------------------------------------------------ */
+/* A game on the real RoboCup soccer server (rcssserver 19, protocol version 15, synch mode): the same
+ * players as the core's, as the server's clients (one UDP socket each, in this process), self-localised
+ * from the flags and lines they see. The same decision protocol as tp_match_run / tp_match_decide; the
+ * cycle is the server's. The server itself is another process (tpot/rcss.py starts it). A failure of the
+ * server (gone, hanging, a malformed message, parameters that differ from the preset) leaves the game
+ * failed: every later call returns TP_ERR_STATE with the reason in tp_rcss_last_error. */
+typedef struct tp_rcss tp_rcss;
+
+/* Connects the players of the teams in sides (1 left = team 0, 2 right = team 1, 3 both) to host:port
+ * (IPv4) under the team names (1..15 letters, digits, '_', '-'), and checks the server's parameters
+ * against def->params. timeout_ms: how long a silent server is waited for (100..600000). */
+TP_API tp_status tp_rcss_create(const tp_match_def *def, const char *host, int32_t port, int32_t sides,
+                                const char *name_left, const char *name_right, int32_t timeout_ms,
+                                tp_rcss **out, char *err, size_t err_len);
+TP_API void tp_rcss_destroy(tp_rcss *game);                     /* (bye) from every client; null is fine */
+TP_API const char *tp_rcss_last_error(const tp_rcss *game);     /* "" after success */
+TP_API tp_status tp_rcss_run(tp_rcss *game, int32_t max_cycles, tp_run_info *info);
+TP_API const tp_decision *tp_rcss_decisions(const tp_rcss *game); /* [n_decisions] pending ones */
+TP_API tp_status tp_rcss_decide(tp_rcss *game, int32_t n, const int32_t *actions, const int32_t *feature_values);
+TP_API tp_status tp_rcss_pass_attrs(tp_rcss *game, int32_t k, float *out, int32_t capacity);
+TP_API tp_status tp_rcss_outcomes(tp_rcss *game, tp_outcome *buf, int32_t capacity, int32_t *n_out);
+/* A copy of one player's world model (field frame: rcssserver's, y toward the bottom touch line). */
+TP_API tp_status tp_rcss_world_model(const tp_rcss *game, int32_t player, tp_world_model *out);
+/* The score as the referee called it, and the server's clock. */
+TP_API tp_status tp_rcss_score(const tp_rcss *game, int32_t *left, int32_t *right, int32_t *cycle);
+/* The preset's parameters as rcssserver's configuration: which 0 = server.conf, 1 = player.conf. Writes
+ * up to len bytes (NUL included) and the bytes needed in *needed; TP_ERR_ARG (message in err) where
+ * rcssserver cannot express a parameter. */
+TP_API tp_status tp_rcss_conf(const tp_params *params, int32_t which, char *buf, size_t len, size_t *needed,
+                              char *err, size_t err_len);
+/* Parses one message as the bridge would (for tests and fuzzing): its kind (0 unknown, 1 init, 2
+ * sense_body, 3 see, 4 hear, 5 think, 6 server_param, 7 player_param, ...) in *kind; TP_ERR_ARG with the
+ * reason in err for a malformed one. */
+TP_API tp_status tp_rcss_parse(const char *msg, size_t len, int32_t *kind, char *err, size_t err_len);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,108 @@
+"""The bridge's reading of rcssserver's messages without a server: a transcript recorded from the real
+server (tests/data/rcss/, the right team's goalie of a short game against the forward team), every prefix
+of its messages, damaged copies, and the preset written as the server's configuration."""
+
+import re
+from collections import Counter
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from tpot import _core
+from tpot.match import make_params
+
+TRANSCRIPT = Path(__file__).parent / "data" / "rcss" / "transcript-right-goalie.txt"
+LINES = TRANSCRIPT.read_text().splitlines()
+KINDS = {1: "init", 2: "sense_body", 3: "see", 4: "hear", 5: "think", 6: "server_param", 7: "player_param",
+         8: "player_type", 9: "ok"}
+
+
+def test_every_message_of_the_transcript_parses_as_its_kind():
+    kinds = Counter(KINDS.get(_core.rcss_parse(line.encode()), "?") for line in LINES)
+    assert kinds == {"init": 1, "server_param": 1, "player_param": 1, "player_type": 1, "ok": 1,
+                     "sense_body": 61, "see": 31, "hear": 9, "think": 61}
+
+
+def test_every_prefix_parses_or_is_refused_with_a_reason():
+    refused = 0
+    for line in LINES[4:60]:
+        for k in range(len(line)):
+            try:
+                _core.rcss_parse(line[:k].encode())
+            except ValueError as e:
+                assert str(e) and "\n" not in str(e)
+                refused += 1
+    assert refused > 1000
+
+
+@pytest.mark.parametrize("msg, why", [
+    (b"(see 12 ((f c) 1e999 0))", "see: wrong count of numbers"),
+    (b'(see 12 ((p "A" 99) 3 4))', "see: uniform number outside 1..11"),
+    (b"(see 12 ((f q z) 3 4))", "see: unknown flag"),
+    (b"(see 12 ((f c) 3 400))", "see: distance or direction out of range"),
+    (b"(sense_body 3 (stamina 1 1))", "sense_body: stamina, speed or head_angle missing"),
+    (b"(init x 1 play_on)", "init: no side l or r"),
+    (b"(init l 12 play_on)", "init: uniform number outside 1..11"),
+    (b"(hear 3 referee)", "hear: no referee message"),
+    (b"(server_param (a 1)(b", "parameters: malformed item"),
+    (b"(see -4 )", "no time"),
+])
+def test_a_malformed_message_is_refused_with_its_reason(msg, why):
+    with pytest.raises(ValueError, match=f"^{why}$"):
+        _core.rcss_parse(msg)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.sampled_from(LINES[4:]), st.lists(st.tuples(st.integers(0, 10**6), st.integers(0, 255)), max_size=8),
+       st.integers(0, 10**6))
+def test_damaged_messages_never_crash_the_parser(line, flips, cut):
+    data = bytearray(line.encode())
+    for at, byte in flips:
+        data[at % len(data)] = byte
+    data = bytes(data[:cut % (len(data) + 1)])
+    try:
+        kind = _core.rcss_parse(data)
+    except ValueError as e:
+        assert "\n" not in str(e)
+    else:
+        assert 0 <= kind <= 12
+
+
+def test_the_preset_as_rcssservers_configuration():
+    server = _core.rcss_conf(make_params("rcss-1998"), 0).splitlines()
+    assert "server::ball_decay = 0.96" in server and "server::player_size = 0.8" in server
+    assert "server::half_time = 300" in server and "server::simulator_step = 100" in server
+    assert "server::ball_speed_max = 1000" in server and "server::minpower = -30" in server  # 0 = unlimited
+    assert "server::min_dash_power = -30" in server and "server::maxneckang = 0" in server
+    assert _core.rcss_conf(make_params("rcss-19"), 0).count("server::ball_decay = 0.94") == 1
+    assert _core.rcss_conf(make_params("rcss-19"), 1).splitlines()[0] == "player::player_types = 1"
+
+
+@pytest.mark.parametrize("overrides, why", [
+    ({"pitch_length": 90.0}, "pitch_length = 90: rcssserver fixes it at 105"),
+    ({"half_cycles": 305}, "half_cycles = 305 cycles: rcssserver's half_time is whole seconds (100 ms a cycle)"),
+])
+def test_what_rcssserver_cannot_express_is_refused_in_one_line(overrides, why):
+    with pytest.raises(ValueError, match=f"^{re.escape(why)}$"):
+        _core.rcss_conf(make_params("rcss-1998", overrides), 0)
+
+
+def test_the_bridge_is_built_without_the_cores_server():
+    """csrc/src/rcss/ and the game on rcssserver see only the players' include path (and csrc/src for
+    their own headers): none of the core's server or senses headers."""
+    import subprocess
+    from test_structure import CXX, ROOT, SRC, players_include_dirs
+    if CXX is None:
+        pytest.skip("needs a C++ compiler")
+    text = (ROOT / "CMakeLists.txt").read_text()
+    assert "set(TPOT_RCSS_INCLUDES ${TPOT_PLAYERS_INCLUDES} ${TPOT_SRC})" in text
+    assert "target_include_directories(tpot_rcss PRIVATE ${TPOT_RCSS_INCLUDES})" in text
+    sources = sorted((SRC / "rcss").glob("*.cpp")) + [SRC / "rcss_game.cpp", SRC / "rcss_api.cpp"]
+    for source in sources:
+        for inc in re.findall(r'#include\s+"([^"]+)"', source.read_text()):
+            assert inc in ("rcss.hpp", "rcss_game.hpp", "rcss/rcss.hpp", "players.hpp", "sensation.hpp",
+                           "tpot/tpot.h"), f"{source.name} includes {inc}"
+        args = [CXX, "-std=c++17", "-fsyntax-only", "-Wall"] + [f"-I{d}" for d in players_include_dirs()]
+        r = subprocess.run(args + [f"-I{SRC}", str(source)], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr

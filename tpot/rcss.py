@@ -1,0 +1,361 @@
+"""Games on the real RoboCup soccer server (rcssserver 19): the server process and a match on it.
+
+    >>> from tpot.match import Team
+    >>> from tpot.rcss import RcssMatch
+    >>> with RcssMatch(Team("forward"), Team("switching"), log_dir="out/rcss", seed=1) as m:
+    ...     m.play()                      # the players of the core, as the server's clients
+
+:class:`RcssServer` owns one rcssserver process: free ports (player, coach, online coach), its own
+configuration folder (``RCSS_CONF_DIR``) with the preset's parameters (tp_rcss_conf: one source,
+params.inc), headless, synch mode, homogeneous players, logs (``.rcg`` game log and ``.rcl`` command log,
+gzip) in ``log_dir``; start, wait, reap. :class:`RcssMatch` plays a game on it with the same calls a core
+:class:`tpot.match.Match` offers the decision loop (tpot.game.play_game), and its score is the score of
+the server's own game log (:func:`rcg_score`).
+
+The server binary is ``.venv/bin/rcssserver`` (``bash tools/bootstrap.sh rcssserver``), or
+``RCSSSERVER`` (a path)."""
+
+from __future__ import annotations
+
+import gzip
+import os
+import re
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import _core
+from .match import Match, Team, make_params
+
+__all__ = ["RcssServer", "RcssMatch", "RcssError", "rcssserver_path", "rcg_score", "team_name"]
+
+
+class RcssError(RuntimeError):
+    """A game on rcssserver failed; the message is one line with the reason."""
+
+
+def rcssserver_path() -> Path | None:
+    """The rcssserver binary: RCSSSERVER, else the one beside this interpreter (.venv/bin), else PATH."""
+    env = os.environ.get("RCSSSERVER")
+    if env:
+        return Path(env) if Path(env).is_file() else None
+    here = Path(sys.executable).parent / "rcssserver"
+    if here.is_file():
+        return here
+    found = shutil.which("rcssserver")
+    return Path(found) if found else None
+
+
+def team_name(name: str) -> str:
+    """A league's team name as the server knows it: letters, digits, '_' and '-', cut to 15 characters."""
+    cleaned = re.sub(r"[^A-Za-z0-9_-]", "_", name) or "team"
+    return cleaned[:15]
+
+
+def _free_udp_ports(n: int) -> list[int]:
+    """n distinct UDP ports free on this machine now (bound once to port 0 and released)."""
+    socks, ports = [], []
+    try:
+        while len(ports) < n:
+            s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+            s.bind(("127.0.0.1", 0))
+            socks.append(s)
+            ports.append(s.getsockname()[1])
+    finally:
+        for s in socks:
+            s.close()
+    return ports
+
+
+def _udp_bound(port: int) -> bool:
+    """Whether some process has a UDP socket bound to this port (read from /proc: no datagram sent)."""
+    hexport = f":{port:04X}"
+    for table in ("/proc/net/udp", "/proc/net/udp6"):
+        try:
+            lines = Path(table).read_text().splitlines()[1:]
+        except OSError:
+            continue
+        if any(line.split()[1].endswith(hexport) for line in lines if len(line.split()) > 1):
+            return True
+    return False
+
+
+def rcg_score(path: Path) -> tuple[tuple[str, str], tuple[int, int], int]:
+    """The team names, the final score and the last cycle of an rcssserver game log (.rcg, plain or gzip,
+    version 5: the last ``(team CYCLE LEFT RIGHT SCORE_L SCORE_R)`` and ``(show CYCLE ...)`` lines)."""
+    opener = gzip.open if path.suffix == ".gz" else open
+    names, score, last = ("", ""), None, 0
+    team_re = re.compile(rb"^\(team (\d+) (\S+) (\S+) (\d+) (\d+)")
+    show_re = re.compile(rb"^\(show (\d+) ")
+    with opener(path, "rb") as f:
+        for line in f:
+            if line.startswith(b"(team "):
+                m = team_re.match(line)
+                if m:
+                    names = (m.group(2).decode(), m.group(3).decode())
+                    score = (int(m.group(4)), int(m.group(5)))
+            elif line.startswith(b"(show "):
+                m = show_re.match(line)
+                if m:
+                    last = int(m.group(1))
+    if score is None:
+        raise RcssError(f"{path}: no (team ...) line: not a finished rcssserver game log")
+    return names, score, last
+
+
+class RcssServer:
+    """One rcssserver process for one game. ``with RcssServer(params, log_dir, name) as s:`` starts it
+    (its ports in ``s.port``), and on leaving stops and reaps it; ``s.wait()`` waits for it to end the
+    game itself. The logs are ``log_dir/NAME.rcg.gz`` and ``NAME.rcl.gz``; its own output is
+    ``log_dir/NAME.server.log``."""
+
+    def __init__(self, params, log_dir: Path, name: str, *, binary: Path | None = None, start_timeout_s: float = 10.0):
+        self.binary = binary or rcssserver_path()
+        if self.binary is None:
+            raise RcssError("rcssserver is not installed: run `bash tools/bootstrap.sh rcssserver` (or set RCSSSERVER)")
+        self.params = params
+        self.log_dir = Path(log_dir)
+        self.name = name
+        self.start_timeout_s = start_timeout_s
+        self.proc: subprocess.Popen | None = None
+        self.port = 0
+        self._conf_dir: Path | None = None
+
+    @property
+    def rcg(self) -> Path:
+        return self.log_dir / f"{self.name}.rcg.gz"
+
+    @property
+    def rcl(self) -> Path:
+        return self.log_dir / f"{self.name}.rcl.gz"
+
+    def _write_conf(self, ports: list[int]) -> Path:
+        conf = Path(tempfile.mkdtemp(prefix="tpot-rcss-conf-"))
+        server = _core.rcss_conf(self.params, 0)
+        # The game's own settings: headless synch mode, the referee kicking off by itself once everyone is
+        # in (auto_mode), two halves and no extra time or penalties, the logs here and gzip-compressed.
+        server = "server::version = '19.0.0'\n" + server + "\n".join([
+            f"server::port = {ports[0]}", f"server::coach_port = {ports[1]}", f"server::olcoach_port = {ports[2]}",
+            "server::synch_mode = true", "server::auto_mode = true", "server::kick_off_wait = 10",
+            "server::connect_wait = 300", "server::game_over_wait = 1", "server::nr_extra_halfs = 0",
+            "server::penalty_shoot_outs = false", "server::coach = false", "server::verbose = false",
+            "server::game_logging = true", "server::text_logging = true", "server::game_log_version = 5",
+            f"server::game_log_dir = '{self.log_dir}'", f"server::text_log_dir = '{self.log_dir}'",
+            "server::game_log_fixed = true", "server::text_log_fixed = true",
+            f"server::game_log_fixed_name = '{self.name}'", f"server::text_log_fixed_name = '{self.name}'",
+            "server::game_log_dated = false", "server::text_log_dated = false",
+            "server::game_log_compression = 6", "server::text_log_compression = 6",
+            "server::keepaway = false", f"server::landmark_file = '{conf / 'no-landmarks.xml'}'", "server::send_comms = false",
+            "server::profile = false", "server::record_messages = false",
+        ]) + "\n"
+        (conf / "server.conf").write_text(server)
+        (conf / "player.conf").write_text("player::version = '19.0.0'\n" + _core.rcss_conf(self.params, 1))
+        (conf / "CSVSaver.conf").write_text("CSVSaver::version = '19.0.0'\nCSVSaver::save = false\n")
+        return conf
+
+    def start(self) -> "RcssServer":
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+        last_error = ""
+        for _attempt in range(3):   # a port taken between the probe and the bind: new ports, once more
+            ports = _free_udp_ports(3)
+            self._conf_dir = self._write_conf(ports)
+            env = dict(os.environ, RCSS_CONF_DIR=str(self._conf_dir))
+            out = open(self.log_dir / f"{self.name}.server.log", "wb")
+            self.proc = subprocess.Popen([str(self.binary)], cwd=self._conf_dir, env=env, stdout=out,
+                                         stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
+            out.close()
+            self.port = ports[0]
+            deadline = time.monotonic() + self.start_timeout_s
+            while time.monotonic() < deadline:
+                if self.proc.poll() is not None:
+                    break
+                if _udp_bound(self.port):
+                    return self
+                time.sleep(0.02)
+            last_error = self._tail()
+            self.stop()
+        raise RcssError(f"rcssserver did not start on a free port: {last_error or 'no output'}")
+
+    def _tail(self) -> str:
+        try:
+            text = (self.log_dir / f"{self.name}.server.log").read_text(errors="replace").strip().splitlines()
+        except OSError:
+            return ""
+        lines = [ln.strip() for ln in text if ln.strip() and "CTRL-C" not in ln]
+        return lines[-1] if lines else ""
+
+    def wait(self, timeout_s: float = 10.0) -> int | None:
+        """Waits for the server to end by itself (it does after the game); None if it did not."""
+        if self.proc is None:
+            return None
+        try:
+            return self.proc.wait(timeout_s)
+        except subprocess.TimeoutExpired:
+            return None
+
+    def stop(self) -> None:
+        """Stops the server (SIGINT: it writes its logs, then SIGKILL) and reaps it; removes its conf folder."""
+        p = self.proc
+        if p is not None and p.poll() is None:
+            try:
+                os.killpg(p.pid, signal.SIGINT)
+            except ProcessLookupError:
+                pass
+            try:
+                p.wait(5.0)
+            except subprocess.TimeoutExpired:
+                try:
+                    os.killpg(p.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+                p.wait()
+        if self._conf_dir is not None:
+            shutil.rmtree(self._conf_dir, ignore_errors=True)
+            self._conf_dir = None
+
+    def __enter__(self) -> "RcssServer":
+        return self.start()
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
+
+
+class RcssMatch:
+    """A game of two teams (tpot.match.Team) on a fresh rcssserver, played by the core's players as its
+    clients. It offers the decision loop's calls of tpot.match.Match (run_raw, decision_slots,
+    answer_buffers, decide_buffered, outcome_rows, score, cycle, params). ``score`` after the game is the
+    score in the server's own game log."""
+
+    def __init__(self, home: Team, away: Team, *, preset: str = "rcss-1998", params=None, seed: int = 0,
+                 log_dir: Path | str = ".", name: str = "game", names: tuple[str, str] | None = None,
+                 timeout_s: float = 5.0):
+        # The core's match def (validated by the core) is the one source of the teams and parameters.
+        core = Match(home, away, preset=preset, params=params, seed=seed)
+        self._def = core._def
+        core.close()
+        self.names = tuple(team_name(n) for n in (names or (home.name or "home", away.name or "away")))
+        if self.names[0] == self.names[1]:
+            self.names = (self.names[0][:13] + "_l", self.names[1][:13] + "_r")
+        self.server = RcssServer(self._def.params, Path(log_dir), name)
+        self.server.start()
+        try:
+            self._handle = _core.RcssHandle(self._def, "127.0.0.1", self.server.port, 3, self.names,
+                                            int(timeout_s * 1000))
+        except _core.CoreError as e:
+            self.server.stop()
+            raise RcssError(_one_line(e)) from None
+        self._slots = None
+        self._actions, self._features = self._handle.actions, self._handle.features
+        self._score_log: tuple[int, int] | None = None
+        self.called_score: tuple[int, int] | None = None   # the referee's calls as the players heard them
+        self.wall_s = 0.0
+        self._t0 = time.perf_counter()
+
+    @property
+    def params(self):
+        return self._def.params
+
+    @property
+    def cycle(self) -> int:
+        if self._score_log is not None:
+            return self._last_cycle
+        return self._handle.score()[2]
+
+    def world_model(self, player: int) -> dict:
+        """A copy of one player's world model (rcssserver's field frame)."""
+        wm = self._handle.world_model(player)
+        return {"self_pos": np.array(wm.self_pos), "self_body": wm.self_body, "ball_pos": np.array(wm.ball_pos),
+                "ball_conf": wm.ball_conf, "player_pos": np.array(wm.player_pos),
+                "player_conf": np.array(wm.player_conf), "sights": wm.sights}
+
+    @property
+    def score(self) -> tuple[int, int]:
+        """The score of the server's game log once the game is over (the referee's calls before)."""
+        if self._score_log is not None:
+            return self._score_log
+        left, right, _ = self._handle.score()
+        return left, right
+
+    def run_raw(self, max_cycles: int = 1 << 30):
+        try:
+            info = self._handle.run(max_cycles)
+        except _core.CoreError as e:
+            self.close()
+            raise RcssError(_one_line(e)) from None
+        if info.reason == _core.RUN_GAME_OVER:
+            self._finish()
+        return info
+
+    def _finish(self) -> None:
+        left, right, self._last_cycle = self._handle.score()
+        self.called_score = (left, right)
+        self._handle.close()
+        if self.server.wait(10.0) is None:
+            self.server.stop()
+        self.server.stop()
+        self.wall_s = time.perf_counter() - self._t0
+        names, score, last = rcg_score(self.server.rcg)
+        self._score_log = score
+        self._last_cycle = last
+
+    @property
+    def decision_slots(self):
+        from .match import DecisionSlots
+        if self._slots is None:
+            self._slots = DecisionSlots(self._handle.decisions)
+        return self._slots
+
+    def answer_buffers(self):
+        return memoryview(self._actions), memoryview(self._features)
+
+    def decide_buffered(self, n: int) -> None:
+        try:
+            self._handle.decide(n)
+        except _core.CoreError as e:
+            self.close()
+            raise RcssError(_one_line(e)) from None
+
+    def outcome_rows(self, capacity: int = 256) -> list[tuple]:
+        return self._handle.outcome_rows()
+
+    def pass_attributes(self, k: int) -> np.ndarray:
+        out = np.zeros((_core.MAX_TARGETS, _core.NUM_PASS_ATTRS), np.float32)
+        self._handle.pass_attrs(k, out)
+        return out[:int(self._handle.decisions[k]["n_targets"])]
+
+    def set_pass_model(self, team: int, nodes) -> None:
+        if nodes is not None and len(nodes):
+            raise RcssError("a pass model (e = dt) is not yet available on rcssserver")
+
+    def play(self, decide=None) -> tuple[int, int]:
+        while True:
+            info = self.run_raw()
+            if info.reason == _core.RUN_DECISION:
+                if decide is None:
+                    raise RuntimeError("an external team needs a decide function")
+                n = info.n_decisions
+                self._actions[:n] = decide(self, self._handle.decisions[:n])
+                self.decide_buffered(n)
+            elif info.reason == _core.RUN_GAME_OVER:
+                return self.score
+
+    def close(self) -> None:
+        self._handle.close()
+        self.server.stop()
+
+    def __enter__(self) -> "RcssMatch":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def _one_line(e: Exception) -> str:
+    return " ".join(str(e).split())
