@@ -8,6 +8,7 @@
     python tools/replay.py gif game.replay.npz --start 0 --end 600 # -> game.gif
     python tools/replay.py rcg game.replay.npz                    # -> game.rcg (rcssmonitor, soccerwindow2)
     python tools/replay.py info game.replay.npz
+    python tools/replay.py html out/fig2b-rcss/rcg/r000-tpot-u1-vs-switching-training-0000.rcg.gz  # rcssserver's log
 
 A REPLAY argument is a replay file (.replay.npz, see tpot.replay) or a league's results folder followed
 by the name of one of its recordings, as `list` prints it. See docs/tools.md.
@@ -49,6 +50,8 @@ def _open(args) -> tuple[Replay, Path]:
         return load_recording(src, args.name), src / REPLAYS_DIR / args.name
     if args.name:
         raise ReplayError(f"{src}: not a results folder (NAME goes with a league's folder only)")
+    if src.name.endswith((".rcg", ".rcg.gz")):   # rcssserver's own log (a league on server: rcssserver)
+        return Replay.from_rcg(src), src.with_name(src.name.removesuffix(".gz").removesuffix(".rcg"))
     return Replay.load(src), src
 
 

@@ -431,6 +431,7 @@ _FUNCTIONS = [
     ("tp_rcss_decisions", POINTER(Decision * NUM_PLAYERS), [RcssPtr], None),
     ("tp_rcss_decide", _status, [RcssPtr, c_int32, _buf, _buf], None),
     ("tp_rcss_pass_attrs", _status, [RcssPtr, c_int32, _buf, c_int32], None),
+    ("tp_rcss_set_pass_model", _status, [RcssPtr, c_int32, _buf, c_int32], None),
     ("tp_rcss_outcomes", _status, [RcssPtr, _buf, c_int32, POINTER(c_int32)], None),
     ("tp_rcss_world_model", _status, [RcssPtr, c_int32, POINTER(WorldModel)], None),
     ("tp_rcss_score", _status, [RcssPtr, POINTER(c_int32), POINTER(c_int32), POINTER(c_int32)], None),
@@ -806,6 +807,10 @@ class RcssHandle:
 
     def pass_attrs(self, k: int, out: np.ndarray) -> None:
         self._check(lib.tp_rcss_pass_attrs(self.ptr, check_int(k, "k"), out.ctypes.data, out.size))
+
+    def set_pass_model(self, team: int, nodes: np.ndarray | None) -> None:
+        n = 0 if nodes is None else len(nodes)
+        self._check(lib.tp_rcss_set_pass_model(self.ptr, check_int(team, "team"), None if n == 0 else nodes.ctypes.data, n))
 
     def outcome_rows(self) -> list[tuple]:
         rows = []

@@ -23,6 +23,8 @@ class GameResult:
     events: np.ndarray | None = None     # with events=True: every event of the game (tp_event), in order
     counters: dict | None = None         # with events=True: the game's counters (Match.counters)
     timers: dict | None = None           # with timers=True: the core's seconds per phase (Match.timers)
+    rcg: str | None = None               # on rcssserver: the server's game log (its .rcl beside it)
+    wall_s: float = 0.0                  # on rcssserver: the game's wall time, server start to its end
 
 
 def _stats_snapshot(learner):
@@ -56,12 +58,32 @@ def _stats_delta(before, learner, rewards):
 
 
 def play_game(runtimes, *, params=None, preset: str = "rcss-1998", seed: int = 0, game: float = 0.0,
-              record: bool = False, events: bool = False, timers: bool = False) -> GameResult:
+              record: bool = False, events: bool = False, timers: bool = False, server: str = "core",
+              rcss_log: tuple[str, str] | None = None, names: tuple[str, str] | None = None) -> GameResult:
     """Plays one full game. runtimes: (home, away), each a teams.*Runtime; game: the schedule's clock;
     events: keep the game's events and counters (tpot.stats); timers: keep the core's phase timers
-    (tools/bench.py game)."""
+    (tools/bench.py game). server="rcssserver": the game is played on a fresh rcssserver (tpot.rcss),
+    its logs in rcss_log = (folder, name), the teams known to it by names; the score is its log's
+    (record, events and timers are the core's and not available there)."""
     home, away = runtimes
-    m = Match(home.team(), away.team(), preset=preset, params=params, seed=seed, record=record)
+    if server == "rcssserver":
+        from .rcss import RcssMatch
+        folder, name = rcss_log or (".", "game")
+        m = RcssMatch(home.team(), away.team(), preset=preset, params=params, seed=seed, log_dir=folder,
+                      name=name, names=names)
+    elif server == "core":
+        m = Match(home.team(), away.team(), preset=preset, params=params, seed=seed, record=record)
+    else:
+        raise ValueError(f"unknown server {server!r} (core or rcssserver)")
+    try:
+        return _play(m, runtimes, seed, game, record, events, timers)
+    finally:
+        if server == "rcssserver":
+            m.close()
+
+
+def _play(m, runtimes, seed, game, record, events, timers) -> GameResult:
+    home, away = runtimes
     for side, rt in enumerate(runtimes):
         rt.begin_game(m, side, game, (seed * 2 + side) & 0x7FFFFFFF)
     before = [_stats_snapshot(rt.learner) if getattr(rt, "learning", False) or rt.learner is not None else None
@@ -86,6 +108,8 @@ def play_game(runtimes, *, params=None, preset: str = "rcss-1998", seed: int = 0
             break
     _route_outcomes(m, routes)
     stats = [_stats_delta(b, rt.learner, getattr(rt, "rewards_this_game", [])) for b, rt in zip(before, runtimes)]
+    if not isinstance(m, Match):
+        return GameResult(m.score, m.cycle, seed, stats, rcg=str(m.server.rcg), wall_s=m.wall_s)
     result = GameResult(m.score, m.cycle, seed, stats, m.recording() if record else None)
     if events:
         result.events = m.events()      # the core queues a game's events (up to 2^20 of them) until taken

@@ -38,7 +38,12 @@ __all__ = ["RcssServer", "RcssMatch", "RcssError", "rcssserver_path", "rcg_score
 
 
 class RcssError(RuntimeError):
-    """A game on rcssserver failed; the message is one line with the reason."""
+    """A game on rcssserver failed; the message is one line with the reason. before_kick_off: it failed
+    before any player thought (the server did not start, or did not let the teams in)."""
+
+    def __init__(self, message: str, before_kick_off: bool = False):
+        super().__init__(message)
+        self.before_kick_off = before_kick_off
 
 
 def rcssserver_path() -> Path | None:
@@ -92,10 +97,16 @@ def rcg_score(path: Path) -> tuple[tuple[str, str], tuple[int, int], int]:
     version 5: the last ``(team CYCLE LEFT RIGHT SCORE_L SCORE_R)`` and ``(show CYCLE ...)`` lines)."""
     opener = gzip.open if path.suffix == ".gz" else open
     names, score, last = ("", ""), None, 0
+    if not path.is_file():
+        raise RcssError(f"{path}: the server wrote no game log")
     team_re = re.compile(rb"^\(team (\d+) (\S+) (\S+) (\d+) (\d+)")
     show_re = re.compile(rb"^\(show (\d+) ")
-    with opener(path, "rb") as f:
-        for line in f:
+    try:
+        lines = list(opener(path, "rb"))
+    except (OSError, EOFError) as e:
+        raise RcssError(f"{path}: a damaged game log ({' '.join(str(e).split())})") from None
+    if True:
+        for line in lines:
             if line.startswith(b"(team "):
                 m = team_re.match(line)
                 if m:
@@ -121,7 +132,7 @@ class RcssServer:
         if self.binary is None:
             raise RcssError("rcssserver is not installed: run `bash tools/bootstrap.sh rcssserver` (or set RCSSSERVER)")
         self.params = params
-        self.log_dir = Path(log_dir)
+        self.log_dir = Path(log_dir).resolve()   # the server runs in its conf folder
         self.name = name
         self.start_timeout_s = start_timeout_s
         self.proc: subprocess.Popen | None = None
@@ -181,7 +192,7 @@ class RcssServer:
                 time.sleep(0.02)
             last_error = self._tail()
             self.stop()
-        raise RcssError(f"rcssserver did not start on a free port: {last_error or 'no output'}")
+        raise RcssError(f"rcssserver did not start on a free port: {last_error or 'no output'}", True)
 
     def _tail(self) -> str:
         try:
@@ -250,7 +261,7 @@ class RcssMatch:
                                             int(timeout_s * 1000))
         except _core.CoreError as e:
             self.server.stop()
-            raise RcssError(_one_line(e)) from None
+            raise RcssError(_one_line(e), True) from None
         self._slots = None
         self._actions, self._features = self._handle.actions, self._handle.features
         self._score_log: tuple[int, int] | None = None
@@ -295,8 +306,7 @@ class RcssMatch:
 
     def _finish(self) -> None:
         left, right, self._last_cycle = self._handle.score()
-        self.called_score = (left, right)
-        self._handle.close()
+        self.called_score = (left, right)   # (the clients said bye at the game's end: the handle stays for its records)
         if self.server.wait(10.0) is None:
             self.server.stop()
         self.server.stop()
@@ -331,8 +341,11 @@ class RcssMatch:
         return out[:int(self._handle.decisions[k]["n_targets"])]
 
     def set_pass_model(self, team: int, nodes) -> None:
-        if nodes is not None and len(nodes):
-            raise RcssError("a pass model (e = dt) is not yet available on rcssserver")
+        """Loads a pass-evaluation tree (structured array of tp_pass_model_node) for one team (e = dt)."""
+        if nodes is None or len(nodes) == 0:
+            self._handle.set_pass_model(team, None)
+            return
+        self._handle.set_pass_model(team, np.ascontiguousarray(nodes, _core.PASS_NODE_DTYPE))
 
     def play(self, decide=None) -> tuple[int, int]:
         while True:

@@ -33,6 +33,7 @@ change and one ``(show ...)`` line per cycle. Two conversions make a monitor dra
 
 from __future__ import annotations
 
+import gzip
 import json
 import os
 import re
@@ -107,6 +108,48 @@ class Replay:
                 "goalies": [int(goalies[0]), int(goalies[1])], "params": _params_dict(params),
                 "notes": dict(notes or {})}
         return cls(frames, meta)
+
+    @classmethod
+    def from_rcg(cls, path: str | os.PathLike, *, preset: str = "rcss-1998", overrides: dict | None = None) -> "Replay":
+        """A game log of rcssserver (.rcg, plain or gzip; a league's ``server: rcssserver`` keeps one per
+        game) as a replay: the server's frame (y down, clockwise) turned into the core's (y up,
+        counter-clockwise), team 0 the left team, which rcssserver never moves to the other end."""
+        log = read_rcg(path)
+        n = len(log.times)
+        if n == 0:
+            raise ReplayError(f"{path}: the game log has no show lines")
+        frames = np.zeros(n, _core.FRAME_DTYPE)
+        frames["cycle"] = log.times
+        words = {v.replace("_{s}", ""): k for k, v in RCG_PLAYMODES.items()}
+        modes = sorted(log.playmodes)
+        scores = sorted((t, sl, sr) for t, _, _, sl, sr in log.teams)
+        mi = si = 0
+        mode, team, score = _core.MODE["before_kick_off"], -1, (0, 0)
+        for k, t in enumerate(log.times):
+            while mi < len(modes) and modes[mi][0] <= t:
+                word = modes[mi][1]
+                side = word[-2:] if word[-2:] in ("_l", "_r") else ""
+                base = word[:-2] if side else word
+                if base.startswith("goal_") and base[5:6] in ("l", "r"):   # goal_l_1 (older logs)
+                    base, side = "goal", "_" + base[5]
+                name = words.get(base)
+                if name is not None:
+                    mode, team = _core.MODE[name], ("_l", "_r").index(side) if side else -1
+                mi += 1
+            while si < len(scores) and scores[si][0] <= t:
+                score = scores[si][1:]
+                si += 1
+            frames["play_mode"][k], frames["mode_team"][k] = mode, team
+            frames["score"][k] = score
+        frames["ball"] = np.round(np.stack([log.ball[:, 0], -log.ball[:, 1]], axis=1) * 100)
+        frames["pos"] = np.round(np.stack([log.players[..., 0], -log.players[..., 1]], axis=2) * 100)
+        frames["body"] = np.round(-log.body)
+        frames["neck"] = np.round(-log.neck)
+        frames["stamina"] = np.clip(np.round(log.stamina), -32768, 32767)
+        names = (log.teams[-1][1], log.teams[-1][2]) if log.teams else ("left", "right")
+        rep = cls.from_frames(frames, preset=preset, overrides={**(overrides or {}), "side_change": 0},
+                              names=names, notes={"source": "rcssserver", "rcg": str(path)})
+        return rep
 
     # ---- facts a viewer needs ----
     @property
@@ -429,7 +472,11 @@ def read_rcg(path: str | os.PathLike) -> RcgLog:
     path = Path(path)
     if not path.is_file():
         raise ReplayError(f"{path}: no such rcg file")
-    lines = path.read_text(encoding="ascii", errors="replace").splitlines()
+    try:
+        raw = gzip.decompress(path.read_bytes()) if path.suffix == ".gz" else path.read_bytes()
+    except (OSError, EOFError, zlib.error) as e:
+        raise ReplayError(f"{path}: not a readable gzip file ({' '.join(str(e).split())})") from None
+    lines = raw.decode("ascii", errors="replace").splitlines()
     if not lines or not re.fullmatch(r"ULG[456]", lines[0].strip()):
         raise ReplayError(f"{path}:1: not an rcg text log (the first line must be ULG4, ULG5 or ULG6)")
     log = RcgLog(int(lines[0].strip()[3:]), *([None] * 7))

@@ -87,6 +87,10 @@ TP_API tp_status tp_rcss_pass_attrs(tp_rcss *h, int32_t k, float *out, int32_t c
     return guarded(h, [&](tp::RcssGame &g) { return g.pass_attrs(k, out, capacity); });
 }
 
+TP_API tp_status tp_rcss_set_pass_model(tp_rcss *h, int32_t team, const tp_pass_model_node *nodes, int32_t n) {
+    return guarded(h, [&](tp::RcssGame &g) { return g.set_pass_model(team, nodes, n); });
+}
+
 TP_API tp_status tp_rcss_outcomes(tp_rcss *h, tp_outcome *buf, int32_t cap, int32_t *n_out) {
     if (!h) return TP_ERR_NULL;
     if (!n_out || (cap > 0 && !buf)) return TP_ERR_NULL;

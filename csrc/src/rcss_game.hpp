@@ -23,6 +23,7 @@ public:
     bool run(int max_cycles, tp_run_info *info);
     bool decide(int n, const int32_t *actions, const int32_t *features);
     bool pass_attrs(int k, float *out, int capacity);
+    bool set_pass_model(int team, const tp_pass_model_node *nodes, int n);
     void close_all();   // (bye) from every client, sockets closed
 
     char err[TP_ERROR_LEN] = {0};

@@ -43,13 +43,14 @@ from .kinds import R_O_NAMES, TEAM_KINDS
 from .schedule import Pairings, pairings as pairing_records
 from .yamlio import ConfigError, Loc, YDict, YList, display_path, parse_yaml, read_yaml, suggest
 
-LEAGUE_KEYS = ("name", "description", "seed", "preset", "game_cycles", "physics", "teams", "phases", "pairings",
+LEAGUE_KEYS = ("name", "description", "seed", "preset", "server", "game_cycles", "physics", "teams", "phases", "pairings",
                "repeats", "replays", "paper_figure")
 R_O_DEFAULTS = {k: getattr(RewardConfig(), k) for k in R_O_NAMES}   # what an r_o entry left out is
 PAPER_FIGURES = ("fig2a", "fig2b")         # the paper's figures a league reproduces (its report draws them so)
 TEAM_META_KEYS = ("kind", "include", "description")
 PHASES = {"training": True, "evaluation": False}       # phase -> learning on; played in this order
 PHASE_KEYS = ("games",)
+SERVERS = ("core", "rcssserver")   # core: the core's own server; rcssserver: the real one (tpot.rcss)
 PAIRING_KEYS = ("round_robin", "pairs", "sides")
 REPLAY_KEYS = (*PHASES, "runs")
 SIDES = ("both", "one")
@@ -101,6 +102,7 @@ class League:
     replays: dict = field(default_factory=dict)  # games to record: phase -> game indices, "runs" -> run
                                                  # indices or None (every run); {} records nothing
     paper_figure: str | None = None            # "fig2a" / "fig2b": the league is that figure of the paper
+    server: str = "core"                       # who plays the games: the core, or rcssserver (tpot.rcss)
 
     def params_overrides(self) -> dict:
         """The physics overrides a game is played with, game length included."""
@@ -130,6 +132,8 @@ class League:
             d["replays"] = {k: (None if v is None else list(v)) for k, v in self.replays.items()}
         if self.paper_figure:
             d["paper_figure"] = self.paper_figure
+        if self.server != "core":   # only when set: the fingerprint of a core league is unchanged
+            d["server"] = self.server
         return d
 
     def recorded_games(self, run: int) -> dict:
@@ -180,6 +184,10 @@ def load_league(path: str | Path, sets: Sequence[str] = (), seed: int | None = N
         raise ConfigError(doc.value_loc("preset"), "preset", f"must be one of {', '.join(_core.PRESETS)}, got "
                                                              f"{got(preset)}{suggest(preset, _core.PRESETS)}")
     physics, game_cycles, ctx = _physics(doc, preset)
+    server = _take(doc, "server", str, "league", "core")
+    if server not in SERVERS:
+        raise ConfigError(doc.value_loc("server"), "server", f"must be one of {', '.join(SERVERS)}, got "
+                                                             f"{got(server)}{suggest(server, SERVERS)}")
 
     inputs: dict = {}
     teams = _teams(doc, ctx, inputs)
@@ -194,7 +202,7 @@ def load_league(path: str | Path, sets: Sequence[str] = (), seed: int | None = N
     paper_figure = _paper_figure(doc, phases, pairings)
     return League(name=name, description=description, file=shown, seed=league_seed, preset=preset,
                   game_cycles=game_cycles, physics=physics, teams=teams, phases=phases, pairings=pairings,
-                  repeats=repeats, inputs=inputs, replays=replays, paper_figure=paper_figure)
+                  repeats=repeats, inputs=inputs, replays=replays, paper_figure=paper_figure, server=server)
 
 
 def _paper_figure(doc: YDict, phases: tuple, pairings: Pairings) -> str | None:

@@ -21,6 +21,12 @@ stable; ``manifest.json`` holds its version, ``results_schema``):
                 scripted team (tpot.game.play_game: decisions, reinforcements, all_filtered, and per action
                 available, chosen, filtered; reinforcements_by_position; reward_sum; forward_actions)
 
+A game played on rcssserver (the league's ``server: rcssserver``) adds three optional keys:
+
+    server      str   "rcssserver"
+    rcg         str   the server's game log, relative to the folder ("rcg/NAME.rcg.gz"; NAME.rcl.gz beside)
+    wall_s      float the game's wall time, the server's start to its end, s
+
 A kill can leave a half-written last line; :func:`load_results` refuses it (or, with
 ``allow_partial=True``, skips it), and ``tpot-tournament --resume`` removes it and plays that game again.
 """
@@ -37,6 +43,7 @@ MANIFEST_FILE = "manifest.json"
 RESULTS_SCHEMA = 1
 RECORD_KEYS = ("run", "pairing", "repeat", "phase", "game", "home", "away", "home_goals", "away_goals", "seed",
                "cycles", "stats")
+OPTIONAL_KEYS = ("server", "rcg", "wall_s")   # a game on rcssserver (tpot.rcss)
 PHASE_ORDER = {"training": 0, "evaluation": 1}
 
 
@@ -64,7 +71,7 @@ def check_record(rec, where: str) -> None:
     missing = [k for k in RECORD_KEYS if k not in rec]
     if missing:
         raise ResultsError(f"{where}: record: lacks {', '.join(missing)} (results schema {RESULTS_SCHEMA})")
-    extra = [k for k in rec if k not in RECORD_KEYS]
+    extra = [k for k in rec if k not in RECORD_KEYS and k not in OPTIONAL_KEYS]
     if extra:
         raise ResultsError(f"{where}: record: unknown key {str(extra[0])[:40]!r} (results schema {RESULTS_SCHEMA})")
     for k in ("run", "pairing", "repeat", "game", "home_goals", "away_goals", "cycles"):
@@ -77,6 +84,13 @@ def check_record(rec, where: str) -> None:
     for k in ("home", "away"):
         if not isinstance(rec[k], str) or not rec[k]:
             raise ResultsError(f"{where}: {k}: must be a team name, got {_shown(rec[k])}")
+    if "server" in rec and rec["server"] != "rcssserver":
+        raise ResultsError(f"{where}: server: must be \"rcssserver\" where given, got {_shown(rec['server'])}")
+    if "rcg" in rec and not (isinstance(rec["rcg"], str) and rec["rcg"]):
+        raise ResultsError(f"{where}: rcg: must be the game log's path, got {_shown(rec['rcg'])}")
+    if "wall_s" in rec and not (isinstance(rec["wall_s"], (int, float)) and not isinstance(rec["wall_s"], bool)
+                                and rec["wall_s"] >= 0):
+        raise ResultsError(f"{where}: wall_s: must be a number of seconds at least 0, got {_shown(rec['wall_s'])}")
     stats = rec["stats"]
     if not (isinstance(stats, dict) and set(stats) == {"home", "away"} and
             all(isinstance(v, dict) for v in stats.values())):

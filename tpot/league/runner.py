@@ -31,10 +31,11 @@ from .schedule import Run
 from .seeds import game_seed, runtime_seed
 
 
-def make_task(league: League, run: Run, start: dict | None = None) -> dict:
+def make_task(league: League, run: Run, start: dict | None = None, out: Path | None = None) -> dict:
     """The plain-data specification of one run (what a worker receives), with the text of every file its
     teams read (``files``: tables, pass models; see :mod:`tpot.inputs`), so that no worker needs the
-    league's filesystem."""
+    league's filesystem. On rcssserver (``server``) the server's logs of each game go to
+    ``out/rcg/`` (a folder the worker's machine shares with the league's)."""
     teams, files = [], {}
     for name in (run.home, run.away):
         entry = league.teams[name]
@@ -52,6 +53,7 @@ def make_task(league: League, run: Run, start: dict | None = None) -> dict:
                    for p in league.phases],
         "start": start, "files": files,
         "replays": {phase: sorted(games) for phase, games in league.recorded_games(run.index).items()},
+        "server": league.server, "rcg_dir": str(Path(out) / "rcg") if out is not None else "rcg",
     }
 
 
@@ -136,6 +138,8 @@ def play_run(task: dict) -> Iterator[dict]:
     message (with the traceback) and ends the run."""
     try:
         yield from _play_run(task)
+    except GameFailed as e:   # the reason is the whole story: no traceback
+        yield {"type": "error", "run": task["run"], "error": str(e), "traceback": ""}
     except Exception as e:  # noqa: BLE001 - reported to the main process, which stops the league
         yield {"type": "error", "run": task["run"], "error": f"{type(e).__name__}: {e}",
                "traceback": traceback.format_exc()}
@@ -165,6 +169,28 @@ def _play_run(task: dict) -> Iterator[dict]:
         yield from _play_games(task)
 
 
+class GameFailed(RuntimeError):
+    """A game on rcssserver failed (the server died, hung or never started; an external team crashed): the
+    run stops there, with the reason in one line; a resumed league plays the game again."""
+
+
+def _play_on_rcssserver(task: dict, runtimes, phase: dict, g: int, gseed: int, names: tuple[str, str]):
+    """One game on a fresh rcssserver; a server that did not start or let the teams in (before any team
+    played, so nothing has learned) is tried once more with new ports."""
+    from ..rcss import RcssError
+    name = f"{task['slug']}-{phase['name']}-{g:04d}"
+    for attempt in (0, 1):
+        try:
+            return play_game(runtimes, params=task["physics"], preset=task["preset"], seed=gseed,
+                             game=phase["clock_offset"] + g, server="rcssserver",
+                             rcss_log=(task["rcg_dir"], name), names=names)
+        except RcssError as e:
+            if attempt == 0 and getattr(e, "before_kick_off", False):
+                continue
+            raise GameFailed(f"{phase['name']} game {g} on rcssserver failed: {e}") from None
+    raise AssertionError("unreachable")
+
+
 def _play_games(task: dict) -> Iterator[dict]:
     run, seed = task["run"], task["league_seed"]
     runtimes, start = _runtimes(task)
@@ -182,8 +208,12 @@ def _play_games(task: dict) -> Iterator[dict]:
         for g in range(first, n):
             gseed = game_seed(seed, run, phase["name"], g)
             recorded = g in task.get("replays", {}).get(phase["name"], ())
-            res = play_game(runtimes, params=task["physics"], preset=task["preset"], seed=gseed,
-                            game=phase["clock_offset"] + g, record=recorded)
+            server = task.get("server", "core")
+            if server == "core":
+                res = play_game(runtimes, params=task["physics"], preset=task["preset"], seed=gseed,
+                                game=phase["clock_offset"] + g, record=recorded)
+            else:
+                res = _play_on_rcssserver(task, runtimes, phase, g, gseed, (home, away))
             record = {
                 "run": run, "pairing": task["pairing"], "repeat": task["repeat"], "phase": phase["name"],
                 "game": g, "home": home, "away": away,
@@ -191,6 +221,10 @@ def _play_games(task: dict) -> Iterator[dict]:
                 "seed": gseed, "cycles": int(res.cycles),
                 "stats": {"home": res.stats[0], "away": res.stats[1]},
             }
+            if server != "core":
+                record["server"] = server
+                record["rcg"] = f"rcg/{Path(res.rcg).name}"   # in the league's folder (its .rcl beside it)
+                record["wall_s"] = round(res.wall_s, 2)
             last = g == n - 1
             nxt = (pi + 1, 0) if last else (pi, g + 1)
             yield {"type": "game", "run": run, "record": record, "phase_end": last,

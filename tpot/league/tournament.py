@@ -377,7 +377,7 @@ def _play_locked(league: League, out: Path, *, executor: str, jobs: int, resume:
         start = None
         if ck and ck.get("checkpointable") and not ck.get("complete") and ck["games_done"] <= len(have):
             start = {"phase": ck["next"]["phase"], "game": ck["next"]["game"], "states": ck["states"]}
-        tasks.append(make_task(league, run, start))
+        tasks.append(make_task(league, run, start, out))
 
     played = 0
     status = "failed"

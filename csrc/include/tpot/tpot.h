@@ -674,6 +674,7 @@ TP_API tp_status tp_rcss_run(tp_rcss *game, int32_t max_cycles, tp_run_info *inf
 TP_API const tp_decision *tp_rcss_decisions(const tp_rcss *game); /* [n_decisions] pending ones */
 TP_API tp_status tp_rcss_decide(tp_rcss *game, int32_t n, const int32_t *actions, const int32_t *feature_values);
 TP_API tp_status tp_rcss_pass_attrs(tp_rcss *game, int32_t k, float *out, int32_t capacity);
+TP_API tp_status tp_rcss_set_pass_model(tp_rcss *game, int32_t team, const tp_pass_model_node *nodes, int32_t n_nodes);
 TP_API tp_status tp_rcss_outcomes(tp_rcss *game, tp_outcome *buf, int32_t capacity, int32_t *n_out);
 /* A copy of one player's world model (field frame: rcssserver's, y toward the bottom touch line). */
 TP_API tp_status tp_rcss_world_model(const tp_rcss *game, int32_t player, tp_world_model *out);
