@@ -7,6 +7,7 @@
     python tools/bench.py decision  # the learner's per-decision cost in Python
     python tools/bench.py pass-dt   # passing drills per second, pass-model evaluation per decision
     python tools/bench.py league    # a small league with 1 and 2 worker processes
+    python tools/bench.py rcss      # games on the real rcssserver vs the same server with 22 trivial clients
     python tools/bench.py stats --home forward --away switching [--games N] [--preset P] [--param NAME=VALUE]
                                     # game statistics (tpot.stats): shots, conversion, passes, restarts, speeds
 
@@ -586,15 +587,61 @@ def main_stats(argv) -> int:
     return 0
 
 
+def bench_rcss(repeats: int) -> dict:
+    """Full games (6000 cycles, rcss-1998) on rcssserver in synch mode: the floor is the server with 22
+    trivial clients (the bridge's sockets, each think answered with one command, nothing perceived or
+    thought); against it, our scripted teams (forward vs switching) and a learning TPOT-RL team (e = DT,
+    |W| = 1, Python at its decisions) against switching, each a fresh server, interleaved."""
+    import tempfile
+
+    from tpot.game import play_game
+    from tpot.rcss import RcssMatch, rcssserver_path
+    from tpot.stats import team_spec
+
+    if rcssserver_path() is None:
+        raise SystemExit("bench.py rcss: rcssserver is not installed (bash tools/bootstrap.sh rcssserver)")
+    teams = Path(__file__).resolve().parents[1] / "tournaments" / "teams"
+    learner_spec, switching = team_spec(str(teams / "tpot-dt-w1.yaml")), team_spec("switching")
+    times = {"floor": [], "scripted": [], "learning": []}
+    with tempfile.TemporaryDirectory(prefix="bench-rcss-") as tmp:
+        for r in range(repeats):
+            t0 = time.perf_counter()
+            with RcssMatch(Team("idle", name="floor_l"), Team("idle", name="floor_r"), log_dir=tmp, name=f"floor{r}",
+                           trivial=True) as m:
+                m.play()
+            times["floor"].append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            with RcssMatch(Team("forward", name="forward"), Team("switching", name="switching"), log_dir=tmp,
+                           name=f"scripted{r}", seed=r) as m:
+                m.play()
+            times["scripted"].append(time.perf_counter() - t0)
+            rts = [learner_spec.runtime(r), switching.runtime(r)]
+            t0 = time.perf_counter()
+            play_game(rts, seed=r, server="rcssserver", rcss_log=(tmp, f"learning{r}"), names=("tpot-dt", "switching"))
+            times["learning"].append(time.perf_counter() - t0)
+            print(f"rcss {r + 1}/{repeats}: floor {times['floor'][-1]:.2f} s, scripted {times['scripted'][-1]:.2f} s, "
+                  f"learning {times['learning'][-1]:.2f} s", flush=True)
+    med = {k: statistics.median(v) for k, v in times.items()}
+    res = {"benchmark": "rcss", "cycles": CYCLES, "repeats": repeats, "cpus": os.cpu_count(),
+           "floor_s": round(med["floor"], 2), "scripted_s": round(med["scripted"], 2),
+           "learning_s": round(med["learning"], 2),
+           "ratio_scripted": round(med["scripted"] / med["floor"], 3),
+           "ratio_learning": round(med["learning"] / med["floor"], 3),
+           "all_s": {k: [round(x, 2) for x in v] for k, v in times.items()}}
+    print(f"rcss: floor (22 trivial clients) {res['floor_s']} s, forward vs switching {res['scripted_s']} s "
+          f"(x{res['ratio_scripted']}), tpot-dt-w1 vs switching {res['learning_s']} s (x{res['ratio_learning']})")
+    return res
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv[:1] == ["stats"]:
         return main_stats(argv[1:])
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("which", choices=sorted([*BENCHES, "stats"]))
+    ap.add_argument("which", choices=sorted([*BENCHES, "rcss", "stats"]))
     ap.add_argument("--repeats", type=_positive, default=5, help="runs per figure (median), default 5")
     args = ap.parse_args(argv)
-    res = BENCHES[args.which](args.repeats)
+    res = (bench_rcss if args.which == "rcss" else BENCHES[args.which])(args.repeats)
     print(json.dumps(res))
     return 0
 

@@ -761,6 +761,9 @@ CLOSED = _Closed()
 
 # ---- a game on rcssserver -----------------------------------------------------------------------
 
+RCSS_TRIVIAL = 8   # TP_RCSS_TRIVIAL
+
+
 class RcssHandle:
     """Owns one tp_rcss * (a game on the real server, tpot/rcss.py): the same run / decide / outcomes
     calls as MatchHandle. A failure of the game raises CoreError with the bridge's one-line reason."""

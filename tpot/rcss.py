@@ -246,7 +246,7 @@ class RcssMatch:
 
     def __init__(self, home: Team, away: Team, *, preset: str = "rcss-1998", params=None, seed: int = 0,
                  log_dir: Path | str = ".", name: str = "game", names: tuple[str, str] | None = None,
-                 timeout_s: float = 5.0):
+                 timeout_s: float = 5.0, trivial: bool = False):
         # The core's match def (validated by the core) is the one source of the teams and parameters.
         core = Match(home, away, preset=preset, params=params, seed=seed)
         self._def = core._def
@@ -257,7 +257,9 @@ class RcssMatch:
         self.server = RcssServer(self._def.params, Path(log_dir), name)
         self.server.start()
         try:
-            self._handle = _core.RcssHandle(self._def, "127.0.0.1", self.server.port, 3, self.names,
+            # trivial: 22 clients that only answer each think with one command (tools/bench.py rcss's floor)
+            sides = 3 | (_core.RCSS_TRIVIAL if trivial else 0)
+            self._handle = _core.RcssHandle(self._def, "127.0.0.1", self.server.port, sides, self.names,
                                             int(timeout_s * 1000))
         except _core.CoreError as e:
             self.server.stop()

@@ -52,7 +52,9 @@ bool RcssGame::init(const tp_match_def &d, const char *host, int port, int sides
         if (!validate_team(d.team[k], k, d.params, err, sizeof err)) return false;
     if (!host || !name_left || !name_right) return fail("host and team names must not be null");
     if (port < 1 || port > 65535) return fail("port %d outside 1..65535", port);
-    if (sides < 1 || sides > 3) return fail("sides %d must be 1 (left), 2 (right) or 3 (both)", sides);
+    trivial_ = (sides & TP_RCSS_TRIVIAL) != 0;
+    sides &= ~TP_RCSS_TRIVIAL;
+    if (sides < 1 || sides > 3) return fail("sides %d must be 1 (left), 2 (right) or 3 (both), with TP_RCSS_TRIVIAL or not", sides);
     if (timeout_ms < 100 || timeout_ms > 600000) return fail("timeout_ms %d outside 100..600000", timeout_ms);
     const char *names[2] = {name_left, name_right};
     for (int t = 0; t < 2; ++t) {
@@ -164,6 +166,7 @@ bool RcssGame::pump(int wait_ms, bool connecting) {
 bool RcssGame::handle(int i, const char *msg, size_t len, bool connecting) {
     Client &c = client_[i];
     char why[160] = {0};
+    last_rx_ms_ = now_ms();
     const rcss::MsgKind kind = rcss::message_kind(msg, len);
     auto refused = [&](const char *what) {
         ++malformed;
@@ -199,10 +202,12 @@ bool RcssGame::handle(int i, const char *msg, size_t len, bool connecting) {
         params_checked_ = true;
         return true;
     case rcss::kMsgSenseBody:
+        if (trivial_) return true;
         if (!rcss::parse_sense_body(msg, len, c.sb, why, sizeof why)) return refused("sense_body");
         c.got_sb = true;
         return true;
     case rcss::kMsgSee:
+        if (trivial_) return true;
         if (!rcss::parse_see(msg, len, c.see, why, sizeof why)) return refused("see");
         c.got_see = true;
         return true;
@@ -213,6 +218,7 @@ bool RcssGame::handle(int i, const char *msg, size_t len, bool connecting) {
         return true;
     }
     case rcss::kMsgThink:
+        if (trivial_) return send_text(i, connecting ? "(done)" : "(turn 1)(done)");
         if (connecting || !params_checked_) return send_text(i, "(done)");   // nobody thinks before all are in
         c.got_think = true;
         return true;
@@ -361,6 +367,17 @@ bool RcssGame::run(int max_cycles, tp_run_info *info) {
     std::memset(info, 0, sizeof *info);
     info->reason = TP_RUN_CYCLES;
     int ran = 0;
+    if (trivial_) {   // the floor: the server's clock runs on; nothing is perceived or thought here
+        last_rx_ms_ = now_ms();
+        while (!game_over) {
+            if (!pump(20, false)) return false;
+            if (now_ms() - last_rx_ms_ > timeout_ms_)
+                return fail("no message from the server for %.1f s: it hangs or is gone", timeout_ms_ / 1000.0);
+        }
+        info->reason = TP_RUN_GAME_OVER;
+        close_all();
+        return true;
+    }
     if (pending_send_) {   // the decisions of this cycle were answered: the rest of the team thinks on
         players.think(cmd_);
         send_commands();

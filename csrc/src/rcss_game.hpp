@@ -59,6 +59,8 @@ private:
     tp_params view_params_{};   // the players' view of the server: synch_see's cones and intervals
     std::string name_[2];
     int sides_ = 0, timeout_ms_ = 5000;
+    int64_t last_rx_ms_ = 0;     // when the last datagram came
+    bool trivial_ = false;       // TP_RCSS_TRIVIAL: clients that only answer each think (the bench's floor)
     bool params_checked_ = false, pending_send_ = false;
     int lead_ = -1;              // the client whose hear messages are the referee's voice
     tp_command cmd_[TP_NUM_PLAYERS] = {};

@@ -661,6 +661,7 @@ TP_API double tp_clock_seconds(void);
  * server (gone, hanging, a malformed message, parameters that differ from the preset) leaves the game
  * failed: every later call returns TP_ERR_STATE with the reason in tp_rcss_last_error. */
 typedef struct tp_rcss tp_rcss;
+#define TP_RCSS_TRIVIAL 8   /* or'ed into sides: clients that only answer every think with (turn 1) (tools/bench.py rcss) */
 
 /* Connects the players of the teams in sides (1 left = team 0, 2 right = team 1, 3 both) to host:port
  * (IPv4) under the team names (1..15 letters, digits, '_', '-'), and checks the server's parameters
