@@ -107,3 +107,57 @@ pairings:
     r = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, env={"PATH": "/usr/bin:/bin"})
     assert r.returncode == 0, r.stderr
     assert [g["game"] for g in journal(out)] == [0, 1]
+
+
+def external_league(tmp_path, command: str, extra: str = "") -> Path:
+    return league_file(tmp_path, f"""
+teams:
+  theirs: {{kind: external, command: "{command}"{extra}}}
+  switching: {TEAMS / 'switching.yaml'}
+phases:
+  evaluation: {{games: 1}}
+pairings:
+  pairs: [[switching, theirs]]
+""", name="rcss-external")
+
+
+def processes_with(text: str) -> list[int]:
+    found = []
+    for proc in Path("/proc").iterdir():
+        if proc.name.isdigit():
+            try:
+                if text.encode() in (proc / "cmdline").read_bytes():
+                    found.append(int(proc.name))
+            except OSError:
+                pass
+    return found
+
+
+def test_an_external_team_plays_our_team_on_the_real_server(tmp_path):
+    marker = f"ext{tmp_path.name[-6:]}"
+    command = f"{sys.executable} -m tpot.rcss_team --host {{host}} --port {{port}} --team forward --name theirs " \
+              f"--half-cycles 200 --timeout 7.{len(marker)} # {marker}"
+    out = tmp_path / "out"
+    assert main([str(external_league(tmp_path, command)), "--out", str(out), "--no-progress"]) == 0
+    (g,) = journal(out)
+    names, score, last = rcg_score(out / g["rcg"])
+    assert names == ("switching", "theirs") and last == 400 and (g["home_goals"], g["away_goals"]) == score
+    import gzip
+    rcl = gzip.open(out / g["rcg"].replace(".rcg.gz", ".rcl.gz"), "rt").read()
+    assert rcl.count("Recv theirs_") > 11 * 400 and rcl.count("Recv switching_") > 11 * 400
+    assert processes_with(marker) == []                 # its start script is gone with the game
+
+
+@pytest.mark.parametrize("command, extra, why", [
+    ("exit 3 # {port}", "", "the external team theirs exited with status 3 before its 11 players connected (no output)"),
+    ("sleep 60 # {port}", ", connect_timeout_s: 1.5",
+     "the external team theirs did not connect its 11 players within 1.5 s (11 of 22 players in)"),
+])
+def test_an_external_team_that_crashes_or_never_connects(tmp_path, command, extra, why):
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "tpot.league.cli", str(external_league(tmp_path, command, extra)), "--out", str(out),
+           "--no-progress"]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    assert r.returncode == 1
+    assert r.stderr.strip() == f"tpot-tournament: run r000 failed: evaluation game 0 on rcssserver failed: {why}"
+    assert processes_with("sleep 60") == []

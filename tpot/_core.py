@@ -761,6 +761,7 @@ CLOSED = _Closed()
 
 # ---- a game on rcssserver -----------------------------------------------------------------------
 
+RCSS_ANY_SIDE = 4  # TP_RCSS_ANY_SIDE
 RCSS_TRIVIAL = 8   # TP_RCSS_TRIVIAL
 
 

@@ -69,8 +69,11 @@ def play_game(runtimes, *, params=None, preset: str = "rcss-1998", seed: int = 0
     if server == "rcssserver":
         from .rcss import RcssMatch
         folder, name = rcss_log or (".", "game")
+        ext = [(side, rt) for side, rt in enumerate(runtimes) if getattr(rt, "command", None)]
+        if len(ext) > 1:
+            raise ValueError("both teams are external: a game needs one of ours")
         m = RcssMatch(home.team(), away.team(), preset=preset, params=params, seed=seed, log_dir=folder,
-                      name=name, names=names)
+                      name=name, names=names, external=ext[0] if ext else None)
     elif server == "core":
         m = Match(home.team(), away.team(), preset=preset, params=params, seed=seed, record=record)
     else:

@@ -34,12 +34,13 @@ import numpy as np
 from . import _core
 from .match import Match, Team, make_params
 
-__all__ = ["RcssServer", "RcssMatch", "RcssError", "rcssserver_path", "rcg_score", "team_name"]
+__all__ = ["RcssServer", "RcssMatch", "RcssError", "ExternalRuntime", "rcssserver_path", "rcg_score", "team_name"]
 
 
 class RcssError(RuntimeError):
     """A game on rcssserver failed; the message is one line with the reason. before_kick_off: it failed
-    before any player thought (the server did not start, or did not let the teams in)."""
+    before any player thought, for a cause of ours (the server did not start, or did not let our teams
+    in): the game may be tried again as it was (an external team's failure is not)."""
 
     def __init__(self, message: str, before_kick_off: bool = False):
         super().__init__(message)
@@ -238,6 +239,32 @@ class RcssServer:
         self.stop()
 
 
+class ExternalRuntime:
+    """A league's team of kind external: another program, started per game by its command (tpot.league
+    kinds.ExternalSpec); the game on rcssserver starts it and plays only the other side."""
+
+    learner = None
+
+    def __init__(self, spec):
+        self.spec = spec
+        self.command = spec.command
+        self.connect_timeout_s = spec.connect_timeout_s
+
+    def team(self) -> Team:
+        return Team("idle", name=self.spec.name)   # (its place in the core's def: not played here)
+
+    def begin_game(self, match, side: int, game: float, seed: int) -> None:
+        pass
+
+
+def _connected_players(log: Path) -> int:
+    """Players the server has let in so far, from its own output ("A new (v15) player (NAME 3) connected.")."""
+    try:
+        return log.read_text(errors="replace").count(" connected.")
+    except OSError:
+        return 0
+
+
 class RcssMatch:
     """A game of two teams (tpot.match.Team) on a fresh rcssserver, played by the core's players as its
     clients. It offers the decision loop's calls of tpot.match.Match (run_raw, decision_slots,
@@ -246,7 +273,7 @@ class RcssMatch:
 
     def __init__(self, home: Team, away: Team, *, preset: str = "rcss-1998", params=None, seed: int = 0,
                  log_dir: Path | str = ".", name: str = "game", names: tuple[str, str] | None = None,
-                 timeout_s: float = 5.0, trivial: bool = False):
+                 timeout_s: float = 5.0, trivial: bool = False, external: tuple[int, ExternalRuntime] | None = None):
         # The core's match def (validated by the core) is the one source of the teams and parameters.
         core = Match(home, away, preset=preset, params=params, seed=seed)
         self._def = core._def
@@ -256,14 +283,28 @@ class RcssMatch:
             self.names = (self.names[0][:13] + "_l", self.names[1][:13] + "_r")
         self.server = RcssServer(self._def.params, Path(log_dir), name)
         self.server.start()
+        self.external = external
+        self._ext_proc: subprocess.Popen | None = None
+        self._handle = None
         try:
-            # trivial: 22 clients that only answer each think with one command (tools/bench.py rcss's floor)
+            # trivial: 22 clients that only answer each think with one command (tools/bench.py rcss's floor);
+            # external (side, runtime): that side is another program, started here (the first team to
+            # connect is the server's left team).
             sides = 3 | (_core.RCSS_TRIVIAL if trivial else 0)
+            if external is not None:
+                sides = 2 if external[0] == 0 else 1
+                if external[0] == 0:
+                    self._start_external(11)
             self._handle = _core.RcssHandle(self._def, "127.0.0.1", self.server.port, sides, self.names,
                                             int(timeout_s * 1000))
+            if external is not None and external[0] == 1:
+                self._start_external(22)
         except _core.CoreError as e:
-            self.server.stop()
+            self.close()
             raise RcssError(_one_line(e), True) from None
+        except RcssError:
+            self.close()
+            raise
         self._slots = None
         self._actions, self._features = self._handle.actions, self._handle.features
         self._score_log: tuple[int, int] | None = None
@@ -274,6 +315,38 @@ class RcssMatch:
     @property
     def params(self):
         return self._def.params
+
+    def _start_external(self, players_in: int) -> None:
+        """Starts the external team's command and waits until the server has players_in players."""
+        side, rt = self.external
+        command = rt.command.replace("{host}", "127.0.0.1").replace("{port}", str(self.server.port))
+        log = self.server.log_dir / f"{self.server.name}.external.log"
+        with open(log, "wb") as out:
+            self._ext_proc = subprocess.Popen(command, shell=True, cwd=self.server.log_dir, stdout=out,
+                                              stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                              start_new_session=True)
+        server_log = self.server.log_dir / f"{self.server.name}.server.log"
+        deadline = time.monotonic() + rt.connect_timeout_s
+        while _connected_players(server_log) < players_in:
+            status = self._ext_proc.poll()
+            if status is not None:
+                raise RcssError(f"the external team {rt.spec.name} exited with status {status} before its 11 "
+                                f"players connected ({_last_line(log) or 'no output'})")
+            if self.server.proc.poll() is not None:
+                raise RcssError("rcssserver exited while the external team connected", True)
+            if time.monotonic() > deadline:
+                raise RcssError(f"the external team {rt.spec.name} did not connect its 11 players within "
+                                f"{rt.connect_timeout_s:g} s ({_connected_players(server_log)} of {players_in} "
+                                f"players in)")
+            time.sleep(0.05)
+
+    def _check_external(self) -> None:
+        if self._ext_proc is not None:
+            status = self._ext_proc.poll()
+            if status is not None and status != 0:
+                log = self.server.log_dir / f"{self.server.name}.external.log"
+                raise RcssError(f"the external team {self.external[1].spec.name} exited with status {status} at "
+                                f"cycle {self._handle.score()[2]} ({_last_line(log) or 'no output'})")
 
     @property
     def cycle(self) -> int:
@@ -298,15 +371,36 @@ class RcssMatch:
 
     def run_raw(self, max_cycles: int = 1 << 30):
         try:
-            info = self._handle.run(max_cycles)
+            if self._ext_proc is None:
+                info = self._handle.run(max_cycles)
+            else:   # the external team watched between stretches of 100 cycles
+                while True:
+                    self._check_external()
+                    info = self._handle.run(min(max_cycles, 100))
+                    if info.reason != _core.RUN_CYCLES or info.cycles_run >= max_cycles:
+                        break
+                    max_cycles -= info.cycles_run
         except _core.CoreError as e:
+            reason = _one_line(e)
+            try:
+                self._check_external()
+            except RcssError as ext:
+                reason = str(ext)
             self.close()
-            raise RcssError(_one_line(e)) from None
+            raise RcssError(reason) from None
+        except RcssError:
+            self.close()
+            raise
         if info.reason == _core.RUN_GAME_OVER:
             self._finish()
         return info
 
     def _finish(self) -> None:
+        if self._ext_proc is not None:
+            try:
+                self._ext_proc.wait(10.0)
+            except subprocess.TimeoutExpired:
+                pass
         left, right, self._last_cycle = self._handle.score()
         self.called_score = (left, right)   # (the clients said bye at the game's end: the handle stays for its records)
         if self.server.wait(10.0) is None:
@@ -362,7 +456,20 @@ class RcssMatch:
                 return self.score
 
     def close(self) -> None:
-        self._handle.close()
+        if self._handle is not None:
+            self._handle.close()
+        p = self._ext_proc
+        if p is not None and p.poll() is None:   # its process group: the start script and its players
+            for sig, wait in ((signal.SIGTERM, 3.0), (signal.SIGKILL, None)):
+                try:
+                    os.killpg(p.pid, sig)
+                except ProcessLookupError:
+                    break
+                try:
+                    p.wait(wait)
+                    break
+                except subprocess.TimeoutExpired:
+                    continue
         self.server.stop()
 
     def __enter__(self) -> "RcssMatch":
@@ -370,6 +477,14 @@ class RcssMatch:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def _last_line(path: Path) -> str:
+    try:
+        lines = [ln.strip() for ln in path.read_text(errors="replace").splitlines() if ln.strip()]
+    except OSError:
+        return ""
+    return lines[-1][:200] if lines else ""
 
 
 def _one_line(e: Exception) -> str:

@@ -191,6 +191,11 @@ def load_league(path: str | Path, sets: Sequence[str] = (), seed: int | None = N
 
     inputs: dict = {}
     teams = _teams(doc, ctx, inputs)
+    for t in teams.values():
+        if t.kind == "external" and server != "rcssserver":
+            raise ConfigError(doc.value_loc("server") if "server" in doc else Loc(shown, 1), "server",
+                              f"team {t.name} is of kind external: it plays only on the real server "
+                              f"(server: rcssserver), got {got(server)}")
     phases = _phases(doc)
     pairings = _pairings(doc, teams)
     repeats = _take(doc, "repeats", int, "league", 1)

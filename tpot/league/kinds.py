@@ -47,6 +47,40 @@ class FrozenSpec:
         return self.tpot_spec().runtime(seed)
 
 
+@dataclass(frozen=True)
+class ExternalSpec:
+    """Another team's program (kind ``external``): `command` is its start script as RoboCup teams ship it,
+    run by a shell with ``{host}`` and ``{port}`` filled in (the game's rcssserver); it plays only on
+    rcssserver (a league's ``server: rcssserver``). See docs/league.md."""
+
+    name: str
+    command: str = ""
+    connect_timeout_s: float = 30.0
+
+    def check(self) -> None:
+        if not self.command.strip():
+            raise ValueError("an external team needs its command")
+
+    def runtime(self, seed: int = 0):
+        from ..rcss import ExternalRuntime
+        return ExternalRuntime(self)
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "command": self.command, "connect_timeout_s": self.connect_timeout_s,
+                "type": "external"}
+
+
+def _external_check(spec: "ExternalSpec", body: YDict, where: str, ctx: Context) -> None:
+    if "{port}" not in spec.command:
+        raise ConfigError(body.value_loc("command"), f"{where}.command",
+                          "must name the server's port as {port} (and its address as {host}), got "
+                          f"{spec.command[:60]!r}")
+
+
+EXTERNAL_RULES = KindRules(fields={"command": non_empty, "connect_timeout_s": in_range(1.0, 600.0, "s")},
+                           checks=[_external_check])
+
+
 # ---- the pass model that e = dt needs ------------------------------------------------------------
 
 @functools.lru_cache(maxsize=None)
@@ -228,9 +262,10 @@ class TeamKind:
 
 
 TEAM_KINDS: dict[str, TeamKind] = {
-    **{kind: TeamKind(ScriptedSpec, {"kind": kind}, SCRIPTED_RULES) for kind in SCRIPTED_KINDS},
+    **{kind: TeamKind(ScriptedSpec, {"kind": kind}, SCRIPTED_RULES) for kind in SCRIPTED_KINDS if kind != "external"},
     "tpot-rl": TeamKind(TPOTSpec, rules=TPOT_RULES, table_format=learner.FORMAT, load_frozen=load_frozen_spec),
     "iql": TeamKind(baselines.IQLSpec, rules=IQL_RULES, table_format=baselines.FORMAT,
                     load_frozen=baselines.load_frozen_spec),
     "frozen": TeamKind(FrozenSpec, rules=FROZEN_RULES),
+    "external": TeamKind(ExternalSpec, rules=EXTERNAL_RULES),
 }
