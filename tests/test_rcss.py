@@ -15,7 +15,7 @@ import pytest
 
 from tpot import _core
 from tpot.match import Match, Team, make_params
-from tpot.rcss import RcssError, RcssMatch, RcssServer, rcg_score, rcssserver_path
+from tpot.rcss import RcssError, RcssMatch, RcssServer, _udp_bound, netns_available, rcg_score, rcssserver_path
 
 pytestmark = pytest.mark.skipif(rcssserver_path() is None, reason="needs rcssserver (bash tools/bootstrap.sh rcssserver)")
 
@@ -76,7 +76,7 @@ def test_a_server_with_other_parameters_is_refused_in_one_line(tmp_path):
     core = Match(Team("forward"), Team("switching"), preset="rcss-1998")
     with RcssServer(make_params("rcss-19"), tmp_path, "g") as server:
         with pytest.raises(_core.CoreError) as e:
-            _core.RcssHandle(core._def, "127.0.0.1", server.port, 3, ("a", "b"), 5000)
+            _core.RcssHandle(core._def, "127.0.0.1", server.port, 3, ("a", "b"), 5000, server.netns)
     assert str(e.value) == ("rcssserver's parameters differ from the preset: parameter ball_decay: the server "
                             "has ball_decay = 0.94, the preset ball_decay = 0.96")
 
@@ -102,3 +102,13 @@ def test_a_server_that_never_starts(tmp_path, monkeypatch):
     monkeypatch.setenv("RCSSSERVER", "/bin/false")
     with pytest.raises(RcssError, match="^rcssserver did not start on a free port: no output$"):
         RcssMatch(Team("forward"), Team("switching"), log_dir=tmp_path, name="g")
+
+
+@pytest.mark.skipif(not netns_available(), reason="needs root, unshare and ip (a network namespace for the server)")
+def test_the_server_listens_only_inside_its_own_network_namespace(tmp_path):
+    with RcssServer(make_params("rcss-1998"), tmp_path, "g") as server:
+        assert server.isolated and server.netns == f"/proc/{server.proc.pid}/ns/net"
+        assert _udp_bound(server.port, server.proc.pid)       # bound in its namespace ...
+        assert not _udp_bound(server.port)                    # ... and not in ours
+        ns = os.readlink(server.netns)
+        assert ns != os.readlink("/proc/self/ns/net")

@@ -106,3 +106,24 @@ def test_the_bridge_is_built_without_the_cores_server():
         args = [CXX, "-std=c++17", "-fsyntax-only", "-Wall"] + [f"-I{d}" for d in players_include_dirs()]
         r = subprocess.run(args + [f"-I{SRC}", str(source)], capture_output=True, text=True)
         assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("args, why", [
+    (("127.0.0.1", 0, 3, ("a", "b"), 5000), "port 0 outside 1..65535"),
+    (("127.0.0.1", 6000, 5, ("a", "b"), 5000), "sides 5 must be 1 (left), 2 (right), 3 (both) or TP_RCSS_ANY_SIDE, "
+                                               "with TP_RCSS_TRIVIAL or not"),
+    (("127.0.0.1", 6000, 3, ("a b", "b"), 5000), "team 0: name 'a b' may hold only letters, digits, '_' and '-' "
+                                                 "(rcssserver's rule)"),
+    (("127.0.0.1", 6000, 3, ("a", "b" * 16), 5000), f"team 1: name '{'b' * 16}' must have 1..15 characters"),
+    (("127.0.0.1", 6000, 3, ("same", "same"), 5000), "the two teams need different names ('same')"),
+    (("127.0.0.1", 6000, 3, ("a", "b"), 50), "timeout_ms 50 outside 100..600000"),
+    (("localhost", 6000, 3, ("a", "b"), 5000), "host 'localhost' is not an IPv4 address"),
+    (("127.0.0.1", 6000, 3, ("a", "b"), 5000, "/nonexistent/ns"),
+     "cannot enter the server's network namespace /nonexistent/ns: No such file or directory"),
+])
+def test_a_bad_argument_across_the_abi_gets_a_status_and_a_message(args, why):
+    from tpot.match import Match, Team
+    core = Match(Team("forward"), Team("switching"))
+    with pytest.raises(_core.CoreError, match=f"^{re.escape(why)}$") as e:
+        _core.RcssHandle(core._def, *args)
+    assert e.value.status == ("TP_ERR_STATE" if "namespace" in why else "TP_ERR_ARG")

@@ -12,6 +12,7 @@ world, none of them a comparison between TPOT-RL configurations:
   opponent goal chosen when they pass the filter (paper 64.6 %), of e = DT, |W| = 1.
 
     python tools/calibrate.py --out out/calibration --jobs 2
+    python tools/calibrate.py --server rcssserver --tables DIR [--games 20]   # the sim-to-server gap (tools/rcss_gap.py)
 
 It prints the figures beside the paper's and the ranges the calibration aims for; the last line is JSON.
 It deliberately prints no team's score: the calibration must never be chosen by which configuration wins
@@ -73,6 +74,13 @@ def statistics(fig2a: Path, fig2b: Path) -> dict:
 
 
 def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if "--server" in argv:   # the same pairings on both servers, side by side (docs/fidelity.md, "The real server")
+        i = argv.index("--server")
+        if argv[i + 1:i + 2] != ["rcssserver"]:
+            sys.exit("calibrate: --server takes rcssserver (the core is the other side of the comparison)")
+        import rcss_gap
+        return rcss_gap.main(argv[:i] + argv[i + 2:])
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", type=Path, default=ROOT / "out" / "calibration", help="results folders (default out/calibration)")

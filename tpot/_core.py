@@ -424,7 +424,7 @@ _FUNCTIONS = [
     ("tp_box2d_timers", _status, [c_int32, POINTER(c_int32)], _check_plain),
     ("tp_clock_seconds", c_double, [], None),
     ("tp_rcss_create", _status, [POINTER(MatchDef), c_char_p, c_int32, c_int32, c_char_p, c_char_p, c_int32,
-                                 POINTER(RcssPtr), c_char_p, c_size_t], None),
+                                 c_char_p, POINTER(RcssPtr), c_char_p, c_size_t], None),
     ("tp_rcss_destroy", None, [RcssPtr], None),
     ("tp_rcss_last_error", c_char_p, [RcssPtr], None),
     ("tp_rcss_run", _status, [RcssPtr, c_int32, POINTER(RunInfo)], None),
@@ -771,12 +771,14 @@ class RcssHandle:
 
     __slots__ = ("ptr", "info", "actions", "features", "_answers", "decisions", "_outbuf", "_n")
 
-    def __init__(self, match_def, host: str, port: int, sides: int, names: tuple[str, str], timeout_ms: int):
+    def __init__(self, match_def, host: str, port: int, sides: int, names: tuple[str, str], timeout_ms: int,
+                 netns: str | None = None):
         ptr = RcssPtr()
         err = ctypes.create_string_buffer(ERROR_LEN)
         status = lib.tp_rcss_create(ctypes.byref(match_def), host.encode(), check_int(port, "port"),
                                     check_int(sides, "sides"), names[0].encode(), names[1].encode(),
-                                    check_int(timeout_ms, "timeout_ms"), ctypes.byref(ptr), err, ERROR_LEN)
+                                    check_int(timeout_ms, "timeout_ms"), netns.encode() if netns else None,
+                                    ctypes.byref(ptr), err, ERROR_LEN)
         if status != TP_OK:
             raise CoreError(_status_name(status), err.value.decode(errors="replace"))
         self.ptr = ptr
@@ -840,6 +842,17 @@ class RcssHandle:
         a, b, c = c_int32(), c_int32(), c_int32()
         lib.tp_rcss_score(self.ptr, ctypes.byref(a), ctypes.byref(b), ctypes.byref(c))
         return a.value, b.value, c.value
+
+
+_PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent() -> None:
+    """In a child between fork and exec (subprocess's preexec_fn): the kernel sends it SIGKILL when its
+    parent goes, however the parent goes (prctl PR_SET_PDEATHSIG; Linux). tpot.rcss starts rcssserver and
+    external teams so: a killed league leaves no server behind."""
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.prctl(_PR_SET_PDEATHSIG, 9, 0, 0, 0)
 
 
 def rcss_conf(params, which: int) -> str:

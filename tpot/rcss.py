@@ -20,6 +20,7 @@ from __future__ import annotations
 import gzip
 import os
 import re
+import shlex
 import shutil
 import signal
 import socket
@@ -80,15 +81,34 @@ def _free_udp_ports(n: int) -> list[int]:
     return ports
 
 
-def _udp_bound(port: int) -> bool:
-    """Whether some process has a UDP socket bound to this port (read from /proc: no datagram sent)."""
+def _udp_bound(port: int, pid: int | None = None, owner: int | None = None) -> bool:
+    """Whether a UDP socket is bound to this port, in this process's network namespace or in process
+    pid's, and (owner) whether process owner holds it (read from /proc: no datagram sent). Another
+    game's server on a port probed free a moment before is not ours."""
     hexport = f":{port:04X}"
-    for table in ("/proc/net/udp", "/proc/net/udp6"):
+    base = f"/proc/{pid}/net" if pid else "/proc/net"
+    inodes = set()
+    for table in (f"{base}/udp", f"{base}/udp6"):
         try:
             lines = Path(table).read_text().splitlines()[1:]
         except OSError:
             continue
-        if any(line.split()[1].endswith(hexport) for line in lines if len(line.split()) > 1):
+        for line in lines:
+            f = line.split()
+            if len(f) > 9 and f[1].endswith(hexport):
+                inodes.add(f[9])
+    if not inodes or owner is None:
+        return bool(inodes)
+    try:
+        fds = os.listdir(f"/proc/{owner}/fd")
+    except OSError:
+        return False
+    for fd in fds:
+        try:
+            link = os.readlink(f"/proc/{owner}/fd/{fd}")
+        except OSError:
+            continue
+        if link.startswith("socket:[") and link[8:-1] in inodes:
             return True
     return False
 
@@ -122,6 +142,17 @@ def rcg_score(path: Path) -> tuple[tuple[str, str], tuple[int, int], int]:
     return names, score, last
 
 
+def netns_available() -> bool:
+    """Whether rcssserver can run in a network namespace of its own (root, util-linux's unshare and
+    iproute2's ip; TPOT_RCSS_NETNS=0 turns it off): it then listens on that namespace's loopback only."""
+    if os.environ.get("TPOT_RCSS_NETNS", "1") == "0" or os.geteuid() != 0:
+        return False
+    if not (shutil.which("unshare") and shutil.which("ip")):
+        return False
+    r = subprocess.run(["unshare", "--net", "--", "true"], capture_output=True)
+    return r.returncode == 0
+
+
 class RcssServer:
     """One rcssserver process for one game. ``with RcssServer(params, log_dir, name) as s:`` starts it
     (its ports in ``s.port``), and on leaving stops and reaps it; ``s.wait()`` waits for it to end the
@@ -139,6 +170,14 @@ class RcssServer:
         self.proc: subprocess.Popen | None = None
         self.port = 0
         self._conf_dir: Path | None = None
+        # rcssserver binds its ports on every address: where the kernel allows, it runs in a network
+        # namespace of its own, whose only interface is its loopback (the clients' sockets are made there).
+        self.isolated = netns_available()
+
+    @property
+    def netns(self) -> str | None:
+        """The server's network namespace (/proc/PID/ns/net) when it runs in its own, else None."""
+        return f"/proc/{self.proc.pid}/ns/net" if self.isolated and self.proc is not None else None
 
     @property
     def rcg(self) -> Path:
@@ -180,15 +219,19 @@ class RcssServer:
             self._conf_dir = self._write_conf(ports)
             env = dict(os.environ, RCSS_CONF_DIR=str(self._conf_dir))
             out = open(self.log_dir / f"{self.name}.server.log", "wb")
-            self.proc = subprocess.Popen([str(self.binary)], cwd=self._conf_dir, env=env, stdout=out,
-                                         stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
+            argv = [str(self.binary)]
+            if self.isolated:   # unshare and sh exec in place: the process is the server's own
+                argv = ["unshare", "--net", "--", "sh", "-c", 'ip link set lo up && exec "$0"', str(self.binary)]
+            self.proc = subprocess.Popen(argv, cwd=self._conf_dir, env=env, stdout=out,
+                                         stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True,
+                                         preexec_fn=_core.die_with_parent)
             out.close()
             self.port = ports[0]
             deadline = time.monotonic() + self.start_timeout_s
             while time.monotonic() < deadline:
                 if self.proc.poll() is not None:
                     break
-                if _udp_bound(self.port):
+                if _udp_bound(self.port, self.proc.pid if self.isolated else None, owner=self.proc.pid):
                     return self
                 time.sleep(0.02)
             last_error = self._tail()
@@ -296,7 +339,7 @@ class RcssMatch:
                 if external[0] == 0:
                     self._start_external(11)
             self._handle = _core.RcssHandle(self._def, "127.0.0.1", self.server.port, sides, self.names,
-                                            int(timeout_s * 1000))
+                                            int(timeout_s * 1000), self.server.netns)
             if external is not None and external[0] == 1:
                 self._start_external(22)
         except _core.CoreError as e:
@@ -320,11 +363,13 @@ class RcssMatch:
         """Starts the external team's command and waits until the server has players_in players."""
         side, rt = self.external
         command = rt.command.replace("{host}", "127.0.0.1").replace("{port}", str(self.server.port))
+        if self.server.netns:   # the team joins the server's namespace (its loopback is the server's)
+            command = f"exec nsenter --net={self.server.netns} -- sh -c {shlex.quote(command)}"
         log = self.server.log_dir / f"{self.server.name}.external.log"
         with open(log, "wb") as out:
             self._ext_proc = subprocess.Popen(command, shell=True, cwd=self.server.log_dir, stdout=out,
                                               stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                              start_new_session=True)
+                                              start_new_session=True, preexec_fn=_core.die_with_parent)
         server_log = self.server.log_dir / f"{self.server.name}.server.log"
         deadline = time.monotonic() + rt.connect_timeout_s
         while _connected_players(server_log) < players_in:
@@ -408,6 +453,10 @@ class RcssMatch:
         self.server.stop()
         self.wall_s = time.perf_counter() - self._t0
         names, score, last = rcg_score(self.server.rcg)
+        ours = tuple(n for n, side in zip(self.names, (0, 1)) if self.external is None or self.external[0] != side)
+        if not all(n in names for n in ours):
+            raise RcssError(f"{self.server.rcg}: the server's log names the teams {names[0]} and {names[1]}, "
+                            f"not {' and '.join(ours)}: another game's server answered")
         self._score_log = score
         self._last_cycle = last
 

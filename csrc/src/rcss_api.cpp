@@ -39,13 +39,13 @@ extern "C" {
 
 TP_API tp_status tp_rcss_create(const tp_match_def *def, const char *host, int32_t port, int32_t sides,
                                 const char *name_left, const char *name_right, int32_t timeout_ms,
-                                tp_rcss **out, char *err, size_t err_len) {
+                                const char *netns, tp_rcss **out, char *err, size_t err_len) {
     if (!def || !out) return TP_ERR_NULL;
     *out = nullptr;
     tp_rcss *h = nullptr;
     try {
         h = new tp_rcss();
-        if (!h->g.init(*def, host, port, sides, name_left, name_right, timeout_ms)) {
+        if (!h->g.init(*def, host, port, sides, name_left, name_right, timeout_ms, netns)) {
             copy_err(err, err_len, h->g.err);
             const tp_status s = h->g.failed ? TP_ERR_STATE : TP_ERR_ARG;
             delete h;

@@ -4,7 +4,9 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <fcntl.h>
 #include <poll.h>
+#include <sched.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -46,51 +48,74 @@ bool RcssGame::send_text(int i, const char *text) {
 }
 
 bool RcssGame::init(const tp_match_def &d, const char *host, int port, int sides, const char *name_left,
-                    const char *name_right, int timeout_ms) {
+                    const char *name_right, int timeout_ms, const char *netns) {
     if (!params_validate(d.params, err, sizeof err)) return false;
     for (int k = 0; k < 2; ++k)
         if (!validate_team(d.team[k], k, d.params, err, sizeof err)) return false;
-    if (!host || !name_left || !name_right) return fail("host and team names must not be null");
-    if (port < 1 || port > 65535) return fail("port %d outside 1..65535", port);
+    if (!host || !name_left || !name_right) return bad("host and team names must not be null");
+    if (port < 1 || port > 65535) return bad("port %d outside 1..65535", port);
+    in_addr probe{};
+    if (::inet_pton(AF_INET, host, &probe) != 1) return bad("host '%s' is not an IPv4 address", host);
     trivial_ = (sides & TP_RCSS_TRIVIAL) != 0;
     sides &= ~TP_RCSS_TRIVIAL;
-    if (sides < 1 || sides > 3) return fail("sides %d must be 1 (left), 2 (right) or 3 (both), with TP_RCSS_TRIVIAL or not", sides);
-    if (timeout_ms < 100 || timeout_ms > 600000) return fail("timeout_ms %d outside 100..600000", timeout_ms);
+    any_side_ = sides == TP_RCSS_ANY_SIDE;
+    if ((sides < 1 || sides > 3) && !any_side_)
+        return bad("sides %d must be 1 (left), 2 (right), 3 (both) or TP_RCSS_ANY_SIDE, with TP_RCSS_TRIVIAL or not", sides);
+    if (timeout_ms < 100 || timeout_ms > 600000) return bad("timeout_ms %d outside 100..600000", timeout_ms);
     const char *names[2] = {name_left, name_right};
     for (int t = 0; t < 2; ++t) {
         const size_t n = std::strlen(names[t]);
-        if (n == 0 || n > 15) return fail("team %d: name '%s' must have 1..15 characters", t, names[t]);
+        if (n == 0 || n > 15) return bad("team %d: name '%s' must have 1..15 characters", t, names[t]);
         for (size_t k = 0; k < n; ++k) {
             const char ch = names[t][k];
             if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-'))
-                return fail("team %d: name '%s' may hold only letters, digits, '_' and '-' (rcssserver's rule)", t, names[t]);
+                return bad("team %d: name '%s' may hold only letters, digits, '_' and '-' (rcssserver's rule)", t, names[t]);
         }
         name_[t] = names[t];
     }
-    if ((sides & 3) == 3 && name_[0] == name_[1]) return fail("the two teams need different names ('%s')", names[0]);
+    if ((sides & 3) == 3 && name_[0] == name_[1]) return bad("the two teams need different names ('%s')", names[0]);
     for (int t = 0; t < 2; ++t)
         if ((sides >> t & 1) && d.team[t].kind == TP_TEAM_COMMANDS)
-            return fail("team %d is of kind commands: a game on rcssserver is played by the players' brains", t);
+            return bad("team %d is of kind commands: a game on rcssserver is played by the players' brains", t);
     def_ = d;
     sides_ = sides;
     timeout_ms_ = timeout_ms;
+    if (!make_sockets(netns)) return false;
+    if (any_side_) {
+        // One team (def.team[0]), on the side the server gives it: its first player learns which.
+        client_[0].ours = true;
+        lead_ = 0;
+        if (!connect_one(0, host, port)) return false;
+        if (seat_side_ == 1) {
+            def_.team[1] = def_.team[0];
+            def_.team[0].kind = TP_TEAM_IDLE;
+            name_[1] = name_[0];
+            ::close(client_[TP_TEAM_SIZE].fd);
+            client_[TP_TEAM_SIZE] = client_[0];
+            client_[0] = Client();
+            sides_ = 2;
+        } else {
+            sides_ = 1;
+        }
+        lead_ = -1;
+    }
     // The players' idea of their view is what rcssserver gives in synch_see mode: the normal cone is
     // 4/3 of visible_angle, a sight every second cycle (Player::synch_see); narrow is the core's.
-    tp_match_def pd = d;
-    pd.params.visible_angle = d.params.visible_angle * 4.0f / 3.0f;
-    pd.params.sight_interval_ms = 2.0f * d.params.cycle_ms;
+    tp_match_def pd = def_;
+    pd.params.visible_angle = def_.params.visible_angle * 4.0f / 3.0f;
+    pd.params.sight_interval_ms = 2.0f * def_.params.cycle_ms;
     for (int t = 0; t < 2; ++t)
-        if (!(sides >> t & 1)) pd.team[t].kind = TP_TEAM_IDLE;   // another process's team: not thought for here
+        if (!(sides_ >> t & 1)) pd.team[t].kind = TP_TEAM_IDLE;   // another process's team: not thought for here
     view_params_ = pd.params;
     players.init(pd);
     for (int i = 0; i < TP_NUM_PLAYERS; ++i) {
-        client_[i].ours = (sides >> team_of(i) & 1) && players.brain[i].on_pitch;
+        client_[i].ours = (sides_ >> team_of(i) & 1) && players.brain[i].on_pitch;
         client_[i].need_move = client_[i].ours;   // to the kick-off spots at the first think
         if (client_[i].ours && lead_ < 0) lead_ = i;
     }
     if (lead_ < 0) return fail("no player of the teams played here is on the pitch");
     for (int i = 0; i < TP_NUM_PLAYERS; ++i)
-        if (client_[i].ours && !connect_one(i, host, port)) return false;
+        if (client_[i].ours && !client_[i].connected && !connect_one(i, host, port)) return false;
     // Everyone waits for the parameters (they come right after the lead's init).
     const int64_t t0 = now_ms();
     while (!params_checked_) {
@@ -100,10 +125,36 @@ bool RcssGame::init(const tp_match_def &d, const char *host, int port, int sides
     return true;
 }
 
+// The sockets of every player that may play here, made at once: in the server's network namespace when
+// it runs in one (a socket stays in the namespace it was made in), this thread back in its own after.
+bool RcssGame::make_sockets(const char *netns) {
+    int own = -1, target = -1;
+    if (netns && *netns) {
+        own = ::open("/proc/thread-self/ns/net", O_RDONLY | O_CLOEXEC);
+        target = ::open(netns, O_RDONLY | O_CLOEXEC);
+        if (own < 0 || target < 0 || ::setns(target, CLONE_NEWNET) != 0) {
+            const int e = errno;
+            if (own >= 0) ::close(own);
+            if (target >= 0) ::close(target);
+            return fail("cannot enter the server's network namespace %s: %s", netns, std::strerror(e));
+        }
+    }
+    bool ok = true;
+    for (int i = 0; i < TP_NUM_PLAYERS && ok; ++i) {
+        client_[i].fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+        if (client_[i].fd < 0) ok = fail("player %d: no socket: %s", i, std::strerror(errno));
+    }
+    if (own >= 0) {
+        if (::setns(own, CLONE_NEWNET) != 0) ok = fail("cannot return to this process's network namespace: %s", std::strerror(errno));
+        ::close(own);
+        ::close(target);
+    }
+    return ok;
+}
+
 bool RcssGame::connect_one(int i, const char *host, int port) {
     Client &c = client_[i];
-    c.fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-    if (c.fd < 0) return fail("player %d: no socket: %s", i, std::strerror(errno));
+    if (c.fd < 0) return fail("player %d: no socket", i);
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_port = htons(uint16_t(port));
@@ -180,7 +231,8 @@ bool RcssGame::handle(int i, const char *msg, size_t len, bool connecting) {
         rcss::InitMsg im;
         if (!rcss::parse_init(msg, len, im, why, sizeof why)) return refused("init");
         const int t = team_of(i);
-        if (im.side != t)
+        if (any_side_ && seat_side_ < 0) seat_side_ = im.side;
+        else if (im.side != t)
             return fail("player %d: the server put team '%s' on the %s side, not the %s (another team connected first?)", i,
                         name_[t].c_str(), im.side ? "right" : "left", t ? "right" : "left");
         if (im.unum != i % TP_TEAM_SIZE + 1)

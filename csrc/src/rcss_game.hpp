@@ -19,7 +19,7 @@ public:
     // Connects the clients of the teams in `sides` (bit t: team t, 0 left, 1 right) to host:port, checks
     // the server's parameters against def.params; false with err.
     bool init(const tp_match_def &def, const char *host, int port, int sides, const char *name_left,
-              const char *name_right, int timeout_ms);
+              const char *name_right, int timeout_ms, const char *netns = nullptr);
     bool run(int max_cycles, tp_run_info *info);
     bool decide(int n, const int32_t *actions, const int32_t *features);
     bool pass_attrs(int k, float *out, int capacity);
@@ -27,7 +27,11 @@ public:
     void close_all();   // (bye) from every client, sockets closed
 
     char err[TP_ERROR_LEN] = {0};
-    template <class... A> bool fail(const char *f, A... a) {
+    template <class... A> bool bad(const char *f, A... a) {   // a bad argument (TP_ERR_ARG)
+        fmt(err, sizeof err, f, a...);
+        return false;
+    }
+    template <class... A> bool fail(const char *f, A... a) {   // the game failed (TP_ERR_STATE from then on)
         fmt(err, sizeof err, f, a...);
         failed = true;
         return false;
@@ -60,6 +64,8 @@ private:
     std::string name_[2];
     int sides_ = 0, timeout_ms_ = 5000;
     int64_t last_rx_ms_ = 0;     // when the last datagram came
+    bool any_side_ = false;      // TP_RCSS_ANY_SIDE: one team, on the side the server gives it
+    int seat_side_ = -1;         // ... which the first init reply told
     bool trivial_ = false;       // TP_RCSS_TRIVIAL: clients that only answer each think (the bench's floor)
     bool params_checked_ = false, pending_send_ = false;
     int lead_ = -1;              // the client whose hear messages are the referee's voice
@@ -67,6 +73,7 @@ private:
     rcss::ParamList server_params_, player_params_;
 
     bool connect_one(int i, const char *host, int port);
+    bool make_sockets(const char *netns);         // every client's socket, in the server's namespace if given
     bool pump(int wait_ms, bool connecting);      // reads what has come; false on a failure
     bool handle(int i, const char *msg, size_t len, bool connecting);
     bool send_text(int i, const char *text);

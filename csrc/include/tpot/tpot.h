@@ -661,14 +661,16 @@ TP_API double tp_clock_seconds(void);
  * server (gone, hanging, a malformed message, parameters that differ from the preset) leaves the game
  * failed: every later call returns TP_ERR_STATE with the reason in tp_rcss_last_error. */
 typedef struct tp_rcss tp_rcss;
+#define TP_RCSS_ANY_SIDE 4  /* sides: one team (def->team[0], name_left) on the side the server gives it (an external process's team) */
 #define TP_RCSS_TRIVIAL 8   /* or'ed into sides: clients that only answer every think with (turn 1) (tools/bench.py rcss) */
 
 /* Connects the players of the teams in sides (1 left = team 0, 2 right = team 1, 3 both) to host:port
  * (IPv4) under the team names (1..15 letters, digits, '_', '-'), and checks the server's parameters
- * against def->params. timeout_ms: how long a silent server is waited for (100..600000). */
+ * against def->params. timeout_ms: how long a silent server is waited for (100..600000). netns: null, or
+ * the network namespace the server runs in (/proc/PID/ns/net): the clients' sockets are made there. */
 TP_API tp_status tp_rcss_create(const tp_match_def *def, const char *host, int32_t port, int32_t sides,
                                 const char *name_left, const char *name_right, int32_t timeout_ms,
-                                tp_rcss **out, char *err, size_t err_len);
+                                const char *netns, tp_rcss **out, char *err, size_t err_len);
 TP_API void tp_rcss_destroy(tp_rcss *game);                     /* (bye) from every client; null is fine */
 TP_API const char *tp_rcss_last_error(const tp_rcss *game);     /* "" after success */
 TP_API tp_status tp_rcss_run(tp_rcss *game, int32_t max_cycles, tp_run_info *info);

@@ -148,10 +148,12 @@ bool conf_text(const tp_params &P, int which, std::string &out, char *why, size_
         out += line;
     }
     // What the core does not have: no stamina capacity, no extra stamina, backward dashes at full rate
-    // (the core's dash is the same in every direction), no wind, no tackles' fouls cards.
+    // (the core's dash is the same in every direction), no wind, no tackles' fouls and cards, and neither
+    // the free-kick-fault rule (a restart's taker touching the ball again) nor the back-pass rule.
     out += "server::stamina_capacity = -1\nserver::extra_stamina = 0\nserver::back_dash_rate = 1\n"
            "server::wind_none = true\nserver::wind_force = 0\nserver::wind_rand = 0\n"
-           "server::foul_detect_probability = 0\nserver::red_card_probability = 0\n";
+           "server::foul_detect_probability = 0\nserver::red_card_probability = 0\n"
+           "server::free_kick_faults = false\nserver::back_passes = false\n";
     return true;
 }
 
