@@ -3,6 +3,7 @@ server (tests/data/rcss/, the right team's goalie of a short game against the fo
 of its messages, damaged copies, and the preset written as the server's configuration."""
 
 import re
+import time
 from collections import Counter
 from pathlib import Path
 
@@ -127,3 +128,83 @@ def test_a_bad_argument_across_the_abi_gets_a_status_and_a_message(args, why):
     with pytest.raises(_core.CoreError, match=f"^{re.escape(why)}$") as e:
         _core.RcssHandle(core._def, *args)
     assert e.value.status == ("TP_ERR_STATE" if "namespace" in why else "TP_ERR_ARG")
+
+
+class FakeServer:
+    """A stand-in for rcssserver that replays the transcript to the bridge's 11 clients: init replies from
+    a port per client, the transcript's server_param and player_param, then each cycle a sense_body and a
+    (think) to every client, and what the clients answer. `bad`: a datagram sent to client 0 at cycle 5."""
+
+    def __init__(self, cycles: int, bad: bytes | None = None):
+        import socket
+        import threading
+        self.main = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.main.bind(("127.0.0.1", 0))
+        self.main.settimeout(10)
+        self.port = self.main.getsockname()[1]
+        self.cycles, self.bad, self.answers, self.inits = cycles, bad, [], []
+        self.thread = threading.Thread(target=self.run, daemon=True)
+        self.thread.start()
+
+    def run(self):
+        import socket
+        params = [ln.encode() + b"\0" for ln in LINES if ln.startswith(("(server_param", "(player_param"))]
+        bodies = [ln.encode() + b"\0" for ln in LINES if ln.startswith("(sense_body")]
+        clients = []
+        try:
+            for k in range(11):
+                data, addr = self.main.recvfrom(8192)
+                self.inits.append(data.rstrip(b"\0").decode())
+                s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+                s.bind(("127.0.0.1", 0))
+                s.settimeout(10)
+                clients.append((s, addr))
+                s.sendto(b"(init l %d before_kick_off)\0" % (k + 1), addr)
+                if k == 0:
+                    for p in params:
+                        s.sendto(p, addr)
+            for c in range(self.cycles):
+                time.sleep(0.05)   # before the kick-off rcssserver sleeps 50 ms between its rounds of thinks
+                for k, (s, addr) in enumerate(clients):
+                    s.sendto(bodies[c % len(bodies)], addr)
+                    if c == 5 and k == 0 and self.bad is not None:
+                        s.sendto(self.bad, addr)
+                    s.sendto(b"(think)\0", addr)
+                row = []
+                for s, addr in clients:
+                    while True:
+                        msg = s.recvfrom(8192)[0].rstrip(b"\0").decode()
+                        if msg.endswith("(done)"):
+                            row.append(msg)
+                            break
+                self.answers.append(row)
+        except OSError:
+            pass
+
+
+def test_the_bridge_plays_a_recorded_transcript_and_answers_every_think():
+    from tpot.match import Match, Team
+    core = Match(Team("forward"), Team("idle"), params={"half_cycles": 100})
+    fake = FakeServer(cycles=20)
+    h = _core.RcssHandle(core._def, "127.0.0.1", fake.port, 1, ("TPOT", "OTHER"), 3000)
+    assert h.run(19).cycles_run == 19
+    fake.thread.join(5)
+    assert fake.inits[0] == "(init TPOT (version 15) (goalie))" and fake.inits[1] == "(init TPOT (version 15))"
+    assert len(fake.answers) == 19 and all(len(row) == 11 for row in fake.answers)
+    assert all(a.startswith("(move ") for a in fake.answers[0])      # placed for the kick-off at the first think
+    h.close()
+
+
+def test_a_malformed_datagram_mid_game_fails_it_in_one_line():
+    from tpot.match import Match, Team
+    core = Match(Team("forward"), Team("idle"), params={"half_cycles": 100})
+    fake = FakeServer(cycles=20, bad=b"(see 5 ((f c) 3\0")
+    h = _core.RcssHandle(core._def, "127.0.0.1", fake.port, 1, ("TPOT", "OTHER"), 3000)
+    with pytest.raises(_core.CoreError) as e:
+        h.run(19)
+    assert str(e.value) == ("player 0: a malformed see message from the server at cycle 0 (see: truncated object): "
+                            "'(see 5 ((f c) 3...'")
+    assert e.value.status == "TP_ERR_STATE"
+    with pytest.raises(_core.CoreError, match="^player 0: a malformed see"):   # the game stays failed
+        h.run(1)
+    h.close()

@@ -122,6 +122,13 @@ bool RcssGame::init(const tp_match_def &d, const char *host, int port, int sides
         if (now_ms() - t0 > timeout_ms_) return fail("the server sent no server_param and player_param within %.1f s", timeout_ms_ / 1000.0);
         if (!pump(50, true)) return false;
     }
+    // Thinks of the round the last player joined in are answered at once; the game's first round starts
+    // in the quiet after it (before the kick-off the server sleeps 50 ms between rounds: Stadium::doSendThink),
+    // so that every player of the first round the players think in has its think from that round.
+    while (now_ms() - last_rx_ms_ < 20) {
+        if (now_ms() - t0 > timeout_ms_) return fail("the server never paused between its thinks before the kick-off");
+        if (!pump(5, true)) return false;
+    }
     return true;
 }
 
@@ -204,9 +211,14 @@ bool RcssGame::pump(int wait_ms, bool connecting) {
                 return fail("player %d: receive failed: %s", i, std::strerror(errno));
             }
             buf[got] = 0;
+            sockaddr_in server{};
+            std::memcpy(&server, client_[i].addr, sizeof server);
+            if (from.sin_addr.s_addr != server.sin_addr.s_addr) continue;   // not the server's host: ignored
             if (!client_[i].connected) {   // the server answers an init from the client's own port
                 std::memcpy(client_[i].addr, &from, sizeof from);
                 client_[i].addr_len = flen;
+            } else if (from.sin_port != server.sin_port) {
+                continue;                  // another port of the server's host: not this client's server
             }
             if (!handle(i, buf, size_t(got), connecting)) return false;
         }

@@ -225,7 +225,11 @@ bool parse_see(const char *msg, size_t len, SeeMsg &out, char *why, size_t n) {
             break;
         case 'p': case 'P':
             o.kind = SeenObject::kPlayer;
-            if (nw >= 2) std::snprintf(o.team, sizeof o.team, "%s", words[1]);
+            if (nw >= 2) {   // (a team name has at most 15 characters: longer is cut)
+                size_t k = 0;
+                for (; k + 1 < sizeof o.team && words[1][k]; ++k) o.team[k] = words[1][k];
+                o.team[k] = 0;
+            }
             if (nw >= 3) {
                 char *e = nullptr;
                 long u = std::strtol(words[2], &e, 10);
