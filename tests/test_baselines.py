@@ -196,7 +196,7 @@ def test_the_kinds_are_in_the_leagues_table():
     # every scripted kind of the core (its tp_team_kind enum) is a league kind, with nothing listed by hand
     for kind in _core.SCRIPTED_KINDS:
         assert TEAM_KINDS[kind].spec is ScriptedSpec and TEAM_KINDS[kind].fixed == {"kind": kind}
-    assert set(TEAM_KINDS) == {*_core.SCRIPTED_KINDS, "tpot-rl", "iql", "frozen"}
+    assert set(TEAM_KINDS) == {*_core.SCRIPTED_KINDS, "tpot-rl", "iql", "frozen", "external"}   # external: rcssserver only
     fwd = kind_spec("forward", "fwd")
     assert isinstance(fwd, ScriptedSpec) and fwd.kind == "forward"
     res = play_game((kind_spec("iql", "iql", alpha=0.2).runtime(seed=0), fwd.runtime(seed=0)), params=SHORT,

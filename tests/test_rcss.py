@@ -32,18 +32,19 @@ def shows(path, cycles):
     return out
 
 
-def test_a_full_game_of_scripted_teams_scores_as_the_servers_log(tmp_path):
+@pytest.mark.parametrize("home", ["forward", "random"])
+def test_a_full_game_of_scripted_teams_scores_as_the_servers_log(tmp_path, home):
     t0 = time.perf_counter()
-    with RcssMatch(Team("forward", name="forward"), Team("switching", name="switching"), log_dir=tmp_path,
+    with RcssMatch(Team(home, name=home), Team("switching", name="switching"), log_dir=tmp_path,
                    name="g", seed=3) as m:
         score = m.play()
     wall = time.perf_counter() - t0
     names, logged, last = rcg_score(tmp_path / "g.rcg.gz")
-    assert names == ("forward", "switching") and last == 6000 and m.cycle == 6000
+    assert names == (home, "switching") and last == 6000 and m.cycle == 6000
     assert score == logged == m.called_score          # every goal the referee called, as the log has it
     with gzip.open(tmp_path / "g.rcl.gz", "rt") as f:
         rcl = f.read()
-    for team in ("forward", "switching"):
+    for team in (home, "switching"):
         for unum in (1, 6, 11):
             assert f"Recv {team}_{unum}: (dash" in rcl or f"Recv {team}_{unum}: (turn" in rcl
         assert f"Recv {team}_" in rcl and re.search(rf"Recv {team}_\d+: \(kick ", rcl)   # both teams played the ball

@@ -4,6 +4,7 @@ side with 95 % intervals (docs/fidelity.md, "The real server"). Run by tools/cal
 rcssserver, or alone:
 
     python tools/rcss_gap.py --tables DIR --games 20 --jobs 2 [--out out/rcss-gap]
+    python tools/rcss_gap.py --from out/rcss-gap      # the tables again, from the .rcg files kept there
 
 The pairings: forward vs switching, random vs switching, and a frozen TPOT-RL team of each feature
 (|U| = 1, e = heur, e = DT |W| = 1, e = rand |W| = 2: the tables DIR/*/NAME.training.json a league wrote)
@@ -122,6 +123,24 @@ def play_pairing(job: tuple) -> dict:
     return {"server": server, "home": home, "away": away, "games": rows, "wall_s": walls}
 
 
+def from_logs(out: Path) -> list[dict]:
+    """The per-game figures of every game kept under out/SERVER/HOME-vs-AWAY/ (the .rcg files a run
+    left, finished or not), as play_pairing returns them (without wall times)."""
+    results = []
+    for server in ("core", "rcssserver"):
+        for folder in sorted((out / server).glob("*-vs-*")):
+            home, _, away = folder.name.partition("-vs-")
+            logs = sorted(folder.glob("g*.rcg")) + sorted(folder.glob("g*.rcg.gz"))
+            rows = []
+            for path in logs:
+                try:
+                    rows.append(rcg_figures(path))
+                except Exception as e:  # noqa: BLE001 - a game still being written is left out
+                    print(f"rcss_gap: {path}: left out ({' '.join(str(e).split())[:80]})", file=sys.stderr)
+            results.append({"server": server, "home": home, "away": away, "games": rows, "wall_s": [float("nan")]})
+    return results
+
+
 def interval(values) -> tuple[float, float]:
     """Mean and the half-width of its 95 % interval (normal approximation, sample standard deviation)."""
     v = np.asarray(values, np.float64)
@@ -132,18 +151,24 @@ def interval(values) -> tuple[float, float]:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--tables", type=Path, required=True, help="a league folder's tables/ (frozen teams)")
+    ap.add_argument("--tables", type=Path, help="a league folder's tables/ (frozen teams)")
+    ap.add_argument("--from", dest="from_dir", type=Path, help="only read the .rcg files a run left in this folder")
     ap.add_argument("--games", type=int, default=20)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", type=Path, default=ROOT / "out" / "rcss-gap")
     ap.add_argument("--seed", type=int, default=1000)
     args = ap.parse_args(argv)
-    pairings = [("forward", "switching"), ("random", "switching")] + [(f, "switching") for f in FEATURES]
-    jobs = [(server, h, a, args.games, str(args.tables), str(args.out), args.seed)
-            for h, a in pairings for server in ("core", "rcssserver")]
     t0 = time.perf_counter()
-    with ProcessPoolExecutor(max_workers=args.jobs) as ex:
-        results = list(ex.map(play_pairing, jobs))
+    if args.from_dir is not None:
+        results = from_logs(args.from_dir)
+    else:
+        if args.tables is None:
+            ap.error("--tables is needed to play (or --from to read a run's logs)")
+        pairings = [("forward", "switching"), ("random", "switching")] + [(f, "switching") for f in FEATURES]
+        jobs = [(server, h, a, args.games, str(args.tables), str(args.out), args.seed)
+                for h, a in pairings for server in ("core", "rcssserver")]
+        with ProcessPoolExecutor(max_workers=args.jobs) as ex:
+            results = list(ex.map(play_pairing, jobs))
     wall = time.perf_counter() - t0
     table = {}
     for r in results:
@@ -152,8 +177,10 @@ def main(argv=None) -> int:
             "figures": {name: interval([g[name] for g in r["games"]]) for name in FIGURES},
             "games": len(r["games"]), "wall_s_per_game": float(np.median(r["wall_s"]))}
     for key, by in table.items():
-        print(f"\n{key} ({by['core']['games']} games each; a game {by['core']['wall_s_per_game']:.2f} s on the core, "
-              f"{by['rcssserver']['wall_s_per_game']:.2f} s on rcssserver)")
+        if set(by) != {"core", "rcssserver"}:
+            continue
+        print(f"\n{key} ({by['core']['games']} games on the core, {by['rcssserver']['games']} on rcssserver; a game "
+              f"{by['core']['wall_s_per_game']:.2f} s on the core, {by['rcssserver']['wall_s_per_game']:.2f} s on rcssserver)")
         print(f"  {'figure':20s} {'core':>17s} {'rcssserver':>17s}")
         for name in FIGURES:
             (a, da), (b, db) = by["core"]["figures"][name], by["rcssserver"]["figures"][name]

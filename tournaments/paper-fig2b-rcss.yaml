@@ -1,8 +1,8 @@
 # Fig. 2(b) of Stone & Veloso (RoboCup-98) on the real RoboCup soccer server: the same five TPOT-RL
 # configurations against the switching team, 160 training and 40 test games of ten minutes each, every
 # game on its own rcssserver 19 (synch mode, the rcss-1998 preset written as its configuration; what it
-# cannot express: docs/fidelity.md, "The real server"). A game takes about 9 s there (1,000 games: about
-# 2.5 hours with --jobs 2 on two cores), against well under a second in the core.
+# cannot express: docs/fidelity.md, "The real server"). A game takes about 9-10 s there (1,000 games: about
+# 1.5 hours with --jobs 2 on two cores), against about 0.1 s in the core.
 #
 #   bash tools/bootstrap.sh rcssserver
 #   .venv/bin/tpot-tournament tournaments/paper-fig2b-rcss.yaml --jobs 2 --out out/fig2b-rcss

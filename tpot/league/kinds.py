@@ -262,7 +262,7 @@ class TeamKind:
 
 
 TEAM_KINDS: dict[str, TeamKind] = {
-    **{kind: TeamKind(ScriptedSpec, {"kind": kind}, SCRIPTED_RULES) for kind in SCRIPTED_KINDS if kind != "external"},
+    **{kind: TeamKind(ScriptedSpec, {"kind": kind}, SCRIPTED_RULES) for kind in SCRIPTED_KINDS},
     "tpot-rl": TeamKind(TPOTSpec, rules=TPOT_RULES, table_format=learner.FORMAT, load_frozen=load_frozen_spec),
     "iql": TeamKind(baselines.IQLSpec, rules=IQL_RULES, table_format=baselines.FORMAT,
                     load_frozen=baselines.load_frozen_spec),
