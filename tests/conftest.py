@@ -1,7 +1,16 @@
 import numpy as np
 import pytest
+from hypothesis import settings
 
 from tpot.match import Match, Team
+
+# Property tests draw the same examples on every run of a commit ("repeatable", the default): a test that
+# fails, fails every time, and one that passes cannot block a later submission by chance. `bash
+# tools/bootstrap.sh fuzz MINUTES` loads "fuzz" instead (pytest --hypothesis-profile=fuzz), with a fresh
+# --hypothesis-seed each round, to look for what the fixed examples miss; what it finds becomes a test.
+settings.register_profile("repeatable", derandomize=True, database=None, print_blob=True)
+settings.register_profile("fuzz", derandomize=False, database=None, print_blob=True)
+settings.load_profile("repeatable")
 
 # Motion noise off: the server's formulas can then be checked to the last digit.
 QUIET = {"player_rand": 0.0, "ball_rand": 0.0}

@@ -1,4 +1,5 @@
-"""Fuzzing what users hand in (hypothesis, part of the default run, 22 to 33 s in all here): random bytes of the
+"""Fuzzing what users hand in (hypothesis, part of the default run, 22 to 33 s in all here, with the same
+examples on every run: tests/conftest.py; `bash tools/bootstrap.sh fuzz` draws fresh ones): random bytes of the
 shipped YAML files, damaged results folders (journal, manifest, checkpoints) resumed and read, frozen
 tables, replays and pass models. Each case ends in exit 0, or exit 2 with one line on stderr and
 nothing written (or, for a resume that replays a game the damage changed, exit 1 with one line) —
@@ -257,6 +258,20 @@ def test_a_damaged_frozen_table(tmp_path_factory, data):
     no_traceback(rc, err)
     if rc == 2:
         assert not (work / "o").exists()
+
+
+@pytest.mark.parametrize("key", ["alpha", "q_init"])
+def test_a_frozen_table_with_a_401_digit_number(tmp_path, key):
+    """What a fuzz run once found (an OverflowError traceback from math.isfinite): one line, exit 2."""
+    (tmp_path / "league.yaml").write_text(FROZEN)
+    doc = _table()
+    doc["config"][key] = 10 ** 400
+    (tmp_path / "t.json").write_text(_dumps(doc))
+    with chdir(tmp_path):
+        rc, out, err = run_cli("league.yaml", "--out", "o", "--no-progress")
+    assert (rc, err) == (2, f"league.yaml:3: teams.old.table: t.json: not a table its team can play: config.{key} "
+                            "must be a finite number, got an integer of 401 digits\n")
+    assert not (tmp_path / "o").exists()
 
 
 # ---- replays -------------------------------------------------------------------------------------

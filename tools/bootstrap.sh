@@ -3,6 +3,8 @@
 #
 #   bash tools/bootstrap.sh league [ARGS...]   the default league (tournaments/quickstart.yaml)
 #   bash tools/bootstrap.sh test [PYTEST ARGS...]   the whole test suite, the core's tests also under ASan/UBSan
+#   bash tools/bootstrap.sh fuzz [MINUTES [PYTEST ARGS...]]   the property tests with fresh seeds, round after
+#                                round, for MINUTES (default 10); stops at the first failure, with its seed
 #
 # It installs Debian's Box2D (and, for the tests, Chromium), makes a virtual environment in .venv, and
 # builds and installs the package with its native library into it, with the extras the docs use: env
@@ -14,7 +16,7 @@ mode="${1:-league}"
 shift || true
 
 apt_packages=(libbox2d-dev)
-if [ "$mode" = test ]; then apt_packages+=(chromium patch); fi
+if [ "$mode" = test ] || [ "$mode" = fuzz ]; then apt_packages+=(chromium patch); fi
 missing=()
 for p in "${apt_packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ "${#missing[@]}" -gt 0 ]; then
@@ -38,7 +40,7 @@ pip=(.venv/bin/python -m pip --disable-pip-version-check -q)
 # The build tools go into the venv once, so that rebuilding after a change is incremental.
 "${pip[@]}" install "scikit-build-core>=0.10" "cmake>=3.18" ninja
 extras="[env]"
-if [ "$mode" = test ]; then extras="[test]"; fi
+if [ "$mode" = test ] || [ "$mode" = fuzz ]; then extras="[test]"; fi
 echo "bootstrap: building and installing tpot-rl$extras"
 "${pip[@]}" install --no-build-isolation ".$extras"
 
@@ -58,8 +60,26 @@ case "$mode" in
     echo "bootstrap: the whole test suite"
     exec .venv/bin/pytest -q "$@"
     ;;
+  fuzz)
+    # The default run's examples are fixed (tests/conftest.py); here each round draws new ones from its seed.
+    minutes="${1:-10}"
+    shift || true
+    end=$(( $(date +%s) + 60 * minutes ))
+    round=0
+    while [ "$(date +%s)" -lt "$end" ]; do
+      round=$((round + 1))
+      seed=$(od -An -N4 -tu4 /dev/urandom | tr -d ' ')
+      echo "bootstrap: fuzz round $round, pytest -m hypothesis --hypothesis-profile=fuzz --hypothesis-seed=$seed"
+      if ! .venv/bin/pytest -q -p no:cacheprovider -m "hypothesis and not slow" --hypothesis-profile=fuzz \
+          --hypothesis-seed="$seed" "$@"; then
+        echo "bootstrap: fuzz round $round failed; rerun it with --hypothesis-profile=fuzz --hypothesis-seed=$seed" >&2
+        exit 1
+      fi
+    done
+    echo "bootstrap: fuzz: $round rounds in $minutes minutes, nothing found"
+    ;;
   *)
-    echo "bootstrap: unknown mode '$mode' (league or test)" >&2
+    echo "bootstrap: unknown mode '$mode' (league, test or fuzz)" >&2
     exit 2
     ;;
 esac

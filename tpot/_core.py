@@ -29,6 +29,8 @@ from typing import Iterator, NamedTuple
 
 import numpy as np
 
+from .numbers import NumberError, number, shown
+
 ABI_VERSION = 6          # the tpot.h this binding is written for (TP_ABI_VERSION)
 LIB_NAME = "libtpot_core.so"
 INT32_MIN, INT32_MAX = -2 ** 31, 2 ** 31 - 1
@@ -472,18 +474,23 @@ def check_int(value, name: str, lo: int = INT32_MIN, hi: int = INT32_MAX) -> int
     try:
         v = operator.index(value)
     except TypeError:
-        raise ValueError(f"{name} must be an integer, got {value!r}") from None
-    if not lo <= v <= hi:
-        raise ValueError(f"{name} must be within [{lo}, {hi}], got {v}")
-    return v
+        raise ValueError(f"{name} must be an integer, got {shown(value)}") from None
+    try:
+        return number(v, integer=True, lo=lo, hi=hi)
+    except NumberError as e:
+        raise ValueError(f"{name} {e}") from None
 
 
 def check_float(value, name: str) -> float:
-    """`value` as a Python float, else ValueError naming `name` (the core checks finiteness and ranges)."""
-    try:
+    """`value` as a Python float, else ValueError naming `name`: a number that a float holds (an integer of
+    400 digits is refused here, ctypes would raise OverflowError). NaN, infinities and ranges are the core's
+    to check, which answers with its own status and message."""
+    if isinstance(value, (float, np.floating)):
         return float(value)
-    except (TypeError, ValueError, OverflowError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    try:
+        return float(number(value))
+    except NumberError as e:
+        raise ValueError(f"{name} {e}") from None
 
 
 def int32_array(values, name: str, buf: np.ndarray, n: int) -> None:

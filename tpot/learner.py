@@ -31,6 +31,8 @@ from typing import Sequence
 
 import numpy as np
 
+from .numbers import NumberError, number, shown
+
 FORMAT = "tpot-rl-qtable"
 FORMAT_VERSION = 1
 
@@ -368,13 +370,14 @@ def check_config(cfg, types: dict, dims: Sequence[str] = ()) -> dict:
     out = {}
     for k, tp in types.items():
         v = cfg[k]
-        if tp is int:
-            if not isinstance(v, int) or isinstance(v, bool) or not 1 <= v <= 1_000_000:
+        if tp is int or tp is float:
+            if tp is int and isinstance(v, float):         # a table writes its counts as JSON integers
                 raise ValueError(f"config.{k} must be a whole number within [1, 1000000], got {_shown(v)}")
-        elif tp is float:
-            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
-                raise ValueError(f"config.{k} must be a finite number, got {_shown(v)}")
-            v = float(v)
+            try:
+                v = (number(v, integer=True, lo=1, hi=1_000_000, noun="a whole number") if tp is int
+                     else number(v))
+            except NumberError as e:
+                raise ValueError(f"config.{k} {e}") from None
         elif not isinstance(v, tp):
             raise ValueError(f"config.{k} must be a {'list' if tp is list else 'string'}, got {_shown(v)}")
         out[k] = v
@@ -393,9 +396,10 @@ def schedule_points(points) -> Schedule:
 
 
 def game_clock(value) -> float:
-    if not isinstance(value, (int, float)) or isinstance(value, bool) or not 0 <= value <= 1e12:
-        raise ValueError(f"game must be a number within [0, 1e12], got {_shown(value)}")
-    return float(value)
+    try:
+        return number(value, lo=0.0, hi=1e12)
+    except NumberError:
+        raise ValueError(f"game must be a number within [0, 1e12], got {_shown(value)}") from None
 
 
 def json_array(value, shape: tuple, where: str, counts: bool = False) -> np.ndarray:
@@ -427,7 +431,9 @@ def json_array(value, shape: tuple, where: str, counts: bool = False) -> np.ndar
 
 
 def _shown(v) -> str:
-    text = repr(v) if isinstance(v, (int, float, str, type(None))) else f"a {type(v).__name__}"
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return shown(v)
+    text = repr(v) if isinstance(v, (str, type(None))) else f"a {type(v).__name__}"
     return text if len(text) <= 40 else text[:37] + "..."
 
 

@@ -26,6 +26,7 @@ import numpy as np
 
 from . import _core
 from ._core import CoreError
+from .numbers import NumberError, number
 
 __all__ = ["Match", "Team", "Params", "RunResult", "CoreError", "param_table", "make_params", "DEFAULT_TARGETS",
            "DEFAULT_FORMATION"]
@@ -54,14 +55,14 @@ def make_params(preset: str = "rcss-1998", overrides: Mapping[str, float] | None
         info = _core.PARAM_BY_NAME.get(name)
         if info is None:
             raise KeyError(f"unknown parameter {name!r}{_suggest(name, _core.PARAM_BY_NAME)}")
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-            raise ValueError(f"parameter {name} must be a number, got {value!r}")
-        if info.type == "i" and float(value) != int(value):
-            raise ValueError(f"parameter {name} must be an integer, got {value!r}")
-        if not (info.min <= float(value) <= info.max):
+        try:
+            v = number(value, integer=info.type == "i", ctype="int32" if info.type == "i" else "float")
+        except NumberError as e:
+            raise ValueError(f"parameter {name} {e}") from None
+        if not (info.min <= v <= info.max):
             unit = f" {info.unit}" if info.unit else ""
             raise ValueError(f"parameter {name} = {value} is outside [{info.min:g}, {info.max:g}]{unit}")
-        setattr(params, name, int(value) if info.type == "i" else float(value))
+        setattr(params, name, v)
     _core.validate_params(params)
     return params
 

@@ -30,6 +30,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from . import _core, inputs
+from .numbers import is_number
 
 __all__ = ["FORMAT", "VERSION", "ATTRIBUTE_NAMES", "DEFAULT_MODEL", "load_nodes", "load_model", "save_model",
            "nodes_from_sklearn", "evaluate", "mean_path_length", "threshold_to_float32", "validate_nodes"]
@@ -144,17 +145,16 @@ def _nodes_from_columns(cols: Mapping[str, Sequence], where: str) -> np.ndarray:
         values = cols[key]
         if not all(isinstance(v, int) and not isinstance(v, bool) for v in values):
             raise ValueError(f"{where}: nodes.{key} must hold integers")
-        if values and not all(-2**31 <= v < 2**31 for v in values):
+        if not all(is_number(v, integer=True, ctype="int32") for v in values):
             raise ValueError(f"{where}: nodes.{key} holds values beyond 32 bits")
         nodes[key] = values
     for key in ("threshold", "p_success"):
         values = cols[key]
         if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values):
             raise ValueError(f"{where}: nodes.{key} must hold numbers")
-    try:
-        threshold, p_success = (np.asarray(cols[k], np.float64) for k in ("threshold", "p_success"))
-    except OverflowError:
-        raise ValueError(f"{where}: nodes.threshold or nodes.p_success holds an integer beyond a float") from None
+        if not all(isinstance(v, float) or is_number(v) for v in values):    # NaN is refused below, by name
+            raise ValueError(f"{where}: nodes.{key} holds an integer beyond a float")
+    threshold, p_success = (np.asarray(cols[k], np.float64) for k in ("threshold", "p_success"))
     # A threshold written with more digits than a float32 holds keeps its meaning (x <= t) when rounded down.
     with np.errstate(over="ignore"):           # beyond float32: infinite, refused below
         nodes["threshold"] = threshold_to_float32(threshold)

@@ -45,6 +45,7 @@ import numpy as np
 
 from . import _core
 from .match import make_params
+from .numbers import is_number
 
 __all__ = ["Replay", "ReplayError", "RcgLog", "write_rcg", "read_rcg", "REPLAY_FORMAT", "RCG_PLAYMODES",
            "team0_attack_sign"]
@@ -230,14 +231,14 @@ def _check_meta(meta: dict, path: Path) -> None:
         bad("params must be an object of parameter values")
     for p in _core.PARAMS:
         v = params.get(p.name)
-        if not isinstance(v, (int, float)) or isinstance(v, bool) or not p.min <= v <= p.max:   # NaN fails too
+        if not is_number(v, lo=p.min, hi=p.max):
             bad(f"params.{p.name} must be a number within [{p.min:g}, {p.max:g}], got {_short(v)}")
     if not isinstance(meta.get("notes", {}), dict):
         bad("notes must be an object")
     if not isinstance(meta.get("preset", ""), str):
         bad("preset must be a name")
     seed = meta.get("seed")
-    if seed is not None and (not isinstance(seed, int) or isinstance(seed, bool)):
+    if seed is not None and not (isinstance(seed, int) and is_number(seed, integer=True, lo=0, hi=2 ** 64 - 1)):
         bad("seed must be a whole number or null")
 
 

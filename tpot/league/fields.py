@@ -10,12 +10,12 @@ types checked, and its spec's ``check()`` reports at validation whatever its run
 from __future__ import annotations
 
 import dataclasses
-import math
 import types
 import typing
 from dataclasses import dataclass, field
 from typing import Any, Callable, Literal, Union
 
+from ..numbers import NumberError, number, shown
 from .yamlio import ConfigError, Loc, YDict, YList, suggest
 
 NoneType = type(None)
@@ -55,23 +55,7 @@ def required(f: dataclasses.Field) -> bool:
 
 # ---- values as errors show them ------------------------------------------------------------------
 
-def got(value) -> str:
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return repr(value) if len(value) <= 40 else repr(value[:37] + "...")
-    if isinstance(value, int):
-        text = repr(value)
-        return text if len(text) <= 40 else f"an integer of {len(text.lstrip('-'))} digits"
-    if isinstance(value, float):
-        return repr(value) if len(repr(value)) <= 40 else f"{value:.6g}"
-    if isinstance(value, list):
-        return "a list"
-    if isinstance(value, dict):
-        return "a mapping"
-    return f"a {type(value).__name__}"
+got = shown       # values as errors show them: tpot.numbers, for every number read from outside
 
 
 def describe(tp) -> str:
@@ -137,8 +121,11 @@ def _plain(value, where: str, loc: Loc, depth: int = 0, budget: list | None = No
                      for i, v in enumerate(value))
     if isinstance(value, bool) or not isinstance(value, (int, float, str)) or value is None:
         raise ConfigError(loc, where, f"must be a number or a list, got {got(value)}")
-    if isinstance(value, float) and not math.isfinite(value):
-        raise ConfigError(loc, where, f"must be a finite number, got {got(value)}")
+    if not isinstance(value, str):
+        try:
+            number(value)
+        except NumberError as e:
+            raise ConfigError(loc, where, str(e)) from None
     return value
 
 
@@ -163,16 +150,13 @@ def coerce(value, tp, where: str, loc: Loc):
     if tp is bool:
         if isinstance(value, bool):
             return value
-    elif tp is int:
-        if isinstance(value, int) and not isinstance(value, bool):
-            return int(value)
-        if isinstance(value, float) and math.isfinite(value) and value.is_integer():
-            return int(value)
-    elif tp is float:
+    elif tp is int or tp is float:
         if isinstance(value, (int, float)) and not isinstance(value, bool):
-            if isinstance(value, int) and abs(value) > 2 ** 1000 or not math.isfinite(float(value)):
-                raise ConfigError(loc, where, f"must be a finite number, got {got(value)}")
-            return float(value)
+            try:
+                return number(value, integer=tp is int)
+            except NumberError as e:
+                if tp is float or isinstance(value, int):     # a float with a fraction: "must be an integer"
+                    raise ConfigError(loc, where, str(e)) from None
     elif tp is str:
         if isinstance(value, str):
             return value
@@ -284,8 +268,6 @@ def points_on_pitch(n_min: int, n_max: int) -> Rule:
             w, loc_i = f"{where}[{i}]", _item_loc(raw, i, loc)
             if not isinstance(p, tuple) or len(p) != 2 or not all(
                     isinstance(c, (int, float)) and not isinstance(c, bool) for c in p):
-                raise ConfigError(loc_i, w, f"must be an [x, y] point in metres, got {_show_point(p)}")
-            if any(isinstance(c, int) and abs(c) > 2 ** 1000 for c in p):
                 raise ConfigError(loc_i, w, f"must be an [x, y] point in metres, got {_show_point(p)}")
             x, y = float(p[0]), float(p[1])
             if not -ctx.half_length_m <= x <= ctx.half_length_m:

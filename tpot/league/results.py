@@ -32,6 +32,8 @@ import os
 import tempfile
 from pathlib import Path
 
+from ..numbers import is_number
+
 RESULTS_FILE = "results.jsonl"
 MANIFEST_FILE = "manifest.json"
 RESULTS_SCHEMA = 1
@@ -54,7 +56,7 @@ MAX_INDEX = 2 ** 63 - 1        # counts and indices: a league seed is the larges
 
 
 def _is_int(v, lo: int = 0, hi: int = MAX_INDEX) -> bool:
-    return isinstance(v, int) and not isinstance(v, bool) and lo <= v <= hi
+    return isinstance(v, int) and is_number(v, integer=True, lo=lo, hi=hi)      # JSON integers: 3.0 is not one
 
 
 def check_record(rec, where: str) -> None:
