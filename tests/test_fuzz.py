@@ -162,8 +162,11 @@ def test_random_bytes_in_the_shipped_yaml(shipped_copy, data):
     name = data.draw(st.sampled_from(SHIPPED))
     target = shipped_copy / name
     original = target.read_bytes()
-    target.write_bytes(data.draw(byte_edits(original)))
+    edited = data.draw(byte_edits(original))
+    # every draw before the write: a draw that ends the example (Hypothesis stops one that draws too much)
+    # between the write and the finally would leave the shared copy edited for the next examples
     league = name if name in LEAGUES else data.draw(st.sampled_from(LEAGUES))
+    target.write_bytes(edited)
     try:
         rc, out, err = run_cli(shipped_copy / league, "--dry-run")
     finally:

@@ -32,3 +32,7 @@ pairings:
     - [tpot-heur, random]
     - [tpot-heur, switching]
 repeats: 1
+
+# The first run's first training game and last evaluation game are recorded (tools/replay.py, the report
+# page's players); recording changes no result.
+replays: {training: [0], evaluation: [-1], runs: [0]}

@@ -76,18 +76,34 @@ def _candidates() -> Iterator[Path]:
         pass
 
 
+def _installed_elsewhere() -> list[Path]:
+    """The interpreters of the checkout's virtual environment (.venv, as tools/bootstrap.sh makes it) that have
+    the package installed, when this interpreter is not one of them: a tool run by another python."""
+    venv = Path(__file__).resolve().parents[1] / ".venv"
+    python = venv / "bin" / "python"
+    if not python.exists() or Path(sys.prefix).resolve() == venv.resolve():
+        return []
+    return [python] if any(venv.glob(f"lib/python*/site-packages/tpot/{LIB_NAME}")) else []
+
+
 def _load() -> ctypes.CDLL:
-    tried = []
+    tried: list[str] = []
     for path in _candidates():
-        tried.append(str(path))
+        if str(path) not in tried:
+            tried.append(str(path))
         if path.is_file():
             try:
                 return ctypes.CDLL(str(path))
             except OSError as err:
                 raise ImportError(f"tpot: cannot load the core library {path}: {err}. It needs Box2D 2.4 "
                                   "(apt-get install libbox2d-dev).") from err
-    raise ImportError("tpot: the core library libtpot_core.so was not found (looked in: " + ", ".join(tried) +
-                      "). Install the package with `pip install .` from the checkout (see README.md), or build "
+    found = "tpot: the core library libtpot_core.so was not found (looked in: " + ", ".join(tried) + "). "
+    venv = _installed_elsewhere()
+    if venv:
+        raise ImportError(found + f"This interpreter ({sys.executable}) lacks the package; the checkout's virtual "
+                          f"environment has it: run {venv[0]} instead of python (or `source .venv/bin/activate` "
+                          "first).")
+    raise ImportError(found + "Install the package with `pip install .` from the checkout (see README.md), or build "
                       "it with `cmake -S . -B build && cmake --build build`, or point TPOT_CORE_LIB at it.")
 
 
