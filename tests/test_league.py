@@ -4,6 +4,7 @@ the tpot-tournament command end to end. Games are tiny (a few hundred cycles) to
 
 import importlib.util
 import json
+import shlex
 import math
 import os
 import re
@@ -584,6 +585,8 @@ def test_a_failing_run_exits_1_and_resumes(league_dir, monkeypatch):
     monkeypatch.setattr(runner, "play_game", flaky)
     rc, out, err = run_cli("league.yaml", "--out", "broken", "--no-progress")
     assert rc == 1 and out == ""
+    warning, err = err.split("\n", 1)     # the league starts: its schedule's warning, then the worker's traceback
+    assert warning.startswith("tpot-tournament: warning: team learner: its schedule's breakpoints at games ")
     assert err.startswith("Traceback (most recent call last):")
     assert err.splitlines()[-1] == "tpot-tournament: run r000 failed: RuntimeError: the core said no"
     assert load_manifest("broken")["status"] == "failed"
@@ -612,6 +615,28 @@ def test_results_folder_errors(league_dir):
                 "league\n")
     rc, out, err = run_cli("league.yaml", "--out", "r", "--resume", "--no-progress")
     assert (rc, err) == (0, "") and "0 games played" in out
+
+
+def test_one_resume_hint_the_manifests_command_with_resume(league_dir):
+    """load_results (and so the plots and the report) hints the command that started the league, its --set and
+    --seed kept, --resume added; that command finishes the league. The start printed the schedule's warning."""
+    rc, out, err = run_cli("league.yaml", "--out", "mine", "--no-progress", "--no-report",
+                           "--set", "phases.training.games=2", "--seed", "9")
+    assert rc == 0 and err == ("tpot-tournament: warning: team learner: its schedule's breakpoints at games 40, 80, "
+                               "120 lie beyond the league's 2 training games: training ends at 0.975, not 0.01 (set "
+                               "teams.learner.schedule)\n")
+    with open("mine/results.jsonl", "ab") as f:
+        f.write(b'{"run": 0, "pha')
+    hint = ("tpot-tournament league.yaml --no-progress --no-report --set phases.training.games=2 --seed 9 --out mine "
+            "--resume")
+    with pytest.raises(ResultsError) as e:
+        load_results("mine")
+    assert str(e.value) == f"mine/results.jsonl: ends in a half-written line: the league was interrupted (finish it " \
+                           f"with: {hint})"
+    rc, out, err = run_cli(*shlex.split(hint)[1:])
+    assert (rc, err) == (0, "resume: mine/results.jsonl ended in a half-written line (15 bytes); that game is played "
+                            "again\n")
+    assert len(load_results("mine")) == 4
 
 
 # ---- the command end to end ----------------------------------------------------------------------

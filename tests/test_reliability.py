@@ -488,7 +488,15 @@ INPUT_BYTES = [
      [], "league.yaml:6: teams.random.targets[0]: must be an [x, y] point in metres, got [an integer of 401 digits, "
          "0]"),
     ("a 400-digit physics value", LEAGUE.replace("seed: 7", "seed: 7\nphysics: {half_cycles: 1" + "0" * 400 + "}"),
-     [], "league.yaml:3: physics.half_cycles: int too large to convert to float"),
+     [], "league.yaml:3: physics.half_cycles: parameter half_cycles must be a finite number, got an integer of 401 "
+         "digits"),
+    ("a 400-digit physics value in --set", LEAGUE, ["--set", "physics.ball_decay=1" + "0" * 400],
+     "--set:1: physics.ball_decay: parameter ball_decay must be a finite number, got an integer of 401 digits"),
+    ("a 400-digit alpha in --set", LEAGUE, ["--set", "teams.learner.alpha=1" + "0" * 400],
+     "--set:1: teams.learner.alpha: must be a finite number, got an integer of 401 digits"),
+    ("an int32 physics value out of its C type", LEAGUE.replace("seed: 7", "seed: 7\nphysics: {half_cycles: 4294967296}"),
+     [], "league.yaml:3: physics.half_cycles: parameter half_cycles must be an integer within [-2147483648, "
+         "2147483647] (a C int32), got 4294967296"),
     ("a 5000-digit integer", LEAGUE.replace("seed: 7", "seed: " + "9" * 5000), [],
      "league.yaml:1: YAML: Exceeds the limit (4300 digits) for integer string conversion: value has 5000 digits; use "
      "sys.set_int_max_str_digits() to increase the limit"),
@@ -540,8 +548,8 @@ def test_a_full_disk_exits_1_naming_the_file_and_resume_finishes(here, finished)
     proc = subprocess.run([sys.executable, "-m", "tpot.league.cli", "league.yaml", "--out", "full", "--no-progress"],
                           cwd=here, env=env, capture_output=True, text=True, preexec_fn=small_files, timeout=120)
     assert proc.returncode == 1 and proc.stdout == ""
-    assert re.fullmatch(rf"{PROG}: full/\S+: File too large; fix that and finish the league with --resume\n",
-                        proc.stderr), proc.stderr
+    assert re.fullmatch(rf"{PROG}: warning: [^\n]+\n{PROG}: full/\S+: File too large; fix that and finish the league with: "
+                        rf"{PROG} league.yaml --no-progress --out full --resume\n", proc.stderr), proc.stderr
     rc, out, err = run_cli("league.yaml", "--out", "full", "--no-progress", "--resume")
     assert rc == 0 and (err == "" or err.startswith("resume: full/results.jsonl ended in a half-written line"))
     assert load_results(here / "full") == load_results(finished)

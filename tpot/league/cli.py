@@ -16,6 +16,7 @@ from pathlib import Path
 
 from .config import load_league
 from .executors import EXECUTORS, ExecutorError
+from .results import resume_command
 from .tournament import (FolderFault, LeagueError, RunFailed, default_out, describe_plan, plan, play_league,
                          report, schedule_warnings)
 from .yamlio import ConfigError
@@ -97,7 +98,7 @@ def main(argv=None) -> int:
         return 2
     if args.dry_run:
         print(describe_plan(league))
-        for line in schedule_warnings(league):
+        for line in schedule_warnings(league):       # a real run prints them as it starts (play_league)
             print(f"{PROG}: {line}", file=sys.stderr)
         return 0
     n_runs = len(plan(league))
@@ -112,6 +113,10 @@ def main(argv=None) -> int:
         print(f"{PROG}: --executor ray needs Ray: pip install 'tpot-rl[ray]'", file=sys.stderr)
         return 2
     out = Path(args.out) if args.out else default_out(league)
+
+    def again() -> str:
+        return resume_command({"command": shlex.join([PROG, *argv]), "league_file": args.league}, out)
+
     try:
         outcome = play_league(league, out, executor=executor, jobs=jobs, resume=args.resume, address=args.address,
                               argv=argv, progress=not args.no_progress, log=lambda line: print(line, file=sys.stderr),
@@ -125,15 +130,14 @@ def main(argv=None) -> int:
         print(f"{PROG}: {e}", file=sys.stderr)
         return 1
     except ExecutorError as e:
-        print(f"{PROG}: {e}; finish the league with --resume", file=sys.stderr)
+        print(f"{PROG}: {e}; finish the league with: {again()}", file=sys.stderr)
         return 1
     except FolderFault as e:
-        print(f"{PROG}: {e}", file=sys.stderr)
+        text = str(e)
+        print(f"{PROG}: {text}{again() if text.endswith('finish the league with: ') else ''}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
-        again = shlex.join([PROG, *argv] + ([] if args.resume else ["--resume"]) +
-                           ([] if args.out else ["--out", str(out)]))
-        print(f"\n{PROG}: interrupted; finish the league with: {again}", file=sys.stderr)
+        print(f"\n{PROG}: interrupted; finish the league with: {again()}", file=sys.stderr)
         return 130
     print(report(outcome))
     return 0

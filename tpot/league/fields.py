@@ -15,7 +15,7 @@ import typing
 from dataclasses import dataclass, field
 from typing import Any, Callable, Literal, Union
 
-from ..numbers import NumberError, number, shown
+from ..numbers import NumberError, is_number, number, shown
 from .yamlio import ConfigError, Loc, YDict, YList, suggest
 
 NoneType = type(None)
@@ -121,7 +121,7 @@ def _plain(value, where: str, loc: Loc, depth: int = 0, budget: list | None = No
                      for i, v in enumerate(value))
     if isinstance(value, bool) or not isinstance(value, (int, float, str)) or value is None:
         raise ConfigError(loc, where, f"must be a number or a list, got {got(value)}")
-    if not isinstance(value, str):
+    if isinstance(value, float):          # an integer's size is for the field's rule to judge (points_on_pitch)
         try:
             number(value)
         except NumberError as e:
@@ -150,13 +150,17 @@ def coerce(value, tp, where: str, loc: Loc):
     if tp is bool:
         if isinstance(value, bool):
             return value
-    elif tp is int or tp is float:
+    elif tp is int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value          # any size: the field's range rule says what it must be within
+        if isinstance(value, float) and is_number(value, integer=True):
+            return int(value)
+    elif tp is float:
         if isinstance(value, (int, float)) and not isinstance(value, bool):
             try:
-                return number(value, integer=tp is int)
+                return number(value)
             except NumberError as e:
-                if tp is float or isinstance(value, int):     # a float with a fraction: "must be an integer"
-                    raise ConfigError(loc, where, str(e)) from None
+                raise ConfigError(loc, where, str(e)) from None
     elif tp is str:
         if isinstance(value, str):
             return value
@@ -268,6 +272,8 @@ def points_on_pitch(n_min: int, n_max: int) -> Rule:
             w, loc_i = f"{where}[{i}]", _item_loc(raw, i, loc)
             if not isinstance(p, tuple) or len(p) != 2 or not all(
                     isinstance(c, (int, float)) and not isinstance(c, bool) for c in p):
+                raise ConfigError(loc_i, w, f"must be an [x, y] point in metres, got {_show_point(p)}")
+            if not all(is_number(c) for c in p):
                 raise ConfigError(loc_i, w, f"must be an [x, y] point in metres, got {_show_point(p)}")
             x, y = float(p[0]), float(p[1])
             if not -ctx.half_length_m <= x <= ctx.half_length_m:

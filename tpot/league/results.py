@@ -219,6 +219,34 @@ def check_manifest(manifest: dict, path) -> None:
         raise ResultsError(f"{path}: sessions: must be a list of objects")
 
 
+def resume_command(manifest: dict, out: str | os.PathLike) -> str:
+    """The command that finishes the league in `out`: the manifest's command (its league file, --set, --seed,
+    --jobs, ...), its --out replaced by `out` and --resume added; a command that cannot resume (--dry-run)
+    or a league started from Python (no command line) falls back to the manifest's league file. Every hint
+    to resume (tpot-tournament itself after Ctrl-C, load_results, the plots, the report) is this one."""
+    import shlex
+    try:
+        words = shlex.split(manifest["command"]) if isinstance(manifest.get("command"), str) else []
+    except ValueError:
+        words = []
+    kept, positional, i = [], False, 1
+    while i < len(words):
+        w = words[i]
+        takes_value = w in _VALUE_OPTIONS
+        dropped = w in ("--out", "-o", "--resume", "--dry-run") or w.startswith("--out=") or w.startswith("-o")
+        if not dropped:
+            kept += words[i:i + 1 + takes_value]
+            positional = positional or not w.startswith("-")
+        i += 1 + takes_value
+    if not positional:                             # a league played from Python: the manifest's league file
+        league_file = manifest.get("league_file") if isinstance(manifest.get("league_file"), str) else "LEAGUE.yaml"
+        kept.insert(0, league_file)
+    return shlex.join(["tpot-tournament", *kept, "--out", str(out), "--resume"])
+
+
+_VALUE_OPTIONS = {"--out", "-o", "--jobs", "-j", "--executor", "--address", "--set", "--seed"}   # tpot.league.cli
+
+
 def load_results(out_dir: str | os.PathLike, allow_partial: bool = False) -> list[dict]:
     """Every game of a league's results folder as a dict (schema above), sorted by (run, phase, game).
 
@@ -231,8 +259,7 @@ def load_results(out_dir: str | os.PathLike, allow_partial: bool = False) -> lis
     if not path.is_file():
         raise ResultsError(f"{out}: no {RESULTS_FILE}")
     records, tail, _ = read_journal(path)
-    league_file = manifest.get("league_file") if isinstance(manifest.get("league_file"), str) else "LEAGUE.yaml"
-    resume = f"finish it with: tpot-tournament {league_file} --out {out} --resume"
+    resume = f"finish it with: {resume_command(manifest, out)}"
     if tail and not allow_partial:
         raise ResultsError(f"{path}: ends in a half-written line: the league was interrupted ({resume})")
     check_schedule(records, path, manifest["runs"], manifest["phases"])

@@ -295,7 +295,7 @@ def _check_fresh(out: Path) -> None:
 def _fault(e: OSError, out: Path) -> str:
     where = e.filename if e.filename is not None else out
     started = (out / MANIFEST_FILE).is_file()
-    return f"{where}: {e.strerror or e}" + ("; fix that and finish the league with --resume" if started else "")
+    return f"{where}: {e.strerror or e}" + ("; fix that and finish the league with: " if started else "")
 
 
 def play_league(league: League, out: str | Path, *, executor: str = "serial", jobs: int = 1, resume: bool = False,
@@ -359,6 +359,8 @@ def _play_locked(league: League, out: Path, *, executor: str, jobs: int, resume:
         write_atomic(out / RESOLVED_FILE, resolved_yaml(league))
         manifest = _new_manifest(league, sha, runs, total)
         manifest["command"] = shlex.join(["tpot-tournament", *argv])
+        for line in schedule_warnings(league):     # once, as the league starts: why its results may surprise
+            log(f"tpot-tournament: {line}")
     session = {"started": _now(), "argv": list(argv), "executor": executor, "jobs": jobs, "resume": resume,
                "games_played": 0, "elapsed_s": None, "status": "running"}
     manifest["sessions"].append(session)
