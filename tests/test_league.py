@@ -360,20 +360,28 @@ def test_seeds_are_a_spawn_tree_of_the_league_seed():
 # ---- Elo and standings ---------------------------------------------------------------------------
 
 def test_elo_arithmetic():
-    # 6 wins, 2 draws, 2 losses: s = 0.7, Elo = -400 log10(1/0.7 - 1) = 147.19;
-    # v = (6 * 0.3^2 + 2 * 0.2^2 + 2 * 0.7^2) / 10 = 0.16, e = sqrt(0.16 / 10) = 0.126491,
-    # s +- 1.959964 e = 0.947918 / 0.452082 -> Elo 504.03 / -33.40, margin (504.03 + 33.40) / 2 = 268.72.
+    # 6 wins, 2 draws, 2 losses, with the prior's 2 draws: 6-4-2 in M = 12, s' = 8/12, Elo = -400 log10(1/2) = 120.41;
+    # v = (6 (1/3)^2 + 4 (1/6)^2 + 2 (2/3)^2) / 12 = 0.138889, e = sqrt(v / 12) = 0.107583,
+    # s' +- 1.959964 e = 0.877525 / 0.455808 -> Elo 342.09 / -30.79, margin (342.09 + 30.79) / 2 = 186.44.
     e, m = elo(6, 2, 2)
-    assert e == pytest.approx(147.1907, abs=1e-4)
-    assert m == pytest.approx(268.7163, abs=1e-4)
-    assert elo_of(0.947918) == pytest.approx(504.03, abs=0.01)
-    assert elo_of(0.452082) == pytest.approx(-33.40, abs=0.01)
+    assert e == pytest.approx(120.4120, abs=1e-4)
+    assert m == pytest.approx(186.4366, abs=1e-4)
+    assert elo_of(0.877525) == pytest.approx(342.08, abs=0.01)
+    assert elo_of(0.455808) == pytest.approx(-30.79, abs=0.01)
     assert los(6, 2) == pytest.approx(0.5 * (1 + math.erf(4 / math.sqrt(16))))   # 0.92135
-    assert elo(5, 0, 5) == (0.0, pytest.approx(0.0 + (elo_of(0.5 + 1.959964 * math.sqrt(0.025)) -
-                                                     elo_of(0.5 - 1.959964 * math.sqrt(0.025))) / 2, abs=1e-3))
+    # 5-0-5 -> 5-2-5 in 12: s' = 1/2, v = (5/4 + 0 + 5/4) / 12, e = sqrt(v / 12)
+    e55 = math.sqrt(2.5 / 12 / 12)
+    assert elo(5, 0, 5) == (0.0, pytest.approx((elo_of(0.5 + 1.959964 * e55) - elo_of(0.5 - 1.959964 * e55)) / 2,
+                                               abs=1e-3))
     assert elo(0, 7, 0) == (0.0, 0.0)                   # every game drawn: no spread
-    assert elo(4, 0, 0) == (math.inf, math.inf)
-    assert elo(0, 0, 3)[0] == -math.inf
+    # 40 wins (the Fig. 2(b) team that won all its test games): 40-2-0 in 42, s' = 41/42, Elo +645.11;
+    # v = (40 (1/42)^2 + 2 (1/2 - 41/42)^2) / 42 = 0.0113379, e = 0.0164301; the upper bound 0.976 + 0.032 is
+    # kept at 41/42 (no 42 games with the prior score more), the lower 0.943988 -> Elo 490.67: margin 77.22.
+    assert elo(40, 0, 0) == (pytest.approx(645.1135, abs=1e-4), pytest.approx((645.1135 - 490.6742) / 2, abs=1e-3))
+    assert elo(0, 0, 40) == (pytest.approx(-645.1135, abs=1e-4), pytest.approx(77.2197, abs=1e-3))
+    assert elo(4, 0, 0)[0] == pytest.approx(-400 * math.log10(1 / (5 / 6) - 1))     # 279.59, not inf
+    assert all(math.isfinite(x) for w in range(6) for d in range(6) for l in range(6) if w + d + l
+               for x in elo(w, d, l))
     assert all(math.isnan(x) for x in elo(0, 0, 0))
     assert los(0, 0) == 0.5
 
@@ -395,10 +403,12 @@ def test_standings_table_and_csv():
     csv = to_csv(recs).splitlines()
     assert csv[0] == "phase,rank,team,games,wins,draws,losses,goals_for,goals_against,goal_diff,points,score,elo," \
                      "elo_margin,los"
-    assert csv[1] == "training,1,c,1,1,0,0,3,0,3,3,1.0000,inf,inf,0.8413"
-    assert csv[2] == "training,2,a,3,1,1,1,3,4,-1,4,0.5000,0.0,561.2,0.5000"
+    # c's one win is 1-2-0 with the prior: s' = 2/3, Elo = -400 log10(1/2) = +120.4, finite
+    assert csv[1] == "training,1,c,1,1,0,0,3,0,3,3,1.0000,120.4,95.4,0.8413"
+    # a: 1-3-1 in 5, s' = 1/2, v = 0.5 / 5, e = sqrt(0.1 / 5); bounds 0.5 +- 0.277181 -> margin Elo(0.777181) = 217.0
+    assert csv[2] == "training,2,a,3,1,1,1,3,4,-1,4,0.5000,0.0,217.0,0.5000"
     # Equal game counts: by points, and no note.
-    assert csv[-1] == "evaluation,2,b,1,0,0,1,0,1,-1,0,0.0000,-inf,inf,0.1587"
+    assert csv[-1] == "evaluation,2,b,1,0,0,1,0,1,-1,0,0.0000,-120.4,95.4,0.1587"
     assert format_standings(recs, "evaluation").splitlines()[0] == "evaluation standings"
 
 

@@ -1,14 +1,18 @@
-"""Standings per phase: W-D-L, goals, points, and Elo with its 95 % error margin (as cutechess gives them).
+"""Standings per phase: W-D-L, goals, points, and Elo with its 95 % error margin (cutechess's formulas, with
+BayesElo's prior of two virtual draws, so that every record gets a finite rating and margin).
 
 For a team with W wins, D draws and L losses in N = W + D + L games:
 
 - points = 3 W + D;
 - score s = (W + D/2) / N, its games' mean score against the opponents it met;
-- Elo = -400 log10(1/s - 1): the rating difference to those opponents that would give s
-  (+inf when it won every game, -inf when it lost every game);
-- the per-game score (1, 1/2, 0) has variance v = (W (1 - s)^2 + D (1/2 - s)^2 + L s^2) / N, so s has
-  standard error e = sqrt(v / N); the 95 % margin is (Elo(s + z e) - Elo(s - z e)) / 2 with
-  z = 1.959964 (inf when s + z e >= 1 or s - z e <= 0, 0 when every game was drawn);
+- the prior: two virtual draws against the same opponents, as BayesElo's default (``prior 2``), so the
+  rated record is W, D + 2, L over M = N + 2 games, with score s' = (W + D/2 + 1) / M, which lies within
+  [1/M, 1 - 1/M] whatever the record: a team that won every game is rated, not +inf;
+- Elo = -400 log10(1/s' - 1): the rating difference to those opponents that would give s';
+- the per-game score (1, 1/2, 0) of the M games has variance v = (W (1 - s')^2 + (D + 2) (1/2 - s')^2 +
+  L s'^2) / M, so s' has standard error e = sqrt(v / M); the 95 % bounds s' +- z e (z = 1.959964) are
+  kept within [1/M, 1 - 1/M], the scores M games with the prior can give, and the margin is
+  (Elo(upper) - Elo(lower)) / 2 (0 when every game was drawn);
 - LOS = (1 + erf((W - L) / sqrt(2 (W + L)))) / 2, the likelihood that the team is the stronger.
 
 Each team's Elo is relative to its own opponents, as in cutechess: comparable across teams of a round
@@ -41,22 +45,21 @@ def elo_of(score: float) -> float:
     return -400.0 * math.log10(1.0 / score - 1.0) + 0.0     # + 0.0: an even score is 0, not -0
 
 
+PRIOR_DRAWS = 2       # virtual draws added to every record (BayesElo's default prior)
+
+
 def elo(wins: int, draws: int, losses: int) -> tuple[float, float]:
-    """(Elo difference, its 95 % error margin) from a W-D-L record (see the module's docstring)."""
+    """(Elo difference, its 95 % error margin) from a W-D-L record, both finite (see the module's docstring)."""
     n = wins + draws + losses
     if n == 0:
         return math.nan, math.nan
-    s = (wins + 0.5 * draws) / n
-    var = (wins * (1.0 - s) ** 2 + draws * (0.5 - s) ** 2 + losses * s ** 2) / n
-    err = math.sqrt(var / n)
-    hi, lo = s + Z95 * err, s - Z95 * err
-    if err == 0.0:
-        margin = 0.0 if 0.0 < s < 1.0 else math.inf
-    elif hi >= 1.0 or lo <= 0.0:
-        margin = math.inf
-    else:
-        margin = (elo_of(hi) - elo_of(lo)) / 2.0
-    return elo_of(s), margin
+    m, d = n + PRIOR_DRAWS, draws + PRIOR_DRAWS
+    s = (wins + 0.5 * d) / m
+    var = (wins * (1.0 - s) ** 2 + d * (0.5 - s) ** 2 + losses * s ** 2) / m
+    err = math.sqrt(var / m)
+    floor = 0.5 * PRIOR_DRAWS / m                   # the lowest score M games with the prior can give
+    hi, lo = min(s + Z95 * err, 1.0 - floor), max(s - Z95 * err, floor)
+    return elo_of(s), (elo_of(hi) - elo_of(lo)) / 2.0
 
 
 def los(wins: int, losses: int) -> float:
