@@ -208,6 +208,7 @@ def test_a_running_league_gets_a_partial_page(league_dir, tmp_path):
     assert r.stdout.strip() == str(out / "report.html")
     text = (out / "report.html").read_text()
     assert 'data-partial="true"' in text and "<b>Partial</b>: 5 of 24 games (running)" in text
+    assert '<p class="meta">1 of 4 runs started · training 4, evaluation 2 games per run · ' in text   # serial: r000
     for link in _links(out / "report.html"):
         assert (out / link).is_file(), link
     r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), str(tmp_path / "none")],

@@ -84,8 +84,12 @@ def cmd_info(args) -> None:
     rep, _ = _open(args)
     f = rep.frames
     print(f"{rep.teams[0]} {rep.final_score[0]} - {rep.final_score[1]} {rep.teams[1]}")
-    print(f"cycles {int(f['cycle'][0])}..{int(f['cycle'][-1])} ({len(f)} frames), preset {rep.meta.get('preset')}, "
-          f"seed {rep.meta.get('seed')}, pitch {rep.params['pitch_length']:g} x {rep.params['pitch_width']:g} m")
+    first, last = int(f['cycle'][0]), int(f['cycle'][-1])
+    # a frame per step: one a cycle, and more while the clock stands (the pause after a goal)
+    standing = len(f) - (last - first + 1)
+    print(f"cycles {first}..{last}, {len(f)} frames ({last - first + 1} cycles + {standing} while the clock stood), "
+          f"preset {rep.meta.get('preset')}, seed {rep.meta.get('seed')}, pitch {rep.params['pitch_length']:g} x "
+          f"{rep.params['pitch_width']:g} m")
     for k, v in rep.meta.get("notes", {}).items():
         print(f"{k}: {v}")
 

@@ -285,8 +285,10 @@ def scores_figure(res: LeagueResults, phase: str = "evaluation") -> Figure:
                 ax.fill_between(x, ys.min(axis=0), ys.max(axis=0), color=color, alpha=0.2, lw=0,
                                 label=f"{team} min-max")
         final = np.array([[s[1][-1], s[2][-1]] for s in series], float)
-        spread = "" if len(runs) == 1 else (f" (mean of {len(runs)}; {final[:, 0].min():g}-{final[:, 0].max():g} / "
-                                            f"{final[:, 1].min():g}-{final[:, 1].max():g})")
+        # the title's numbers are goals summed over the phase's games (and a mean over repeats), not a game's score
+        spread = f"\ngoals in {n} {phase} games" + ("" if len(runs) == 1 else (
+            f", mean over {len(runs)} repeats (ranges {final[:, 0].min():g} to {final[:, 0].max():g} / "
+            f"{final[:, 1].min():g} to {final[:, 1].max():g})"))
         panel = f"(b.{k + 1}) " if paper_figure(res) == "fig2b" else ""
         ax.set_title(f"{panel}{info.home} {_goals(final[:, 0].mean())} - {_goals(final[:, 1].mean())} "
                      f"{info.away}{spread}", fontsize=10)

@@ -405,7 +405,10 @@ def write_report(out_dir: str | os.PathLike) -> Path:
     if lg.description:
         head.append(f'<p class="meta">{_e(lg.description)}</p>')
     phase_text = ", ".join(f"{p.name} {p.games}" for p in lg.phases)
-    head.append(f'<p class="meta">{len(res.runs())} runs · {_e(phase_text)} games per run · '
+    started, planned = len(res.runs()), manifest.get("runs")
+    runs_text = (f"{started} of {planned} runs started" if partial and isinstance(planned, int) and planned != started
+                 else f"{started} runs")
+    head.append(f'<p class="meta">{runs_text} · {_e(phase_text)} games per run · '
                 f'{lg.game_cycles}-cycle games ({_e(game_length_text(res.game_minutes()))}) · preset '
                 f'{_e(lg.preset)} · seed {lg.seed} · tpot-rl {_e(manifest.get("package_version"))} · '
                 f'status <b>{_e(manifest.get("status"))}</b></p>')
