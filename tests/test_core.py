@@ -6,6 +6,7 @@ import math
 import sys
 import time
 import weakref
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -737,9 +738,28 @@ def test_missing_library_gives_a_clear_import_error(tmp_path):
     import subprocess
     import sys
     env = {"TPOT_CORE_LIB": str(tmp_path / "nowhere.so"), "PATH": "/usr/bin:/bin"}
-    r = subprocess.run([sys.executable, "-c", "import tpot"], capture_output=True, text=True, env=env)
+    r = subprocess.run([sys.executable, "-c", "import tpot._core"], capture_output=True, text=True, env=env)
     assert r.returncode != 0
-    assert "libtpot_core.so was not found" in r.stderr and "pip install ." in r.stderr
+    assert f"libtpot_core.so was not found (looked in: {tmp_path / 'nowhere.so'}). Install the package with " \
+           "`pip install .`" in r.stderr
+
+
+def test_another_python_is_told_to_use_the_checkouts_venv():
+    """A tool run from the checkout by an interpreter without the package (here the venv's own python with
+    site-packages off, -S) is told which interpreter has it, when the checkout's .venv does (bootstrap.sh)."""
+    import subprocess
+    import sys
+    root = Path(__file__).resolve().parents[1]
+    venv_python = root / ".venv" / "bin" / "python"
+    if not any((root / ".venv").glob("lib/python*/site-packages/tpot/libtpot_core.so")):
+        pytest.skip("no .venv with the package in this checkout (tools/bootstrap.sh makes one)")
+    r = subprocess.run([sys.executable, "-S", "-c", "import tpot._core"], capture_output=True, text=True,
+                       env={"PYTHONPATH": str(root), "PATH": "/usr/bin:/bin"})
+    assert r.returncode == 1
+    assert r.stderr.splitlines()[-1] == (
+        f"ImportError: tpot: No module named 'numpy'. This interpreter ({sys.executable}) lacks the package; the "
+        f"checkout's virtual environment has it: run {venv_python} instead of python (or `source "
+        f".venv/bin/activate` first).")
 
 
 def test_world_models_in_one_call():

@@ -91,6 +91,31 @@ def finished(tmp_path_factory):
     return base / "done"
 
 
+# ---- Ctrl-C at any moment ------------------------------------------------------------------------
+
+INTERRUPTED = re.compile(rf"\n{PROG}: interrupted(; finish the league with: {PROG} league.yaml --no-progress "
+                         rf"--jobs 2 --out o --resume)?\n")
+
+
+@pytest.mark.parametrize("delay_s", [0.1, 0.2, 0.3, 0.45, 0.7, 1.0])
+def test_ctrl_c_at_any_moment_ends_in_the_one_interrupt_line(here, delay_s):
+    """Ctrl-C (SIGINT to the process group, as a terminal sends it) while Python loads the package, while the
+    league is validated, as its workers start and while they play: exit 130 and one line, no traceback and
+    no "Exception ignored" (the workers ignore it; the main process stops them)."""
+    (here / "league.yaml").write_text(LEAGUE.replace("game_cycles: 200", "game_cycles: 3000")
+                                      .replace("feature: none}", "feature: none, schedule: [[0, 1.0], [3, 0.1]]}")
+                                      .replace("training: {games: 3}", "training: {games: 1000}")
+                                      .replace("pairs: [[learner, random]]", "pairs: [[learner, random], [random, learner]]"))
+    env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    proc = subprocess.Popen([sys.executable, "-c", "import sys; from tpot.entry import tournament; sys.exit(tournament())",
+                             "league.yaml", "--no-progress", "--jobs", "2", "--out", "o"], cwd=here, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    time.sleep(delay_s)
+    os.killpg(proc.pid, signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130 and INTERRUPTED.fullmatch(err), err
+
+
 # ---- one writer per folder -----------------------------------------------------------------------
 
 HOLDER = re.compile(r"pid (\d+) on [^,]+, since \S+")

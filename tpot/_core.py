@@ -16,6 +16,7 @@ thread other than its owner's, and Python integers are range-checked before they
 
 from __future__ import annotations
 
+import _thread
 import ctypes
 import importlib.resources
 import operator
@@ -27,7 +28,29 @@ from ctypes import POINTER, c_char_p, c_double, c_float, c_int16, c_int32, c_int
 from pathlib import Path
 from typing import Iterator, NamedTuple
 
-import numpy as np
+
+def _checkout_python() -> Path | None:
+    """The interpreter of the checkout's virtual environment (.venv, as tools/bootstrap.sh makes it) when it
+    has the package installed and this interpreter is another one (a tool run with the system's python)."""
+    venv = Path(__file__).resolve().parents[1] / ".venv"
+    python = venv / "bin" / "python"
+    if not python.exists() or Path(sys.prefix).resolve() == venv.resolve():
+        return None
+    return python if any(venv.glob("lib/python*/site-packages/tpot/libtpot_core.so")) else None
+
+
+def _use_the_checkout_python() -> str:
+    python = _checkout_python()
+    return "" if python is None else (
+        f"This interpreter ({sys.executable}) lacks the package; the checkout's virtual environment has it: run "
+        f"{python} instead of python (or `source .venv/bin/activate` first).")
+
+
+try:
+    import numpy as np
+except ImportError as _e:
+    raise ImportError(f"tpot: {_e}. " + (_use_the_checkout_python() or "Install the package with `pip install .` "
+                                         "from the checkout (see README.md).")) from None
 
 from .numbers import NumberError, number, shown
 
@@ -76,16 +99,6 @@ def _candidates() -> Iterator[Path]:
         pass
 
 
-def _installed_elsewhere() -> list[Path]:
-    """The interpreters of the checkout's virtual environment (.venv, as tools/bootstrap.sh makes it) that have
-    the package installed, when this interpreter is not one of them: a tool run by another python."""
-    venv = Path(__file__).resolve().parents[1] / ".venv"
-    python = venv / "bin" / "python"
-    if not python.exists() or Path(sys.prefix).resolve() == venv.resolve():
-        return []
-    return [python] if any(venv.glob(f"lib/python*/site-packages/tpot/{LIB_NAME}")) else []
-
-
 def _load() -> ctypes.CDLL:
     tried: list[str] = []
     for path in _candidates():
@@ -98,11 +111,8 @@ def _load() -> ctypes.CDLL:
                 raise ImportError(f"tpot: cannot load the core library {path}: {err}. It needs Box2D 2.4 "
                                   "(apt-get install libbox2d-dev).") from err
     found = "tpot: the core library libtpot_core.so was not found (looked in: " + ", ".join(tried) + "). "
-    venv = _installed_elsewhere()
-    if venv:
-        raise ImportError(found + f"This interpreter ({sys.executable}) lacks the package; the checkout's virtual "
-                          f"environment has it: run {venv[0]} instead of python (or `source .venv/bin/activate` "
-                          "first).")
+    if _checkout_python():
+        raise ImportError(found + _use_the_checkout_python())
     raise ImportError(found + "Install the package with `pip install .` from the checkout (see README.md), or build "
                       "it with `cmake -S . -B build && cmake --build build`, or point TPOT_CORE_LIB at it.")
 
@@ -572,10 +582,15 @@ class MatchHandle:
         self._buffers = {}    # (queue, capacity) -> (buffer, its address, a memoryview of its bytes)
 
     def __del__(self):
-        ptr = getattr(self, "ptr", None)
-        if ptr:
-            lib.tp_match_destroy(ptr)
-            self.ptr = None
+        try:
+            ptr = getattr(self, "ptr", None)
+            if ptr:
+                self.ptr = None
+                lib.tp_match_destroy(ptr)
+        except KeyboardInterrupt:
+            # what a __del__ raises, Python drops with an "Exception ignored" message: a Ctrl-C that lands
+            # here goes on to the main thread instead, to be raised where the program can answer it
+            _thread.interrupt_main()
 
     def _foreign(self):
         raise CoreError("TP_ERR_STATE", f"this match belongs to thread {self.owner} and was called from thread "

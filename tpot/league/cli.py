@@ -83,6 +83,16 @@ def parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    """tpot-tournament ARGS: the exit status. A Ctrl-C ends in one line: with the command that finishes the
+    league once it has started, else (still validating, or already printing the standings) a bare one."""
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        print(f"\n{PROG}: interrupted", file=sys.stderr)
+        return 130
+
+
+def _main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
         args = parser().parse_args(argv)

@@ -24,6 +24,7 @@ import multiprocessing as mp
 import multiprocessing.connection as mp_connection
 import os
 import queue as queue_mod
+import signal
 import sys
 import threading
 from pathlib import Path
@@ -78,8 +79,17 @@ def _die_with_parent() -> None:
     threading.Thread(target=watch, name="tpot-die-with-parent", daemon=True).start()
 
 
+def _sigmask(how, signals):
+    """signal.pthread_sigmask where there is one (POSIX); elsewhere nothing is blocked."""
+    return signal.pthread_sigmask(how, signals) if hasattr(signal, "pthread_sigmask") else set()
+
+
 def _worker_main(tasks, results) -> None:
-    """A worker process: plays the tasks it takes until it takes None; ends when its parent does."""
+    """A worker process: plays the tasks it takes until it takes None; ends when its parent does. A Ctrl-C
+    (sent to the whole process group) is the parent's to answer: it stops the workers itself, so a worker
+    ignores SIGINT, which it was started with blocked (_process) so that none lands before this line."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
     _die_with_parent()
     while True:
         task = tasks.get()
@@ -142,9 +152,13 @@ def _process(tasks, jobs: int) -> Iterator[dict]:
                          name=f"tpot-league-{i}")
              for i in range(n)]
     # Started before the tasks are queued: the queue's feeder thread is not running yet when they fork.
-    with _worker_environment():
-        for p in procs:
-            p.start()
+    blocked = _sigmask(signal.SIG_BLOCK, {signal.SIGINT})     # a Ctrl-C now waits for the loop's end
+    try:
+        with _worker_environment():
+            for p in procs:
+                p.start()
+    finally:
+        _sigmask(signal.SIG_SETMASK, blocked)
     for t in tasks:
         task_q.put(t)
     for _ in range(n):
