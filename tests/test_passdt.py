@@ -389,7 +389,7 @@ def test_the_shipped_model_loads_and_plays():
 
 def test_the_package_data_is_declared_for_the_wheel():
     text = (ROOT / "pyproject.toml").read_text()
-    assert 'tpot-train-pass-dt = "tpot.passdt:main"' in text
+    assert 'tpot-train-pass-dt = "tpot.entry:train_pass_dt"' in text      # tpot.passdt.main, Ctrl-C guarded
     assert (ROOT / "tpot" / "data" / "pass_dt.json").is_file()
 
 

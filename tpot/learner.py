@@ -31,7 +31,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .numbers import NumberError, number, shown
+from .numbers import NumberError, is_number, number, shown
 
 FORMAT = "tpot-rl-qtable"
 FORMAT_VERSION = 1
@@ -370,12 +370,12 @@ def check_config(cfg, types: dict, dims: Sequence[str] = ()) -> dict:
     out = {}
     for k, tp in types.items():
         v = cfg[k]
-        if tp is int or tp is float:
-            if tp is int and isinstance(v, float):         # a table writes its counts as JSON integers
+        if tp is int:               # a table writes its counts as JSON integers: 8.0 is not one
+            if isinstance(v, float) or not is_number(v, integer=True, lo=1, hi=1_000_000):
                 raise ValueError(f"config.{k} must be a whole number within [1, 1000000], got {_shown(v)}")
+        elif tp is float:
             try:
-                v = (number(v, integer=True, lo=1, hi=1_000_000, noun="a whole number") if tp is int
-                     else number(v))
+                v = number(v)
             except NumberError as e:
                 raise ValueError(f"config.{k} {e}") from None
         elif not isinstance(v, tp):

@@ -45,7 +45,7 @@ import numpy as np
 
 from . import _core
 from .match import make_params
-from .numbers import is_number
+from .numbers import is_number, shown
 
 __all__ = ["Replay", "ReplayError", "RcgLog", "write_rcg", "read_rcg", "REPLAY_FORMAT", "RCG_PLAYMODES",
            "team0_attack_sign"]
@@ -210,6 +210,8 @@ def _check_entries(path: Path) -> None:
 
 
 def _short(v) -> str:
+    if isinstance(v, (int, float)):
+        return shown(v)
     text = repr(v)
     return text if len(text) <= 40 else text[:37] + "..."
 

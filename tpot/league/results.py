@@ -32,7 +32,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from ..numbers import is_number
+from ..numbers import is_number, shown
 
 RESULTS_FILE = "results.jsonl"
 MANIFEST_FILE = "manifest.json"
@@ -86,6 +86,8 @@ def check_record(rec, where: str) -> None:
 
 
 def _shown(v) -> str:
+    if isinstance(v, int) and not isinstance(v, bool) and v.bit_length() > 128:
+        return shown(v)                             # "an integer of 401 digits"
     text = json.dumps(v) if isinstance(v, (int, float, str, bool, type(None))) else f"a JSON {type(v).__name__}"
     return text if len(text) <= 40 else text[:37] + "..."
 
