@@ -523,8 +523,7 @@ INPUT_BYTES = [
      [], "league.yaml:3: physics.half_cycles: parameter half_cycles must be an integer within [-2147483648, "
          "2147483647] (a C int32), got 4294967296"),
     ("a 5000-digit integer", LEAGUE.replace("seed: 7", "seed: " + "9" * 5000), [],
-     "league.yaml:1: YAML: Exceeds the limit (4300 digits) for integer string conversion: value has 5000 digits; use "
-     "sys.set_int_max_str_digits() to increase the limit"),
+     "league.yaml:1: YAML: must hold finite numbers, got an integer of 5000 digits"),
     ("a huge YAML file", LEAGUE + "#" * (1 << 20), [],
      f"league.yaml:1: YAML: {len(LEAGUE) + (1 << 20)} bytes: more than a league's YAML holds (at most 1048576)"),
     ("an 8-million-entry list", LEAGUE.replace("seed: 7", "seed: [" + "0," * 8_000_000 + "0]"), [],

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import difflib
 import os
+import re
 from pathlib import Path
 from typing import Iterable, NamedTuple
 
@@ -194,7 +195,10 @@ def parse_yaml(text: str, file: str, root: str = "", base_dir: Path | None = Non
     except RecursionError:
         raise ConfigError(Loc(file, 1), "YAML", "nested too deeply") from None
     except ValueError as e:      # e.g. an integer beyond Python's 4300-digit limit for converting text
-        raise ConfigError(Loc(file, 1), "YAML", " ".join(str(e).split())) from None
+        digits = re.search(r"integer string conversion: value has (\d+) digits", str(e))
+        what = (f"must hold finite numbers, got an integer of {digits.group(1)} digits" if digits
+                else " ".join(str(e).split()))
+        raise ConfigError(Loc(file, 1), "YAML", what) from None
     finally:
         if loader is not None:
             loader.dispose()
