@@ -143,8 +143,8 @@ def _main(argv=None) -> int:
         print(f"{PROG}: {e}; finish the league with: {again()}", file=sys.stderr)
         return 1
     except FolderFault as e:
-        text = str(e)
-        print(f"{PROG}: {text}{again() if text.endswith('finish the league with: ') else ''}", file=sys.stderr)
+        fix = f"; fix that and finish the league with: {again()}" if e.resumable else ""
+        print(f"{PROG}: {e}{fix}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print(f"\n{PROG}: interrupted; finish the league with: {again()}", file=sys.stderr)

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import json
 import os
+import shlex
 import tempfile
 from pathlib import Path
 
@@ -226,7 +227,6 @@ def resume_command(manifest: dict, out: str | os.PathLike) -> str:
     --jobs, ...), its --out replaced by `out` and --resume added; a command that cannot resume (--dry-run)
     or a league started from Python (no command line) falls back to the manifest's league file. Every hint
     to resume (tpot-tournament itself after Ctrl-C, load_results, the plots, the report) is this one."""
-    import shlex
     try:
         words = shlex.split(manifest["command"]) if isinstance(manifest.get("command"), str) else []
     except ValueError:

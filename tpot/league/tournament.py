@@ -63,7 +63,12 @@ class LeagueError(Exception):
 
 class FolderFault(RuntimeError):
     """The results folder could not be written (a full disk, an I/O error, a folder that cannot be made):
-    one line naming the file. What was written is whole; --resume finishes the league once it is fixed."""
+    one line naming the file. What was written is whole; --resume finishes the league once it is fixed,
+    when it had started (`resumable`: its manifest was written)."""
+
+    def __init__(self, message: str, resumable: bool = False):
+        super().__init__(message)
+        self.resumable = resumable
 
 
 class RunFailed(RuntimeError):
@@ -292,10 +297,9 @@ def _check_fresh(out: Path) -> None:
                           f"another --out")
 
 
-def _fault(e: OSError, out: Path) -> str:
+def _fault(e: OSError, out: Path) -> FolderFault:
     where = e.filename if e.filename is not None else out
-    started = (out / MANIFEST_FILE).is_file()
-    return f"{where}: {e.strerror or e}" + ("; fix that and finish the league with: " if started else "")
+    return FolderFault(f"{where}: {e.strerror or e}", resumable=(out / MANIFEST_FILE).is_file())
 
 
 def play_league(league: League, out: str | Path, *, executor: str = "serial", jobs: int = 1, resume: bool = False,
@@ -317,14 +321,14 @@ def play_league(league: League, out: str | Path, *, executor: str = "serial", jo
     except FolderBusy as e:
         raise LeagueError(str(e)) from None
     except OSError as e:
-        raise FolderFault(_fault(e, out)) from None
+        raise _fault(e, out) from None
     try:
         if not resume:
             _check_fresh(out)        # under the lock: two fresh starts at once cannot both pass
         return _play_locked(league, out, executor=executor, jobs=jobs, resume=resume, address=address, argv=argv,
                             progress=progress, log=log, report=report)
     except OSError as e:
-        raise FolderFault(_fault(e, out)) from None
+        raise _fault(e, out) from None
     finally:
         lock.release()
 
