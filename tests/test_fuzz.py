@@ -235,6 +235,24 @@ def test_a_damaged_results_folder(finished, tmp_path_factory, data):
         assert len(load_results(folder)) == 3
 
 
+def test_a_journal_line_whose_phase_is_a_list(finished, tmp_path):
+    """What the fuzz command once found (a TypeError traceback: a list looked up in a dict): one line."""
+    shutil.copy(finished / "league.yaml", tmp_path / "league.yaml")
+    shutil.copytree(finished / "done", tmp_path / "done")
+    journal = tmp_path / "done" / "results.jsonl"
+    lines = journal.read_text().splitlines(keepends=True)
+    rec = json.loads(lines[0])
+    rec["phase"] = []
+    journal.write_text(json.dumps(rec) + "\n" + "".join(lines[1:]))
+    message = "done/results.jsonl:1: phase: must be one of training, evaluation, got a JSON list"
+    with chdir(tmp_path):
+        with pytest.raises(ResultsError) as e:
+            load_results("done")
+        assert str(e.value) == message
+        assert run_cli("league.yaml", "--out", "done", "--resume", "--no-progress") == \
+            (2, "", f"tpot-tournament: {message}; cannot resume\n")
+
+
 # ---- frozen tables -------------------------------------------------------------------------------
 
 def _table() -> dict:

@@ -75,7 +75,7 @@ def check_record(rec, where: str) -> None:
             raise ResultsError(f"{where}: {k}: must be a whole number at least 0, got {_shown(rec[k])}")
     if not _is_int(rec["seed"], 0, 2 ** 32 - 1):
         raise ResultsError(f"{where}: seed: must be a 32-bit seed, got {_shown(rec['seed'])}")
-    if rec["phase"] not in PHASE_ORDER:
+    if not isinstance(rec["phase"], str) or rec["phase"] not in PHASE_ORDER:     # a list is not even hashable
         raise ResultsError(f"{where}: phase: must be one of {', '.join(PHASE_ORDER)}, got {_shown(rec['phase'])}")
     for k in ("home", "away"):
         if not isinstance(rec[k], str) or not rec[k]:
