@@ -1,4 +1,5 @@
-"""Fuzzing what users hand in (hypothesis, part of the default run, 22 to 33 s in all here): random bytes of the
+"""Fuzzing what users hand in (hypothesis, part of the default run, 22 to 33 s in all here, with the same
+examples on every run: tests/conftest.py; `bash tools/bootstrap.sh fuzz` draws fresh ones): random bytes of the
 shipped YAML files, damaged results folders (journal, manifest, checkpoints) resumed and read, frozen
 tables, replays and pass models. Each case ends in exit 0, or exit 2 with one line on stderr and
 nothing written (or, for a resume that replays a game the damage changed, exit 1 with one line) —
@@ -161,8 +162,11 @@ def test_random_bytes_in_the_shipped_yaml(shipped_copy, data):
     name = data.draw(st.sampled_from(SHIPPED))
     target = shipped_copy / name
     original = target.read_bytes()
-    target.write_bytes(data.draw(byte_edits(original)))
+    edited = data.draw(byte_edits(original))
+    # every draw before the write: a draw that ends the example (Hypothesis stops one that draws too much)
+    # between the write and the finally would leave the shared copy edited for the next examples
     league = name if name in LEAGUES else data.draw(st.sampled_from(LEAGUES))
+    target.write_bytes(edited)
     try:
         rc, out, err = run_cli(shipped_copy / league, "--dry-run")
     finally:
@@ -231,6 +235,24 @@ def test_a_damaged_results_folder(finished, tmp_path_factory, data):
         assert len(load_results(folder)) == 3
 
 
+def test_a_journal_line_whose_phase_is_a_list(finished, tmp_path):
+    """What the fuzz command once found (a TypeError traceback: a list looked up in a dict): one line."""
+    shutil.copy(finished / "league.yaml", tmp_path / "league.yaml")
+    shutil.copytree(finished / "done", tmp_path / "done")
+    journal = tmp_path / "done" / "results.jsonl"
+    lines = journal.read_text().splitlines(keepends=True)
+    rec = json.loads(lines[0])
+    rec["phase"] = []
+    journal.write_text(json.dumps(rec) + "\n" + "".join(lines[1:]))
+    message = "done/results.jsonl:1: phase: must be one of training, evaluation, got a JSON list"
+    with chdir(tmp_path):
+        with pytest.raises(ResultsError) as e:
+            load_results("done")
+        assert str(e.value) == message
+        assert run_cli("league.yaml", "--out", "done", "--resume", "--no-progress") == \
+            (2, "", f"tpot-tournament: {message}; cannot resume\n")
+
+
 # ---- frozen tables -------------------------------------------------------------------------------
 
 def _table() -> dict:
@@ -257,6 +279,20 @@ def test_a_damaged_frozen_table(tmp_path_factory, data):
     no_traceback(rc, err)
     if rc == 2:
         assert not (work / "o").exists()
+
+
+@pytest.mark.parametrize("key", ["alpha", "q_init"])
+def test_a_frozen_table_with_a_401_digit_number(tmp_path, key):
+    """What a fuzz run once found (an OverflowError traceback from math.isfinite): one line, exit 2."""
+    (tmp_path / "league.yaml").write_text(FROZEN)
+    doc = _table()
+    doc["config"][key] = 10 ** 400
+    (tmp_path / "t.json").write_text(_dumps(doc))
+    with chdir(tmp_path):
+        rc, out, err = run_cli("league.yaml", "--out", "o", "--no-progress")
+    assert (rc, err) == (2, f"league.yaml:3: teams.old.table: t.json: not a table its team can play: config.{key} "
+                            "must be a finite number, got an integer of 401 digits\n")
+    assert not (tmp_path / "o").exists()
 
 
 # ---- replays -------------------------------------------------------------------------------------

@@ -91,6 +91,31 @@ def finished(tmp_path_factory):
     return base / "done"
 
 
+# ---- Ctrl-C at any moment ------------------------------------------------------------------------
+
+INTERRUPTED = re.compile(rf"\n{PROG}: interrupted(; finish the league with: {PROG} league.yaml --no-progress "
+                         rf"--jobs 2 --out o --resume)?\n")
+
+
+@pytest.mark.parametrize("delay_s", [0.1, 0.2, 0.3, 0.45, 0.7, 1.0])
+def test_ctrl_c_at_any_moment_ends_in_the_one_interrupt_line(here, delay_s):
+    """Ctrl-C (SIGINT to the process group, as a terminal sends it) while Python loads the package, while the
+    league is validated, as its workers start and while they play: exit 130 and one line, no traceback and
+    no "Exception ignored" (the workers ignore it; the main process stops them)."""
+    (here / "league.yaml").write_text(LEAGUE.replace("game_cycles: 200", "game_cycles: 3000")
+                                      .replace("feature: none}", "feature: none, schedule: [[0, 1.0], [3, 0.1]]}")
+                                      .replace("training: {games: 3}", "training: {games: 1000}")
+                                      .replace("pairs: [[learner, random]]", "pairs: [[learner, random], [random, learner]]"))
+    env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    proc = subprocess.Popen([sys.executable, "-c", "import sys; from tpot.entry import tournament; sys.exit(tournament())",
+                             "league.yaml", "--no-progress", "--jobs", "2", "--out", "o"], cwd=here, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    time.sleep(delay_s)
+    os.killpg(proc.pid, signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130 and INTERRUPTED.fullmatch(err), err
+
+
 # ---- one writer per folder -----------------------------------------------------------------------
 
 HOLDER = re.compile(r"pid (\d+) on [^,]+, since \S+")
@@ -488,10 +513,17 @@ INPUT_BYTES = [
      [], "league.yaml:6: teams.random.targets[0]: must be an [x, y] point in metres, got [an integer of 401 digits, "
          "0]"),
     ("a 400-digit physics value", LEAGUE.replace("seed: 7", "seed: 7\nphysics: {half_cycles: 1" + "0" * 400 + "}"),
-     [], "league.yaml:3: physics.half_cycles: int too large to convert to float"),
+     [], "league.yaml:3: physics.half_cycles: parameter half_cycles must be a finite number, got an integer of 401 "
+         "digits"),
+    ("a 400-digit physics value in --set", LEAGUE, ["--set", "physics.ball_decay=1" + "0" * 400],
+     "--set:1: physics.ball_decay: parameter ball_decay must be a finite number, got an integer of 401 digits"),
+    ("a 400-digit alpha in --set", LEAGUE, ["--set", "teams.learner.alpha=1" + "0" * 400],
+     "--set:1: teams.learner.alpha: must be a finite number, got an integer of 401 digits"),
+    ("an int32 physics value out of its C type", LEAGUE.replace("seed: 7", "seed: 7\nphysics: {half_cycles: 4294967296}"),
+     [], "league.yaml:3: physics.half_cycles: parameter half_cycles must be an integer within [-2147483648, "
+         "2147483647] (a C int32), got 4294967296"),
     ("a 5000-digit integer", LEAGUE.replace("seed: 7", "seed: " + "9" * 5000), [],
-     "league.yaml:1: YAML: Exceeds the limit (4300 digits) for integer string conversion: value has 5000 digits; use "
-     "sys.set_int_max_str_digits() to increase the limit"),
+     "league.yaml:1: YAML: must hold finite numbers, got an integer of 5000 digits"),
     ("a huge YAML file", LEAGUE + "#" * (1 << 20), [],
      f"league.yaml:1: YAML: {len(LEAGUE) + (1 << 20)} bytes: more than a league's YAML holds (at most 1048576)"),
     ("an 8-million-entry list", LEAGUE.replace("seed: 7", "seed: [" + "0," * 8_000_000 + "0]"), [],
@@ -540,8 +572,8 @@ def test_a_full_disk_exits_1_naming_the_file_and_resume_finishes(here, finished)
     proc = subprocess.run([sys.executable, "-m", "tpot.league.cli", "league.yaml", "--out", "full", "--no-progress"],
                           cwd=here, env=env, capture_output=True, text=True, preexec_fn=small_files, timeout=120)
     assert proc.returncode == 1 and proc.stdout == ""
-    assert re.fullmatch(rf"{PROG}: full/\S+: File too large; fix that and finish the league with --resume\n",
-                        proc.stderr), proc.stderr
+    assert re.fullmatch(rf"{PROG}: warning: [^\n]+\n{PROG}: full/\S+: File too large; fix that and finish the league with: "
+                        rf"{PROG} league.yaml --no-progress --out full --resume\n", proc.stderr), proc.stderr
     rc, out, err = run_cli("league.yaml", "--out", "full", "--no-progress", "--resume")
     assert rc == 0 and (err == "" or err.startswith("resume: full/results.jsonl ended in a half-written line"))
     assert load_results(here / "full") == load_results(finished)

@@ -16,6 +16,7 @@ thread other than its owner's, and Python integers are range-checked before they
 
 from __future__ import annotations
 
+import _thread
 import ctypes
 import importlib.resources
 import operator
@@ -27,7 +28,31 @@ from ctypes import POINTER, c_char_p, c_double, c_float, c_int16, c_int32, c_int
 from pathlib import Path
 from typing import Iterator, NamedTuple
 
-import numpy as np
+
+def _checkout_python() -> Path | None:
+    """The interpreter of the checkout's virtual environment (.venv, as tools/bootstrap.sh makes it) when it
+    has the package installed and this interpreter is another one (a tool run with the system's python)."""
+    venv = Path(__file__).resolve().parents[1] / ".venv"
+    python = venv / "bin" / "python"
+    if not python.exists() or Path(sys.prefix).resolve() == venv.resolve():
+        return None
+    return python if any(venv.glob("lib/python*/site-packages/tpot/libtpot_core.so")) else None
+
+
+def _use_the_checkout_python() -> str:
+    python = _checkout_python()
+    return "" if python is None else (
+        f"This interpreter ({sys.executable}) lacks the package; the checkout's virtual environment has it: run "
+        f"{python} instead of python (or `source .venv/bin/activate` first).")
+
+
+try:
+    import numpy as np
+except ImportError as _e:
+    raise ImportError(f"tpot: {_e}. " + (_use_the_checkout_python() or "Install the package with `pip install .` "
+                                         "from the checkout (see README.md).")) from None
+
+from .numbers import NumberError, number, shown
 
 ABI_VERSION = 7          # the tpot.h this binding is written for (TP_ABI_VERSION)
 LIB_NAME = "libtpot_core.so"
@@ -75,17 +100,20 @@ def _candidates() -> Iterator[Path]:
 
 
 def _load() -> ctypes.CDLL:
-    tried = []
+    tried: list[str] = []
     for path in _candidates():
-        tried.append(str(path))
+        if str(path) not in tried:
+            tried.append(str(path))
         if path.is_file():
             try:
                 return ctypes.CDLL(str(path))
             except OSError as err:
                 raise ImportError(f"tpot: cannot load the core library {path}: {err}. It needs Box2D 2.4 "
                                   "(apt-get install libbox2d-dev).") from err
-    raise ImportError("tpot: the core library libtpot_core.so was not found (looked in: " + ", ".join(tried) +
-                      "). Install the package with `pip install .` from the checkout (see README.md), or build "
+    found = "tpot: the core library libtpot_core.so was not found (looked in: " + ", ".join(tried) + "). "
+    if _checkout_python():
+        raise ImportError(found + _use_the_checkout_python())
+    raise ImportError(found + "Install the package with `pip install .` from the checkout (see README.md), or build "
                       "it with `cmake -S . -B build && cmake --build build`, or point TPOT_CORE_LIB at it.")
 
 
@@ -494,18 +522,23 @@ def check_int(value, name: str, lo: int = INT32_MIN, hi: int = INT32_MAX) -> int
     try:
         v = operator.index(value)
     except TypeError:
-        raise ValueError(f"{name} must be an integer, got {value!r}") from None
-    if not lo <= v <= hi:
-        raise ValueError(f"{name} must be within [{lo}, {hi}], got {v}")
-    return v
+        raise ValueError(f"{name} must be an integer, got {shown(value)}") from None
+    try:
+        return number(v, integer=True, lo=lo, hi=hi)
+    except NumberError as e:
+        raise ValueError(f"{name} {e}") from None
 
 
 def check_float(value, name: str) -> float:
-    """`value` as a Python float, else ValueError naming `name` (the core checks finiteness and ranges)."""
-    try:
+    """`value` as a Python float, else ValueError naming `name`: a number that a float holds (an integer of
+    400 digits is refused here, ctypes would raise OverflowError). NaN, infinities and ranges are the core's
+    to check, which answers with its own status and message."""
+    if isinstance(value, (float, np.floating)):
         return float(value)
-    except (TypeError, ValueError, OverflowError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    try:
+        return float(number(value))
+    except NumberError as e:
+        raise ValueError(f"{name} {e}") from None
 
 
 def int32_array(values, name: str, buf: np.ndarray, n: int) -> None:
@@ -571,10 +604,15 @@ class MatchHandle:
         self._buffers = {}    # (queue, capacity) -> (buffer, its address, a memoryview of its bytes)
 
     def __del__(self):
-        ptr = getattr(self, "ptr", None)
-        if ptr:
-            lib.tp_match_destroy(ptr)
-            self.ptr = None
+        try:
+            ptr = getattr(self, "ptr", None)
+            if ptr:
+                self.ptr = None
+                lib.tp_match_destroy(ptr)
+        except KeyboardInterrupt:
+            # what a __del__ raises, Python drops with an "Exception ignored" message: a Ctrl-C that lands
+            # here goes on to the main thread instead, to be raised where the program can answer it
+            _thread.interrupt_main()
 
     def _foreign(self):
         raise CoreError("TP_ERR_STATE", f"this match belongs to thread {self.owner} and was called from thread "

@@ -35,8 +35,11 @@ from __future__ import annotations
 
 import json
 import os
+import shlex
 import tempfile
 from pathlib import Path
+
+from ..numbers import is_number, shown
 
 RESULTS_FILE = "results.jsonl"
 MANIFEST_FILE = "manifest.json"
@@ -61,7 +64,7 @@ MAX_INDEX = 2 ** 63 - 1        # counts and indices: a league seed is the larges
 
 
 def _is_int(v, lo: int = 0, hi: int = MAX_INDEX) -> bool:
-    return isinstance(v, int) and not isinstance(v, bool) and lo <= v <= hi
+    return isinstance(v, int) and is_number(v, integer=True, lo=lo, hi=hi)      # JSON integers: 3.0 is not one
 
 
 def check_record(rec, where: str) -> None:
@@ -79,7 +82,7 @@ def check_record(rec, where: str) -> None:
             raise ResultsError(f"{where}: {k}: must be a whole number at least 0, got {_shown(rec[k])}")
     if not _is_int(rec["seed"], 0, 2 ** 32 - 1):
         raise ResultsError(f"{where}: seed: must be a 32-bit seed, got {_shown(rec['seed'])}")
-    if rec["phase"] not in PHASE_ORDER:
+    if not isinstance(rec["phase"], str) or rec["phase"] not in PHASE_ORDER:     # a list is not even hashable
         raise ResultsError(f"{where}: phase: must be one of {', '.join(PHASE_ORDER)}, got {_shown(rec['phase'])}")
     for k in ("home", "away"):
         if not isinstance(rec[k], str) or not rec[k]:
@@ -98,6 +101,8 @@ def check_record(rec, where: str) -> None:
 
 
 def _shown(v) -> str:
+    if isinstance(v, int) and not isinstance(v, bool) and v.bit_length() > 128:
+        return shown(v)                             # "an integer of 401 digits"
     text = json.dumps(v) if isinstance(v, (int, float, str, bool, type(None))) else f"a JSON {type(v).__name__}"
     return text if len(text) <= 40 else text[:37] + "..."
 
@@ -231,6 +236,33 @@ def check_manifest(manifest: dict, path) -> None:
         raise ResultsError(f"{path}: sessions: must be a list of objects")
 
 
+def resume_command(manifest: dict, out: str | os.PathLike) -> str:
+    """The command that finishes the league in `out`: the manifest's command (its league file, --set, --seed,
+    --jobs, ...), its --out replaced by `out` and --resume added; a command that cannot resume (--dry-run)
+    or a league started from Python (no command line) falls back to the manifest's league file. Every hint
+    to resume (tpot-tournament itself after Ctrl-C, load_results, the plots, the report) is this one."""
+    try:
+        words = shlex.split(manifest["command"]) if isinstance(manifest.get("command"), str) else []
+    except ValueError:
+        words = []
+    kept, positional, i = [], False, 1
+    while i < len(words):
+        w = words[i]
+        takes_value = w in _VALUE_OPTIONS
+        dropped = w in ("--out", "-o", "--resume", "--dry-run") or w.startswith("--out=") or w.startswith("-o")
+        if not dropped:
+            kept += words[i:i + 1 + takes_value]
+            positional = positional or not w.startswith("-")
+        i += 1 + takes_value
+    if not positional:                             # a league played from Python: the manifest's league file
+        league_file = manifest.get("league_file") if isinstance(manifest.get("league_file"), str) else "LEAGUE.yaml"
+        kept.insert(0, league_file)
+    return shlex.join(["tpot-tournament", *kept, "--out", str(out), "--resume"])
+
+
+_VALUE_OPTIONS = {"--out", "-o", "--jobs", "-j", "--executor", "--address", "--set", "--seed"}   # tpot.league.cli
+
+
 def load_results(out_dir: str | os.PathLike, allow_partial: bool = False) -> list[dict]:
     """Every game of a league's results folder as a dict (schema above), sorted by (run, phase, game).
 
@@ -243,8 +275,7 @@ def load_results(out_dir: str | os.PathLike, allow_partial: bool = False) -> lis
     if not path.is_file():
         raise ResultsError(f"{out}: no {RESULTS_FILE}")
     records, tail, _ = read_journal(path)
-    league_file = manifest.get("league_file") if isinstance(manifest.get("league_file"), str) else "LEAGUE.yaml"
-    resume = f"finish it with: tpot-tournament {league_file} --out {out} --resume"
+    resume = f"finish it with: {resume_command(manifest, out)}"
     if tail and not allow_partial:
         raise ResultsError(f"{path}: ends in a half-written line: the league was interrupted ({resume})")
     check_schedule(records, path, manifest["runs"], manifest["phases"])
