@@ -140,15 +140,7 @@ bool Match::run(int max_cycles, tp_run_info *info) {
 
 bool Match::decide(int n, const int32_t *actions, const int32_t *features) {
     server.clock.start();
-    if (n != players.n_pending) return fail("%d decisions are pending, but %d answers were given", players.n_pending, n);
-    if (n == 0) return true;
-    if (!actions) return fail("actions is null");
-    for (int k = 0; k < n; ++k) {
-        const tp_decision &d = players.decisions[k];
-        if (actions[k] < 0 || actions[k] >= d.n_targets)
-            return fail("decision %d (player %d): action %d outside 0..%d", k, d.player, actions[k], d.n_targets - 1);
-    }
-    players.decide(n, actions, features);
+    if (!players.answer(n, actions, features, err, sizeof err)) return false;
     server.clock.lap(TP_PHASE_OTHER);
     return true;
 }

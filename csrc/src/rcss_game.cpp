@@ -476,16 +476,7 @@ bool RcssGame::run(int max_cycles, tp_run_info *info) {
 }
 
 bool RcssGame::decide(int n, const int32_t *actions, const int32_t *features) {
-    if (n != players.n_pending) return fail("%d decisions are pending, but %d answers were given", players.n_pending, n);
-    if (n == 0) return true;
-    if (!actions) return fail("actions is null");
-    for (int k = 0; k < n; ++k) {
-        const tp_decision &d = players.decisions[k];
-        if (actions[k] < 0 || actions[k] >= d.n_targets)
-            return fail("decision %d (player %d): action %d outside 0..%d", k, d.player, actions[k], d.n_targets - 1);
-    }
-    players.decide(n, actions, features);
-    return true;
+    return players.answer(n, actions, features, err, sizeof err);
 }
 
 bool RcssGame::pass_attrs(int k, float *out, int capacity) {
@@ -504,26 +495,7 @@ bool RcssGame::pass_attrs(int k, float *out, int capacity) {
 
 // A team's pass-evaluation tree (e = dt), checked as tp_match_set_pass_model checks it.
 bool RcssGame::set_pass_model(int t, const tp_pass_model_node *nodes, int n) {
-    if (t < 0 || t > 1) return fail("team %d outside 0..1", t);
-    if (n < 0) return fail("n_nodes %d is negative", n);
-    if (n > 0 && !nodes) return fail("nodes is null");
-    for (int k = 0; k < n; ++k) {
-        const tp_pass_model_node &q = nodes[k];
-        if (q.left < 0) {
-            if (q.left != -1 || q.right != -1)
-                return fail("node %d: a leaf must have left = right = -1 (got %d, %d)", k, q.left, q.right);
-            if (!finite(q.p_success) || q.p_success < 0 || q.p_success > 1)
-                return fail("node %d: p_success %g outside [0, 1]", k, double(q.p_success));
-        } else {
-            if (q.feature < 0 || q.feature >= TP_NUM_PASS_ATTRS)
-                return fail("node %d: feature %d outside 0..%d", k, q.feature, TP_NUM_PASS_ATTRS - 1);
-            if (q.left <= k || q.left >= n || q.right <= k || q.right >= n)
-                return fail("node %d: children %d, %d must lie in %d..%d", k, q.left, q.right, k + 1, n - 1);
-            if (!finite(q.threshold)) return fail("node %d: threshold is not finite", k);
-        }
-    }
-    players.team[t].pass_model.assign(nodes, nodes + n);
-    return true;
+    return players.set_pass_model(t, nodes, n, err, sizeof err);
 }
 
 }  // namespace tp

@@ -567,6 +567,30 @@ void Players::pass_attributes_all(int i, const Vec2 *targets, int n, float *out)
     }
 }
 
+bool Players::set_pass_model(int t, const tp_pass_model_node *nodes, int n, char *err, size_t err_len) {
+    auto fail = [&](auto... a) { fmt(err, err_len, a...); return false; };
+    if (t < 0 || t > 1) return fail("team %d outside 0..1", t);
+    if (n < 0) return fail("n_nodes %d is negative", n);
+    if (n > 0 && !nodes) return fail("nodes is null");
+    for (int k = 0; k < n; ++k) {
+        const tp_pass_model_node &q = nodes[k];
+        if (q.left < 0) {
+            if (q.left != -1 || q.right != -1)
+                return fail("node %d: a leaf must have left = right = -1 (got %d, %d)", k, q.left, q.right);
+            if (!finite(q.p_success) || q.p_success < 0 || q.p_success > 1)
+                return fail("node %d: p_success %g outside [0, 1]", k, double(q.p_success));
+        } else {
+            if (q.feature < 0 || q.feature >= TP_NUM_PASS_ATTRS)
+                return fail("node %d: feature %d outside 0..%d", k, q.feature, TP_NUM_PASS_ATTRS - 1);
+            if (q.left <= k || q.left >= n || q.right <= k || q.right >= n)
+                return fail("node %d: children %d, %d must lie in %d..%d", k, q.left, q.right, k + 1, n - 1);
+            if (!finite(q.threshold)) return fail("node %d: threshold is not finite", k);
+        }
+    }
+    team[t].pass_model.assign(nodes, nodes + n);
+    return true;
+}
+
 float Players::pass_model_eval(int t, const float *attrs) const {
     const std::vector<tp_pass_model_node> &nodes = team[t].pass_model;
     int k = 0;

@@ -211,6 +211,10 @@ struct Players {
     // ---- thinking (think.cpp) ----
     bool think(tp_command *cmd);        // cmd[TP_NUM_PLAYERS]; false: decisions are pending
     void decide(int n, const int32_t *actions, const int32_t *features);
+    // The caller's answers to the n pending decisions, checked, then decide(); false with a message in err.
+    bool answer(int n, const int32_t *actions, const int32_t *features, char *err, size_t err_len);
+    // Team t's pass-evaluation tree, checked (tp_match_set_pass_model); false with a message in err.
+    bool set_pass_model(int t, const tp_pass_model_node *nodes, int n, char *err, size_t err_len);
     KickPlan order_kick(int i, Vec2 target_team);   // the trainer's drill: kick toward target as in a game
 
     // ---- outcome records (outcomes.cpp) ----

@@ -327,6 +327,20 @@ bool Players::think(tp_command *cmd) {
     return n_pending == 0;
 }
 
+bool Players::answer(int n, const int32_t *actions, const int32_t *features, char *err, size_t err_len) {
+    auto fail = [&](auto... a) { fmt(err, err_len, a...); return false; };
+    if (n != n_pending) return fail("%d decisions are pending, but %d answers were given", n_pending, n);
+    if (n == 0) return true;
+    if (!actions) return fail("actions is null");
+    for (int k = 0; k < n; ++k) {
+        const tp_decision &d = decisions[k];
+        if (actions[k] < 0 || actions[k] >= d.n_targets)
+            return fail("decision %d (player %d): action %d outside 0..%d", k, d.player, actions[k], d.n_targets - 1);
+    }
+    decide(n, actions, features);
+    return true;
+}
+
 void Players::decide(int n, const int32_t *actions, const int32_t *features) {
     for (int k = 0; k < n; ++k) {
         Brain &b = brain[decisions[k].player];
