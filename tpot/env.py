@@ -61,7 +61,7 @@ from . import _core
 from .baselines import forward_choice
 from .match import Match, Team
 from .reward import RewardConfig
-from .teams import SCRIPTED_KINDS, ScriptedSpec, spec_team
+from .teams import SCRIPTED_KINDS, ScriptedSpec
 
 __all__ = ["parallel_env", "gym_env", "SoccerParallelEnv", "SoccerGymEnv", "observation_layout", "SIDES"]
 
@@ -105,14 +105,16 @@ def observation_layout(n_targets: int = 8) -> list[tuple[str, slice, float, floa
     return out
 
 
-def _scripted_team(opponent) -> Team:
+def _scripted_spec(opponent) -> ScriptedSpec:
+    """The opponent as a league would play it: a kind name is that kind's shipped defaults (the switching
+    team choosing its receivers with the shipped pass model)."""
     if isinstance(opponent, ScriptedSpec):
-        return spec_team(opponent)
+        return opponent
     if isinstance(opponent, str):
         if opponent not in SCRIPTED_KINDS:
             raise ValueError(f"opponent must be None or a scripted kind ({', '.join(SCRIPTED_KINDS)}), got "
                              f"{opponent!r}")
-        return Team(opponent)
+        return ScriptedSpec(opponent, kind=opponent)
     raise TypeError(f"opponent must be None, a scripted kind name or a ScriptedSpec, got {type(opponent).__name__}")
 
 
@@ -141,7 +143,8 @@ class SoccerParallelEnv(ParallelEnv):
         self.render_mode = None
         self.preset = preset
         self.params = dict(params or {})
-        self._opponent_team = None if opponent is None else _scripted_team(opponent)
+        self._opponent = None if opponent is None else _scripted_spec(opponent).runtime()
+        self._opponent_team = None if opponent is None else self._opponent.team()
         self.controlled_teams = (0, 1) if opponent is None else (SIDES.index(side),)
         self.reward_config = reward or RewardConfig()
         self._team = Team("external", formation=formation, targets=targets, goalie=goalie, view=view,
@@ -202,6 +205,8 @@ class SoccerParallelEnv(ParallelEnv):
         if self._pass_model is not None:
             for t in self.controlled_teams:
                 m.set_pass_model(t, self._pass_model)
+        if self._opponent is not None:
+            self._opponent.begin_game(m, 1 - self.controlled_teams[0], 0.0, seed)   # its pass model, if it uses one
         return m
 
     def reset(self, seed: int | None = None, options: dict | None = None):
