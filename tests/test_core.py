@@ -75,6 +75,11 @@ def test_bad_match_def_is_refused_by_the_core():
     with pytest.raises(CoreError, match=r"team 1: shoot_range -1 outside \[0, 150\] m"):
         _core.MatchHandle(d)
     d = _core.new_match_def()
+    assert d.team[0].pass_choice == 0
+    d.team[1].pass_choice = 2
+    with pytest.raises(CoreError, match=r"team 1: pass_choice 2 must be 0 \(clear line\) or 1 \(pass model\)"):
+        _core.MatchHandle(d)
+    d = _core.new_match_def()
     d.team[0].heur_threshold = 1.5
     with pytest.raises(CoreError, match=r"team 0: heur_threshold 1.5 outside \[0, 1\]"):
         _core.MatchHandle(d)
