@@ -99,6 +99,25 @@ def test_a_killed_server_fails_the_game_in_one_line(tmp_path):
         os.kill(pid, 0)
 
 
+def test_a_hanging_server_fails_the_game_in_one_line(tmp_path):
+    # The server stops (SIGSTOP) mid-game: no more (think), so the game fails at the bridge's timeout in one
+    # line, and the stopped server is killed and reaped.
+    m = RcssMatch(Team("forward"), Team("switching"), log_dir=tmp_path, name="g", timeout_s=1.5)
+    assert m.run_raw(200).reason == _core.RUN_CYCLES
+    pid = m.server.proc.pid
+    os.kill(pid, signal.SIGSTOP)
+    t0 = time.perf_counter()
+    with pytest.raises(RcssError) as e:
+        while True:
+            m.run_raw(100)
+    assert time.perf_counter() - t0 < 15.0
+    msg = str(e.value)
+    assert "\n" not in msg and re.fullmatch(r"no \(think\) from the server for 1\.5 s \(cycle \d+\): it hangs or is gone", msg), msg
+    assert m.server.proc.poll() is not None           # killed and reaped
+    with pytest.raises(ProcessLookupError):
+        os.kill(pid, 0)
+
+
 def test_a_server_that_never_starts(tmp_path, monkeypatch):
     monkeypatch.setenv("RCSSSERVER", "/bin/false")
     with pytest.raises(RcssError, match="^rcssserver did not start on a free port: no output$"):

@@ -133,9 +133,10 @@ def test_a_bad_argument_across_the_abi_gets_a_status_and_a_message(args, why):
 class FakeServer:
     """A stand-in for rcssserver that replays the transcript to the bridge's 11 clients: init replies from
     a port per client, the transcript's server_param and player_param, then each cycle a sense_body and a
-    (think) to every client, and what the clients answer. `bad`: a datagram sent to client 0 at cycle 5."""
+    (think) to every client, and what the clients answer. `bad`: a datagram sent to client 0 at cycle 5;
+    `lose_think`: client 0's (think) of cycle 5 is lost on its way (not sent, and no answer awaited)."""
 
-    def __init__(self, cycles: int, bad: bytes | None = None):
+    def __init__(self, cycles: int, bad: bytes | None = None, lose_think: bool = False):
         import socket
         import threading
         self.main = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -143,6 +144,7 @@ class FakeServer:
         self.main.settimeout(10)
         self.port = self.main.getsockname()[1]
         self.cycles, self.bad, self.answers, self.inits = cycles, bad, [], []
+        self.lose_think = lose_think
         self.thread = threading.Thread(target=self.run, daemon=True)
         self.thread.start()
 
@@ -169,9 +171,12 @@ class FakeServer:
                     s.sendto(bodies[c % len(bodies)], addr)
                     if c == 5 and k == 0 and self.bad is not None:
                         s.sendto(self.bad, addr)
-                    s.sendto(b"(think)\0", addr)
+                    if not (self.lose_think and c == 5 and k == 0):
+                        s.sendto(b"(think)\0", addr)
                 row = []
-                for s, addr in clients:
+                for k, (s, addr) in enumerate(clients):
+                    if self.lose_think and c == 5 and k == 0:
+                        continue
                     while True:
                         msg = s.recvfrom(8192)[0].rstrip(b"\0").decode()
                         if msg.endswith("(done)"):
@@ -208,3 +213,22 @@ def test_a_malformed_datagram_mid_game_fails_it_in_one_line():
     with pytest.raises(_core.CoreError, match="^player 0: a malformed see"):   # the game stays failed
         h.run(1)
     h.close()
+
+
+def test_a_lost_think_fails_the_game_in_one_line_at_the_timeout():
+    # rcssserver's (think) to one client never arrives: the bridge, which answers a cycle once all its
+    # clients were asked, waits for it no longer than its timeout and fails the game in one line (a league
+    # then stops the run, and --resume plays the game again).
+    from tpot.match import Match, Team
+    core = Match(Team("forward"), Team("idle"), params={"half_cycles": 100})
+    fake = FakeServer(cycles=20, lose_think=True)
+    h = _core.RcssHandle(core._def, "127.0.0.1", fake.port, 1, ("TPOT", "OTHER"), 1500)
+    t0 = time.perf_counter()
+    with pytest.raises(_core.CoreError) as e:
+        h.run(19)
+    assert time.perf_counter() - t0 < 4.0
+    assert str(e.value) == "no (think) from the server for 1.5 s (cycle 0): it hangs or is gone"
+    assert e.value.status == "TP_ERR_STATE"
+    assert [len(row) for row in fake.answers] == [11] * 5          # every think before the lost one answered
+    h.close()
+
