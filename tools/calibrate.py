@@ -7,11 +7,16 @@ world, none of them a comparison between TPOT-RL configurations:
   for e = DT, |W| = 1; about 7 for the others);
 - e = DT, |W| = 1, training games: the share of action options the pass tree filters out (paper 39.6 %)
   and the share of decisions with all 8 filtered out (paper 0 of 10,400);
-- Fig. 2(a): reinforcements per player per game (paper 1490 / 160 = 9.3);
 - actions per team per game (paper 10,400 / 40 = 260) and the forward share, the 3 actions toward the
-  opponent goal chosen when they pass the filter (paper 64.6 %), of e = DT, |W| = 1.
+  opponent goal chosen when they pass the filter (paper 64.6 %), of e = DT, |W| = 1;
+- and, reported but no longer aimed for (issue 29), Fig. 2(a)'s reinforcements per player per game (paper
+  1490 / 160 = 9.3).
+
+In the shipped world, or in a world of tools/worlds.py (--world), with further overrides (--set); the
+distance outside the bands (band_distance) is how issue 29 chose the main world.
 
     python tools/calibrate.py --out out/calibration --jobs 2
+    python tools/calibrate.py --out out/cal-once --world contested=at-once
     python tools/calibrate.py --server rcssserver --tables DIR [--games 20]   # the sim-to-server gap (tools/rcss_gap.py)
 
 It prints the figures beside the paper's and the ranges the calibration aims for; the last line is JSON.
