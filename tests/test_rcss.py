@@ -82,38 +82,28 @@ def test_a_server_with_other_parameters_is_refused_in_one_line(tmp_path):
                             "has ball_decay = 0.94, the preset ball_decay = 0.96")
 
 
-def test_a_killed_server_fails_the_game_in_one_line(tmp_path):
+@pytest.mark.parametrize("how, message, within_s", [
+    # killed: noticed at once when the kernel reports the port closed, or at the bridge's timeout
+    ("kill", r".*(the server is gone|it hangs or is gone).*", 3.0),
+    # stopped (SIGSTOP), a server that hangs: no more (think), so the game fails at the timeout
+    ("stop", r"no \(think\) from the server for 1\.5 s \(cycle \d+\): it hangs or is gone", 15.0),
+])
+def test_a_server_that_dies_or_hangs_fails_the_game_in_one_line(tmp_path, how, message, within_s):
     m = RcssMatch(Team("forward"), Team("switching"), log_dir=tmp_path, name="g", timeout_s=1.5)
     assert m.run_raw(200).reason == _core.RUN_CYCLES
     pid = m.server.proc.pid
-    os.killpg(pid, signal.SIGKILL)
+    if how == "kill":
+        os.killpg(pid, signal.SIGKILL)
+    else:
+        os.kill(pid, signal.SIGSTOP)
     t0 = time.perf_counter()
     with pytest.raises(RcssError) as e:
         while True:
             m.run_raw(100)
-    assert time.perf_counter() - t0 < 3.0
+    assert time.perf_counter() - t0 < within_s
     msg = str(e.value)
-    assert "\n" not in msg and re.search(r"the server is gone|it hangs or is gone", msg), msg
-    assert m.server.proc.poll() is not None           # reaped
-    with pytest.raises(ProcessLookupError):
-        os.kill(pid, 0)
-
-
-def test_a_hanging_server_fails_the_game_in_one_line(tmp_path):
-    # The server stops (SIGSTOP) mid-game: no more (think), so the game fails at the bridge's timeout in one
-    # line, and the stopped server is killed and reaped.
-    m = RcssMatch(Team("forward"), Team("switching"), log_dir=tmp_path, name="g", timeout_s=1.5)
-    assert m.run_raw(200).reason == _core.RUN_CYCLES
-    pid = m.server.proc.pid
-    os.kill(pid, signal.SIGSTOP)
-    t0 = time.perf_counter()
-    with pytest.raises(RcssError) as e:
-        while True:
-            m.run_raw(100)
-    assert time.perf_counter() - t0 < 15.0
-    msg = str(e.value)
-    assert "\n" not in msg and re.fullmatch(r"no \(think\) from the server for 1\.5 s \(cycle \d+\): it hangs or is gone", msg), msg
-    assert m.server.proc.poll() is not None           # killed and reaped
+    assert "\n" not in msg and re.fullmatch(message, msg), msg
+    assert m.server.proc.poll() is not None           # killed (a stopped one too) and reaped
     with pytest.raises(ProcessLookupError):
         os.kill(pid, 0)
 
