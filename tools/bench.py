@@ -22,10 +22,11 @@ soccer server on Box2D pays for these bodies. Its learning games (the shipped te
 tpot-heur and tpot-dt-w1 against switching.yaml, tpot.game.play_game) are broken down by the core's phase
 timers (Match.timers: physics, referee, perception, world_model, skills, decisions, records, other);
 "python" is the rest of each game's wall time: the decision loop, the learner, the match's creation in
-Python. ratio_dt is the e = DT game over the bare floor. The floors run on Box2D as it comes, its own
-profiling timers (b2Timer) running: the fixed reference the targets were set against. The core runs
-Box2D without them (tpot._core.box2d_timers; docs/core.md), so `game` also times the bare floor so
-(bare_floor_untimed_ms, ratio_*_untimed).
+Python. The floors run on Box2D as it comes, its own profiling timers (b2Timer) running, and `game`
+also times the bare floor without them (bare_floor_untimed_ms), as the core runs Box2D
+(tpot._core.box2d_timers; docs/core.md): the least a soccer server on this Box2D pays, and the floor of
+the targets (issue 30): ratio_dt_untimed, the e = DT game over it, <= 1.5; ratio_none_untimed <= 1.4.
+ratio_dt, over the timed bare floor, is issue 17's reference, kept beside them.
 """
 
 from __future__ import annotations
@@ -378,8 +379,10 @@ def bench_game(repeats: int) -> dict:
     print("    " + f"{'phase':12s}" + "".join(f"{'e = ' + e:>20s}" for e in specs))
     for k in GAME_PHASES:
         print("    " + f"{k:12s}" + "".join(f"{breakdown[e][k]:10.2f} ({per_cycle[e][k]:6.2f})" for e in specs))
-    print(f"  ratio_dt {out['ratio_dt']:.3f}  (learning game with e = DT over the bare floor; target <= 1.5); "
-          f"{out['ratio_dt_untimed']:.3f} over the bare floor without Box2D's timers")
+    print(f"  ratio_dt_untimed {out['ratio_dt_untimed']:.3f}  (the learning game with e = DT over the bare floor "
+          f"without Box2D's timers, the least a server on this Box2D pays; target <= 1.5), ratio_none_untimed "
+          f"{out['ratio_none_untimed']:.3f} (target <= 1.4); over the bare floor with them (issue 17's reference): "
+          f"ratio_dt {out['ratio_dt']:.3f}")
     return out
 
 
