@@ -457,18 +457,30 @@ def report(out_root: Path, doc_path: Path) -> None:
     for name, file, _ in LEAGUES:
         man = load_manifest(R[name])
         w(f"| {name} | `{file}` | {man.get('games_total')} |")
-    from datetime import datetime
-    mans = [load_manifest(R[name]) for name, _, _ in LEAGUES]
-    start = min(datetime.fromisoformat(m["created"]) for m in mans)
-    end = max(datetime.fromisoformat(m["finished"]) for m in mans)
-    games = sum(m.get("games_total", 0) for m in mans)
     w("")
-    w(f"These results took {(end - start).total_seconds() / 60:.0f} minutes of wall time to play ({games} games, "
-      "the leagues' manifests' first start to last finish) on this project's 2-core machine with --jobs 2, "
-      "the training of the second pass model included; the paper's own figures cost about 27 hours of "
-      "real-time soccer per run.")
+    w(wall_time_paragraph(R))
     doc_path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     print(f"wrote {doc_path}")
+
+
+def wall_time_paragraph(folders: dict) -> str:
+    """The reproduction's wall time, from the leagues' manifests (each league's creation to its finish):
+    Fig. 2 (a and b), the first two leagues to play, and every league, first start to last finish."""
+    from datetime import datetime
+
+    def span(names):
+        mans = [load_manifest(folders[n]) for n in names]
+        start = min(datetime.fromisoformat(m["created"]) for m in mans)
+        end = max(datetime.fromisoformat(m["finished"]) for m in mans)
+        return (end - start).total_seconds() / 60, sum(m.get("games_total", 0) for m in mans)
+
+    names = [name for name, _, _ in LEAGUES]
+    fig2_min, fig2_games = span(["fig2a", "fig2b"])
+    all_min, games = span(names)
+    return (f"**Wall time.** These results took {all_min:.1f} minutes to play ({games} games, the leagues' "
+            f"first start to last finish, the training of the second pass model included), Fig. 2 (a and b, "
+            f"{fig2_games} games) {fig2_min:.1f} of them, with `python tools/reproduce.py --jobs 2` on this "
+            "project's 2-core machine; the paper's own figures cost about 27 hours of real-time soccer per run.")
 
 
 ANALYSIS_FILE = ROOT / "docs" / "reproduction-analysis.md"
