@@ -8,6 +8,7 @@ import gzip
 import os
 import re
 import signal
+import socket
 import time
 
 import numpy as np
@@ -60,7 +61,10 @@ def test_the_players_know_where_they_are(tmp_path):
             taken[m.cycle] = [m.world_model(i) for i in range(22)]
     truth = shows(tmp_path / "g.rcg.gz", set(taken))
     pos, body = [], []
+    assert set(taken) - set(truth) <= {300}
     for c, wms in taken.items():
+        if c not in truth:        # the half's last cycle, which rcssserver's log has no show of (a run may stop there)
+            continue
         for i, w in enumerate(wms):
             x, y, b = truth[c][i]
             pos.append(np.hypot(w["self_pos"][0] - x, w["self_pos"][1] - y))
@@ -122,3 +126,22 @@ def test_the_server_listens_only_inside_its_own_network_namespace(tmp_path):
         assert not _udp_bound(server.port)                    # ... and not in ours
         ns = os.readlink(server.netns)
         assert ns != os.readlink("/proc/self/ns/net")
+
+
+def test_a_port_in_use_is_tried_again_with_new_ports(tmp_path, monkeypatch):
+    """Without a network namespace of its own the server binds ports on this machine: one taken between
+    the probe and the bind makes it exit, and it is started again on new ports (a cause of ours)."""
+    monkeypatch.setenv("TPOT_RCSS_NETNS", "0")
+    import tpot.rcss as rcss
+    holder = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    holder.bind(("0.0.0.0", 0))
+    taken = holder.getsockname()[1]
+    probes, free = [], rcss._free_udp_ports
+    monkeypatch.setattr(rcss, "_free_udp_ports", lambda n: probes.append(n) or ([taken] + free(n - 1) if len(probes) == 1
+                                                                               else free(n)))
+    try:
+        with RcssServer(make_params("rcss-1998"), tmp_path, "g") as server:
+            assert not server.isolated and len(probes) == 2 and server.port != taken
+            assert _udp_bound(server.port, owner=server.proc.pid)
+    finally:
+        holder.close()

@@ -26,7 +26,7 @@ from tpot import passmodel
 from tpot.league import load_results
 from tpot.league.fields import to_plain
 from tpot.league.lock import FolderLock
-from tpot.league.results import RESULTS_FILE, ResultsError, load_manifest
+from tpot.league.results import RESULTS_FILE, ResultsError, load_failures, load_manifest
 from tpot.replay import Replay, ReplayError
 from tpot.teams import TPOTSpec
 
@@ -578,6 +578,81 @@ def test_a_full_disk_exits_1_naming_the_file_and_resume_finishes(here, finished)
     assert rc == 0 and (err == "" or err.startswith("resume: full/results.jsonl ended in a half-written line"))
     assert load_results(here / "full") == load_results(finished)
     assert load_manifest(here / "full")["status"] == "complete"
+
+
+# ---- games that fail on rcssserver: a line each, the other runs play on, --resume plays them again --
+
+FAILING = """\
+name: failing
+seed: 7
+game_cycles: 200
+server: rcssserver
+teams:
+  forward: {kind: forward}
+  random: {kind: random}
+  switching: {kind: switching}
+phases:
+  evaluation: {games: 2}
+pairings:
+  pairs: [[forward, switching], [random, switching]]
+"""
+
+
+def test_games_that_fail_on_rcssserver_are_lines_of_the_journal_that_readers_skip(here, monkeypatch):
+    """A stand-in rcssserver that exits at once fails every game: each start is tried 3 times with new ports
+    (tpot.rcss.RcssServer) and each game once more (its cause may be ours), then it is a failed line. The
+    real server's tests are tests/test_rcss_league.py's."""
+    server = here / "rcssserver"
+    server.write_text(f"#!/bin/sh\necho started >> {here / 'starts'}\nexit 1\n")
+    server.chmod(0o755)
+    monkeypatch.setenv("RCSSSERVER", str(server))
+    (here / "failing.yaml").write_text(FAILING)
+    reason = "rcssserver did not start on a free port: no output"
+    again = f"{PROG} failing.yaml --no-progress --out f --resume"
+    rc, out, err = run_cli("failing.yaml", "--out", "f", "--no-progress")
+    assert (rc, out) == (1, "")
+    assert err == (f"{PROG}: 2 games failed (r000 evaluation game 0: {reason}; r001 evaluation game 0: {reason}) and "
+                   f"their runs stopped there; 0 of 4 games are recorded in f/results.jsonl; finish the league with: "
+                   f"{again}\n")
+    lines = sorted((json.loads(x) for x in (here / "f" / RESULTS_FILE).read_text().splitlines()),
+                   key=lambda x: x["run"])                 # two jobs: in either order
+    assert [(x["run"], x["phase"], x["game"], x["failed"]) for x in lines] == [(0, "evaluation", 0, reason),
+                                                                               (1, "evaluation", 0, reason)]
+    assert (here / "starts").read_text().count("started") == 2 * 2 * 3      # 2 games, tried twice, 3 starts each
+    assert load_results(here / "f", allow_partial=True) == []
+    assert [x["run"] for x in load_failures(here / "f")] == [0, 1]
+    with pytest.raises(ResultsError) as e:
+        load_results("f")
+    assert str(e.value) == (f"f/results.jsonl: holds 0 of 4 games and 2 failed games: the league is unfinished "
+                            f"(finish it with: {again})")
+    assert load_manifest(here / "f")["status"] == "failed"
+    assert load_manifest(here / "f")["sessions"][-1]["games_failed"] == 2
+    page = (here / "f" / "report.html").read_text()
+    assert page.count("<li>r00") == 2 and again in page
+    # The resume removes the failed lines and plays those games again (failing again: one line each, never two).
+    rc, out, err = run_cli("failing.yaml", "--out", "f", "--no-progress", "--resume")
+    assert rc == 1 and err.splitlines()[0] == ("resume: 2 failed games removed from f/results.jsonl: they are played "
+                                               "again, with the rest of their runs")
+    assert [x["run"] for x in load_failures(here / "f")] == [0, 1]
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"failed": ""}, 'failed: must be the reason, one line of at most 2000 characters, got ""'),
+    ({"failed": "a\nb"}, 'failed: must be the reason, one line of at most 2000 characters, got "a\\nb"'),
+    ({"server": "core"}, 'server: must be "rcssserver", got "core"'),
+    ({"home_goals": 1}, "record: unknown key 'home_goals' in a failed game's line (results schema 1)"),
+    ({"phase": "warmup"}, 'phase: must be one of training, evaluation, got "warmup"'),
+])
+def test_a_damaged_failed_line_is_one_line(here, change, message):
+    from tpot.league.results import check_record
+    line = {"run": 0, "pairing": 0, "repeat": 0, "phase": "evaluation", "game": 0, "home": "a", "away": "b",
+            "server": "rcssserver", "failed": "the server is gone"}
+    check_record(line, "x:1")
+    with pytest.raises(ResultsError) as e:
+        check_record({**line, **change}, "x:1")
+    assert str(e.value) == f"x:1: {message}"
+    with pytest.raises(ResultsError, match=r"^x:1: record: a failed game's line lacks server \(results schema 1\)$"):
+        check_record({k: v for k, v in line.items() if k != "server"}, "x:1")
 
 
 # ---- pass models and replays ---------------------------------------------------------------------

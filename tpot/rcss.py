@@ -299,6 +299,14 @@ class ExternalRuntime:
     def begin_game(self, match, side: int, game: float, seed: int) -> None:
         pass
 
+    # Nothing carries from game to game here (its program starts afresh each game): a run of it resumes
+    # from its checkpoint like a scripted team's.
+    def state_dict(self) -> None:
+        return None
+
+    def load_state_dict(self, state) -> None:
+        pass
+
 
 def _connected_players(log: Path) -> int:
     """Players the server has let in so far, from its own output ("A new (v15) player (NAME 3) connected.")."""

@@ -34,7 +34,7 @@ import statistics
 from pathlib import Path
 
 from .league.replays import list_recordings
-from .league.results import load_manifest, load_results, write_atomic
+from .league.results import load_failures, load_manifest, load_results, resume_command, write_atomic
 from .league.standings import RANKING_NOTE, ranked_by_score, run_scores, standings
 from .plots import (LeagueResults, action_summary, actions_figure, cumulative_goals_figure, fig2b_figure,
                     fig2b_scores, game_length_text, learning_teams, paper_figure, q_figure, rate, scores_figure)
@@ -397,7 +397,8 @@ def write_report(out_dir: str | os.PathLike) -> Path:
     name = manifest.get("league", out.name)
     head = [f"<h1>{_e(name)}</h1>"]
     if not records:
-        body = '<p class="banner">No games yet: the league has just started.</p>'
+        head += _failed_banner(out, manifest)
+        body = '<p class="banner">No games yet: the league has just started.</p>' if len(head) == 1 else ""
         return _write_page(out, name, head, body, [])
     res = LeagueResults.load(out, allow_partial=True)
     lg = res.league
@@ -416,6 +417,7 @@ def write_report(out_dir: str | os.PathLike) -> Path:
         head.append(f'<p class="banner" id="partial"><b>Partial</b>: {len(records)} of {total} games '
                     f'({_e(manifest.get("status"))}). The page shows the games so far; the league rewrites it '
                     f'when it ends, and <code>python tools/report.py {_e(out)}</code> rewrites it now.</p>')
+    head += _failed_banner(out, manifest)
     figures = _draw_figures(res, out / ASSETS_DIR)
     sections = [("standings", "standings"), ("cross-table", "cross-table"), ("pairings", "pairings"),
                 ("learning", "learning"), ("replays", "replays"), ("league", "league"), ("manifest", "sessions")]
@@ -423,6 +425,19 @@ def write_report(out_dir: str | os.PathLike) -> Path:
                       _pairings_section(res, records, figures), _learning_section(res, figures),
                       _replays_section(out, res), _resolved_section(out), _manifest_section(manifest)])
     return _write_page(out, name, head, body, sections, partial)
+
+
+def _failed_banner(out: Path, manifest: dict) -> list[str]:
+    """The games on rcssserver that failed (their journal lines), and the command that plays them again."""
+    failures = load_failures(out)
+    if not failures:
+        return []
+    n = len(failures)
+    items = "".join(f"<li>r{f['run']:03d} {_e(f['phase'])} game {f['game']} ({_e(f['home'])} vs {_e(f['away'])}): "
+                    f"{_e(f['failed'])}</li>" for f in failures)
+    return [f'<div class="banner" id="failed"><b>{n} game{"s" * (n != 1)} failed</b> on rcssserver, and '
+            f'{"its run" if n == 1 else "their runs"} stopped there (not in the figures):<ul>{items}</ul>'
+            f'<code>{_e(resume_command(manifest, out))}</code> plays {"it" if n == 1 else "them"} again.</div>']
 
 
 def _write_page(out: Path, name: str, head: list, body: str, sections: list, partial: bool = True) -> Path:

@@ -12,9 +12,9 @@ executors -> results, standings -> tournament (the results folder, resume) -> cl
 """
 
 from .config import League, load_league
-from .results import ResultsError, load_manifest, load_results
-from .tournament import LeagueError, RunFailed, play_league
+from .results import ResultsError, load_failures, load_manifest, load_results
+from .tournament import GamesFailed, LeagueError, RunFailed, play_league
 from .yamlio import ConfigError
 
-__all__ = ["ConfigError", "League", "LeagueError", "ResultsError", "RunFailed", "load_league", "load_manifest",
-           "load_results", "play_league"]
+__all__ = ["ConfigError", "GamesFailed", "League", "LeagueError", "ResultsError", "RunFailed", "load_failures",
+           "load_league", "load_manifest", "load_results", "play_league"]

@@ -1,7 +1,8 @@
 """tpot-tournament LEAGUE.yaml: plays a league of soccer teams and writes its results folder.
 
-Exit status: 0 done; 1 a run failed (its traceback is printed) or the results folder could not be written
-(one line naming the file); 2 bad input (one line ``FILE[:LINE]: where: what is wrong``, nothing written),
+Exit status: 0 done; 1 a run failed (its traceback is printed), games on rcssserver failed (one line: how
+many, which and why, and the command that plays them again; the other runs played on) or the results folder
+could not be written (one line naming the file); 2 bad input (one line ``FILE[:LINE]: where: what is wrong``, nothing written),
 or the folder is in use by another tpot-tournament; 130 interrupted (finish it with --resume).
 """
 
@@ -17,8 +18,8 @@ from pathlib import Path
 from .config import load_league
 from .executors import EXECUTORS, ExecutorError
 from .results import resume_command
-from .tournament import (FolderFault, LeagueError, RunFailed, default_out, describe_plan, plan, play_league,
-                         report, schedule_warnings)
+from .tournament import (FolderFault, GamesFailed, LeagueError, RunFailed, default_out, describe_plan, plan,
+                         play_league, report, schedule_warnings)
 from .yamlio import ConfigError
 
 PROG = "tpot-tournament"
@@ -134,6 +135,9 @@ def _main(argv=None) -> int:
     except LeagueError as e:
         print(f"{PROG}: {e}", file=sys.stderr)
         return 2
+    except GamesFailed as e:         # games on rcssserver: recorded as failed, the other runs played on
+        print(f"{PROG}: {e}; finish the league with: {again()}", file=sys.stderr)
+        return 1
     except RunFailed as e:
         if e.detail:
             print(e.detail.rstrip(), file=sys.stderr)

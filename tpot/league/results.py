@@ -27,6 +27,17 @@ A game played on rcssserver (the league's ``server: rcssserver``) adds three opt
     rcg         str   the server's game log, relative to the folder ("rcg/NAME.rcg.gz"; NAME.rcl.gz beside)
     wall_s      float the game's wall time, the server's start to its end, s
 
+A game on rcssserver that failed (the server died or hung, an external team crashed: tpot.rcss) is a
+line of its own, with the game's place and the reason instead of its result:
+
+    run, pairing, repeat, phase, game, home, away   as above
+    server      str   "rcssserver"
+    failed      str   why, in one line ("no (think) from the server for 5.0 s (cycle 2310): it hangs or is gone")
+
+Its run stopped there. Every reader skips such a line (:func:`load_results`, and through it the
+standings, the plots and the report; :func:`load_failures` returns them), and ``tpot-tournament --resume``
+removes it and plays that game and the rest of its run again.
+
 A kill can leave a half-written last line; :func:`load_results` refuses it (or, with
 ``allow_partial=True``, skips it), and ``tpot-tournament --resume`` removes it and plays that game again.
 """
@@ -47,6 +58,8 @@ RESULTS_SCHEMA = 1
 RECORD_KEYS = ("run", "pairing", "repeat", "phase", "game", "home", "away", "home_goals", "away_goals", "seed",
                "cycles", "stats")
 OPTIONAL_KEYS = ("server", "rcg", "wall_s")   # a game on rcssserver (tpot.rcss)
+FAILED_KEYS = ("run", "pairing", "repeat", "phase", "game", "home", "away", "server", "failed")   # a failed game
+MAX_REASON_CHARS = 2000
 PHASE_ORDER = {"training": 0, "evaluation": 1}
 
 
@@ -67,26 +80,30 @@ def _is_int(v, lo: int = 0, hi: int = MAX_INDEX) -> bool:
     return isinstance(v, int) and is_number(v, integer=True, lo=lo, hi=hi)      # JSON integers: 3.0 is not one
 
 
+def is_failure(rec: dict) -> bool:
+    """Whether a journal line is a failed game's (FAILED_KEYS) rather than a game's result."""
+    return "failed" in rec
+
+
 def check_record(rec, where: str) -> None:
     """One journal line against the schema: its keys and the type and range of each value."""
     if not isinstance(rec, dict):
         raise ResultsError(f"{where}: record: must be a JSON object (a game), got a JSON {type(rec).__name__}")
+    if is_failure(rec):
+        _check_failure(rec, where)
+        return
     missing = [k for k in RECORD_KEYS if k not in rec]
     if missing:
         raise ResultsError(f"{where}: record: lacks {', '.join(missing)} (results schema {RESULTS_SCHEMA})")
     extra = [k for k in rec if k not in RECORD_KEYS and k not in OPTIONAL_KEYS]
     if extra:
         raise ResultsError(f"{where}: record: unknown key {str(extra[0])[:40]!r} (results schema {RESULTS_SCHEMA})")
-    for k in ("run", "pairing", "repeat", "game", "home_goals", "away_goals", "cycles"):
+    _check_place(rec, where)
+    for k in ("home_goals", "away_goals", "cycles"):
         if not _is_int(rec[k]):
             raise ResultsError(f"{where}: {k}: must be a whole number at least 0, got {_shown(rec[k])}")
     if not _is_int(rec["seed"], 0, 2 ** 32 - 1):
         raise ResultsError(f"{where}: seed: must be a 32-bit seed, got {_shown(rec['seed'])}")
-    if not isinstance(rec["phase"], str) or rec["phase"] not in PHASE_ORDER:     # a list is not even hashable
-        raise ResultsError(f"{where}: phase: must be one of {', '.join(PHASE_ORDER)}, got {_shown(rec['phase'])}")
-    for k in ("home", "away"):
-        if not isinstance(rec[k], str) or not rec[k]:
-            raise ResultsError(f"{where}: {k}: must be a team name, got {_shown(rec[k])}")
     if "server" in rec and rec["server"] != "rcssserver":
         raise ResultsError(f"{where}: server: must be \"rcssserver\" where given, got {_shown(rec['server'])}")
     if "rcg" in rec and not (isinstance(rec["rcg"], str) and rec["rcg"]):
@@ -98,6 +115,36 @@ def check_record(rec, where: str) -> None:
     if not (isinstance(stats, dict) and set(stats) == {"home", "away"} and
             all(isinstance(v, dict) for v in stats.values())):
         raise ResultsError(f"{where}: stats: must be an object of home and away statistics")
+
+
+def _check_place(rec: dict, where: str) -> None:
+    """A line's place in the schedule (run, pairing, repeat, phase, game) and its teams."""
+    for k in ("run", "pairing", "repeat", "game"):
+        if not _is_int(rec[k]):
+            raise ResultsError(f"{where}: {k}: must be a whole number at least 0, got {_shown(rec[k])}")
+    if not isinstance(rec["phase"], str) or rec["phase"] not in PHASE_ORDER:     # a list is not even hashable
+        raise ResultsError(f"{where}: phase: must be one of {', '.join(PHASE_ORDER)}, got {_shown(rec['phase'])}")
+    for k in ("home", "away"):
+        if not isinstance(rec[k], str) or not rec[k]:
+            raise ResultsError(f"{where}: {k}: must be a team name, got {_shown(rec[k])}")
+
+
+def _check_failure(rec: dict, where: str) -> None:
+    missing = [k for k in FAILED_KEYS if k not in rec]
+    if missing:
+        raise ResultsError(f"{where}: record: a failed game's line lacks {', '.join(missing)} (results schema "
+                           f"{RESULTS_SCHEMA})")
+    extra = [k for k in rec if k not in FAILED_KEYS]
+    if extra:
+        raise ResultsError(f"{where}: record: unknown key {str(extra[0])[:40]!r} in a failed game's line (results "
+                           f"schema {RESULTS_SCHEMA})")
+    _check_place(rec, where)
+    if rec["server"] != "rcssserver":
+        raise ResultsError(f"{where}: server: must be \"rcssserver\", got {_shown(rec['server'])}")
+    reason = rec["failed"]
+    if not (isinstance(reason, str) and reason and "\n" not in reason and len(reason) <= MAX_REASON_CHARS):
+        raise ResultsError(f"{where}: failed: must be the reason, one line of at most {MAX_REASON_CHARS} characters, "
+                           f"got {_shown(reason)}")
 
 
 def _shown(v) -> str:
@@ -263,26 +310,42 @@ def resume_command(manifest: dict, out: str | os.PathLike) -> str:
 _VALUE_OPTIONS = {"--out", "-o", "--jobs", "-j", "--executor", "--address", "--set", "--seed"}   # tpot.league.cli
 
 
-def load_results(out_dir: str | os.PathLike, allow_partial: bool = False) -> list[dict]:
-    """Every game of a league's results folder as a dict (schema above), sorted by (run, phase, game).
-
-    Raises ResultsError for a missing folder or journal, a damaged line, or (unless `allow_partial`) a
-    league that has not finished: fewer games than scheduled or a half-written last line.
-    """
-    out = Path(out_dir)
+def _read_checked(out: Path) -> tuple[dict, Path, list[dict], bytes]:
     manifest = load_manifest(out)
     path = out / RESULTS_FILE
     if not path.is_file():
         raise ResultsError(f"{out}: no {RESULTS_FILE}")
     records, tail, _ = read_journal(path)
+    check_schedule(records, path, manifest["runs"], manifest["phases"])
+    return manifest, path, records, tail
+
+
+def load_results(out_dir: str | os.PathLike, allow_partial: bool = False) -> list[dict]:
+    """Every game of a league's results folder as a dict (schema above), sorted by (run, phase, game);
+    a failed game's line is skipped (:func:`load_failures`).
+
+    Raises ResultsError for a missing folder or journal, a damaged line, or (unless `allow_partial`) a
+    league that has not finished: fewer games than scheduled, failed games or a half-written last line.
+    """
+    out = Path(out_dir)
+    manifest, path, records, tail = _read_checked(out)
     resume = f"finish it with: {resume_command(manifest, out)}"
     if tail and not allow_partial:
         raise ResultsError(f"{path}: ends in a half-written line: the league was interrupted ({resume})")
-    check_schedule(records, path, manifest["runs"], manifest["phases"])
+    games = [r for r in records if not is_failure(r)]
+    failed = len(records) - len(games)
     total = manifest.get("games_total")
-    if not allow_partial and total is not None and len(records) < total:
-        raise ResultsError(f"{path}: holds {len(records)} of {total} games: the league is unfinished ({resume})")
-    return sorted(records, key=record_key)
+    if not allow_partial and total is not None and len(games) < total:
+        why = f" and {failed} failed game{'s' * (failed != 1)}" if failed else ""
+        raise ResultsError(f"{path}: holds {len(games)} of {total} games{why}: the league is unfinished ({resume})")
+    return sorted(games, key=record_key)
+
+
+def load_failures(out_dir: str | os.PathLike) -> list[dict]:
+    """The failed games' lines of a results folder (schema above), sorted by (run, phase, game): [] when
+    none failed (or a resume has played them again)."""
+    _, _, records, _ = _read_checked(Path(out_dir))
+    return sorted((r for r in records if is_failure(r)), key=record_key)
 
 
 def _umask() -> int:

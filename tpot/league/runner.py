@@ -6,7 +6,8 @@ not travel, so each worker loads the core library itself when it imports tpot). 
 the two runtimes, then plays the run's training games as one continuous run (learning carries over from
 game to game; the exploration schedule's clock is the game's index), then its evaluation games with
 learning frozen. It yields one message per game: the game's record (a line of results.jsonl) and the
-state of each side's learner, from which the main process writes checkpoints and learned tables.
+state of each side's learner, from which the main process writes checkpoints and learned tables; or, for
+a game on rcssserver that failed, its failed line, and nothing more of the run.
 
 A task may start from a checkpoint (``start``): the learners' states after some game, restored into
 fresh runtimes; every game is seeded on its own (:mod:`tpot.league.seeds`), so the games after it come
@@ -134,12 +135,12 @@ def table_meta(rt) -> dict | None:
 # ---- the run -------------------------------------------------------------------------------------
 
 def play_run(task: dict) -> Iterator[dict]:
-    """Plays one run (from its start) and yields a message per game; a failure is yielded as an error
-    message (with the traceback) and ends the run."""
+    """Plays one run (from its start) and yields a message per game. A game on rcssserver that failed is
+    a ``failed`` message (its journal line, the reason in one line) and ends the run there: its learners
+    would carry on from a game that was not played. Any other failure is an error message (with the
+    traceback) and ends the run."""
     try:
         yield from _play_run(task)
-    except GameFailed as e:   # the reason is the whole story: no traceback
-        yield {"type": "error", "run": task["run"], "error": str(e), "traceback": ""}
     except Exception as e:  # noqa: BLE001 - reported to the main process, which stops the league
         yield {"type": "error", "run": task["run"], "error": f"{type(e).__name__}: {e}",
                "traceback": traceback.format_exc()}
@@ -170,13 +171,15 @@ def _play_run(task: dict) -> Iterator[dict]:
 
 
 class GameFailed(RuntimeError):
-    """A game on rcssserver failed (the server died, hung or never started; an external team crashed): the
-    run stops there, with the reason in one line; a resumed league plays the game again."""
+    """A game on rcssserver failed (the server died, hung or never started; an external team crashed):
+    ``str(e)`` is the reason in one line. The run stops there; the journal records the failure and a
+    resumed league plays the game again."""
 
 
 def _play_on_rcssserver(task: dict, runtimes, phase: dict, g: int, gseed: int, names: tuple[str, str]):
-    """One game on a fresh rcssserver; a server that did not start or let the teams in (before any team
-    played, so nothing has learned) is tried once more with new ports."""
+    """One game on a fresh rcssserver. A failure whose cause was ours, before any player thought (the
+    server did not start on the ports we gave it, or did not let our teams in: nothing has learned), is
+    tried once more, with new ports; any other, or a second, is GameFailed."""
     from ..rcss import RcssError
     name = f"{task['slug']}-{phase['name']}-{g:04d}"
     for attempt in (0, 1):
@@ -187,7 +190,7 @@ def _play_on_rcssserver(task: dict, runtimes, phase: dict, g: int, gseed: int, n
         except RcssError as e:
             if attempt == 0 and getattr(e, "before_kick_off", False):
                 continue
-            raise GameFailed(f"{phase['name']} game {g} on rcssserver failed: {e}") from None
+            raise GameFailed(" ".join(str(e).split())[:2000]) from None
     raise AssertionError("unreachable")
 
 
@@ -213,7 +216,13 @@ def _play_games(task: dict) -> Iterator[dict]:
                 res = play_game(runtimes, params=task["physics"], preset=task["preset"], seed=gseed,
                                 game=phase["clock_offset"] + g, record=recorded)
             else:
-                res = _play_on_rcssserver(task, runtimes, phase, g, gseed, (home, away))
+                try:
+                    res = _play_on_rcssserver(task, runtimes, phase, g, gseed, (home, away))
+                except GameFailed as e:     # the run ends here: the next game would start from this one
+                    yield {"type": "failed", "run": run, "record": {
+                        "run": run, "pairing": task["pairing"], "repeat": task["repeat"], "phase": phase["name"],
+                        "game": g, "home": home, "away": away, "server": server, "failed": str(e)}}
+                    return
             record = {
                 "run": run, "pairing": task["pairing"], "repeat": task["repeat"], "phase": phase["name"],
                 "game": g, "home": home, "away": away,

@@ -9,6 +9,10 @@ checkpoint, plays again the games the journal already holds (checking that each 
 without writing it twice), and carries on. A half-written last line is cut off first, and that game is
 played again.
 
+A game on rcssserver that fails is recorded as a line of its own (tpot.league.results), its run stops
+there and the other runs play on; the league then ends with GamesFailed, and ``--resume`` removes those
+lines and plays the games again, with the rest of their runs.
+
 Folder layout (docs/league.md):
 
     results.jsonl          one line per game (tpot.league.results)
@@ -44,7 +48,7 @@ from .config import League
 from .executors import execute
 from .lock import FolderBusy, FolderLock
 from .results import (MANIFEST_FILE, RESULTS_FILE, RESULTS_SCHEMA, Journal, ResultsError, check_schedule,
-                      drop_partial_line, load_manifest, read_journal, record_key, write_atomic)
+                      drop_partial_line, is_failure, load_manifest, read_journal, record_key, write_atomic)
 from .replays import save_recording
 from .runner import check_start, make_task
 from .schedule import Run, runs as schedule_runs
@@ -77,6 +81,25 @@ class RunFailed(RuntimeError):
     def __init__(self, message: str, detail: str = ""):
         super().__init__(message)
         self.detail = detail
+
+
+class GamesFailed(RuntimeError):
+    """Games on rcssserver failed (tpot.league.runner.GameFailed): each is a line of the journal and its run
+    stopped there, while the other runs played on; ``failures`` holds those lines. --resume plays them
+    again, with the rest of their runs."""
+
+    def __init__(self, message: str, failures: list):
+        super().__init__(message)
+        self.failures = failures
+
+
+def _failed_message(failures: list, recorded: int, total: int, journal: Path) -> str:
+    """One line: how many games failed, which and why (the first three), and what the journal holds."""
+    n = len(failures)
+    shown = "; ".join(f"r{f['run']:03d} {f['phase']} game {f['game']}: {f['failed']}" for f in failures[:3])
+    more = f"; {n - 3} more in {journal}" if n > 3 else ""
+    return (f"{n} game{'s' * (n != 1)} failed ({shown}{more}) and {'its run' if n == 1 else 'their runs'} "
+            f"stopped there; {recorded} of {total} games are recorded in {journal}")
 
 
 @dataclass
@@ -355,10 +378,12 @@ def _play_locked(league: League, out: Path, *, executor: str, jobs: int, resume:
                 raise LeagueError(f"{e}; cannot resume") from None
         checkpoints = {run.index: _read_checkpoint(out, league, run, sha) for run in runs}
         _remove_stale_temporaries(out)
+        records, dropped = _replayed_lines(journal_path, records, tail, league, checkpoints, per_run)
         if tail:
-            drop_partial_line(journal_path)
             log(f"resume: {journal_path} ended in a half-written line ({len(tail)} bytes); that game is "
                 f"played again")
+        for line in dropped:
+            log(f"resume: {line}")
     else:
         write_atomic(out / RESOLVED_FILE, resolved_yaml(league))
         manifest = _new_manifest(league, sha, runs, total)
@@ -386,6 +411,7 @@ def _play_locked(league: League, out: Path, *, executor: str, jobs: int, resume:
         tasks.append(make_task(league, run, start, out))
 
     played = 0
+    failures: list = []
     status = "failed"
     cum = defaultdict(lambda: [0, 0])
     for rec in records:
@@ -397,6 +423,15 @@ def _play_locked(league: League, out: Path, *, executor: str, jobs: int, resume:
         for msg in execute(tasks, executor, jobs, address, log):
             if msg["type"] == "error":
                 raise RunFailed(f"run r{msg['run']:03d} failed: {msg['error']}", msg.get("traceback", ""))
+            if msg["type"] == "failed":      # a game on rcssserver: recorded, its run ends, the others play on
+                rec = msg["record"]
+                failures.append(rec)
+                if (rec["phase"], rec["game"]) not in by_run[rec["run"]]:
+                    journal.append(rec)
+                if bar is not None:
+                    bar.set_postfix_str(f"{len(failures)} failed: r{rec['run']:03d} {rec['phase']} game {rec['game']}",
+                                        refresh=False)
+                continue
             rec = msg["record"]
             run = runs[rec["run"]]
             have = by_run[run.index]
@@ -431,7 +466,7 @@ def _play_locked(league: League, out: Path, *, executor: str, jobs: int, resume:
                   "checkpointable": bool(msg["checkpointable"]),
                   "states": msg["states"] if msg["checkpointable"] else None}
             write_atomic(_checkpoint_path(out, run.index), json.dumps(ck, separators=(",", ":")))
-        status = "complete"
+        status = "complete" if not failures else "games failed"
     except KeyboardInterrupt:
         status = "interrupted"
         raise
@@ -452,15 +487,61 @@ def _play_locked(league: League, out: Path, *, executor: str, jobs: int, resume:
                 manifest["finished"] = _now()
             elif status == "complete":
                 status = "incomplete"
-            session.update(status=status, elapsed_s=round(elapsed, 3))
-            manifest["status"] = status
+            shown = "failed" if status == "games failed" else status
+            session.update(status=shown, elapsed_s=round(elapsed, 3))
+            if failures:
+                session["games_failed"] = len(failures)
+            manifest["status"] = shown
             write_atomic(out / MANIFEST_FILE, json.dumps(manifest, indent=1) + "\n")
         except OSError:
-            if status in ("complete", "incomplete"):
+            if status in ("complete", "incomplete", "games failed"):
                 raise
-    if report and status in ("complete", "incomplete"):
+    if report and status in ("complete", "incomplete", "games failed"):
         _write_report(out, log)
+    if failures:
+        raise GamesFailed(_failed_message(sorted(failures, key=record_key), len(all_records), total, journal_path),
+                          failures)
     return Outcome(out, all_records, played, total, elapsed)
+
+
+def _replayed_lines(path: Path, records: list, tail: bytes, league: League, checkpoints: dict,
+                    per_run: int) -> tuple[list, list]:
+    """The journal as a resume starts from it: without a half-written last line, without the failed games'
+    lines (those games are played again), and, on rcssserver, without the games after a run's checkpoint
+    (a kill between a game's line and its checkpoint): rcssserver seeds itself from the clock, so such a
+    game played again cannot come out as its line says, and is played anew instead. The file is rewritten
+    (by a rename) only when a line goes. Returns the records kept and a log line per kind of line removed."""
+    def index(rec):
+        return _games_before(league, [p.name for p in league.phases].index(rec["phase"]), rec["game"])
+
+    def kept_before(run):        # on rcssserver: the games of the run that its checkpoint has seen
+        ck = checkpoints.get(run)
+        if ck is None:
+            return 0
+        return ck["games_done"] if ck["checkpointable"] else (per_run if ck["complete"] else 0)
+
+    failed = [r for r in records if is_failure(r)]
+    past = [r for r in records if not is_failure(r) and league.server == "rcssserver" and
+            index(r) >= kept_before(r["run"])]
+    if not failed and not past:
+        if tail:
+            drop_partial_line(path)
+        return records, []
+    gone = {id(r) for r in failed + past}
+    lines = path.read_bytes().split(b"\n")[:len(records)]     # every complete line is a record (read_journal)
+    kept = [r for r in records if id(r) not in gone]
+    write_atomic(path, "".join(line.decode("utf-8") + "\n" for line, r in zip(lines, records) if id(r) not in gone))
+    said = []
+    if failed:
+        n = len(failed)
+        said.append(f"{n} failed game{'s' * (n != 1)} removed from {path}: {'it is' if n == 1 else 'they are'} "
+                    f"played again, with the rest of {'its run' if n == 1 else 'their runs'}")
+    if past:
+        n = len(past)
+        said.append(f"{n} game{'s' * (n != 1)} of {path} after {'its' if n == 1 else 'their'} run's checkpoint "
+                    f"removed: rcssserver cannot play a game again as it was, so {'it is' if n == 1 else 'they are'} "
+                    f"played anew")
+    return kept, said
 
 
 def _write_report(out: Path, log: Callable[[str], None]) -> None:
