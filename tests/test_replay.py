@@ -2,6 +2,7 @@
 hand), the GIF, and the HTML page opened in a real headless Chromium whose screenshot shows the pitch
 and both teams."""
 
+import gzip
 import re
 import subprocess
 import sys
@@ -13,7 +14,7 @@ from PIL import Image
 
 from tpot import _core
 from tpot.match import Match, Team
-from tpot.replay import Replay, ReplayError, read_rcg, team0_attack_sign, write_rcg
+from tpot.replay import Replay, ReplayError, read_rcg, read_rcl, team0_attack_sign, write_rcg, write_rcl
 from tpot.replay_view import DEFAULT_COLORS, PITCH_COLORS, write_gif, write_html
 
 from browser import dump_dom, needs_chromium, screenshot
@@ -185,3 +186,83 @@ def test_replay_tool_end_to_end(tmp_path):
     assert len(read_rcg(tmp_path / "g.rcg").times) == 201
     r = _tool("info", "missing.replay.npz", cwd=tmp_path)
     assert r.returncode == 2 and "missing.replay.npz: no such replay file" in r.stderr
+
+
+# ---- the command log (.rcl) ------------------------------------------------------------------------
+
+def short_commands_game():
+    """Three cycles of two teams of kind commands, a few of their players giving a command."""
+    m = Match(Team("commands", name="Home"), Team("commands", name="Away"), seed=1, record=True)
+    c = Match.commands(3)
+    c["kind"][0, 0], c["a"][0, 0] = _core.CMD_DASH, 100
+    c["kind"][0, 11], c["a"][0, 11], c["neck"][0, 11] = _core.CMD_TURN, -45.5, 30
+    c["kind"][1, 9], c["a"][1, 9], c["b"][1, 9] = _core.CMD_KICK, 50, 10.25      # the kick-off taken
+    c["kind"][1, 11], c["b"][1, 11] = _core.CMD_CATCH, -20
+    c["kind"][2, 3], c["a"][2, 3] = _core.CMD_DASH, -27.123456789                 # %.6g, as the bridge sends it
+    m.step(c)
+    return m, c
+
+
+def test_the_rcl_of_a_short_game_line_for_line(tmp_path):
+    m, given = short_commands_game()
+    commands = m.recorded_commands()
+    assert commands.shape == (3, 22) and len(m.recording()) == 4      # a row per frame but the last
+    assert (commands == given).all()
+    said = {(0, 0): "(dash 100)", (0, 11): "(turn -45.5)(turn_neck 30)", (1, 9): "(kick 50 10.25)",
+            (1, 11): "(catch -20)", (2, 3): "(dash -27.1235)"}
+    expected = []
+    for t in range(3):
+        expected += {0: ["0,0\t(referee kick_off_l)"], 2: ["2,0\t(referee play_on)"]}.get(t, [])
+        for i in range(22):
+            name = f"{('Home', 'Away')[i // 11]}_{i % 11 + 1}"
+            expected.append(f"{t},0\tRecv {name}: {said.get((t, i), '')}(done)")
+    rep = Replay.from_match(m, seed=1)
+    path = write_rcl(rep, commands, tmp_path / "g.rcl")
+    assert path.read_text().splitlines() == expected
+    gz = write_rcl(rep, commands, tmp_path / "g.rcl.gz")
+    assert gzip.decompress(gz.read_bytes()) == path.read_bytes()
+    got = [(c.time, c.team, c.unum, c.mode, c.name, c.args) for c in read_rcl(gz)]
+    assert got == [(0, "Home", 1, "kick_off_l", "dash", (100.0,)), (0, "Away", 1, "kick_off_l", "turn", (-45.5,)),
+                   (0, "Away", 1, "kick_off_l", "turn_neck", (30.0,)),
+                   (1, "Home", 10, "kick_off_l", "kick", (50.0, 10.25)), (1, "Away", 1, "kick_off_l", "catch", (-20.0,)),
+                   (2, "Home", 4, "play_on", "dash", (-27.1235,))]
+    with pytest.raises(ReplayError, match=r"^commands: must be \[frames - 1\]\[22\]"):
+        write_rcl(rep, commands[:1], tmp_path / "x.rcl")
+
+
+def test_no_commands_are_kept_without_record():
+    m = Match(Team("forward"), Team("switching"), seed=1, params={"half_cycles": 20})
+    m.play()
+    assert m.recorded_commands().shape == (0, 22)
+
+
+def test_the_stoppage_after_a_goal_and_the_referees_words(tmp_path):
+    """A goal's pause (the clock stands): T,S counts the frames at one cycle, and the referee says goal_l_N."""
+    frames = np.zeros(4, _core.FRAME_DTYPE)
+    frames["cycle"] = [5, 6, 6, 7]
+    frames["play_mode"] = [_core.MODE[m] for m in ("play_on", "goal", "goal", "kick_off")]
+    frames["mode_team"] = [-1, 0, 0, 1]
+    frames["score"][1:] = (1, 0)
+    rep = Replay.from_frames(frames, names=("a", "b"))
+    lines = write_rcl(rep, np.zeros((3, 22), _core.COMMAND_DTYPE), tmp_path / "g.rcl").read_text().splitlines()
+    assert [ln for ln in lines if "referee" in ln] == ["5,0\t(referee play_on)", "6,0\t(referee goal_l_1)"]
+    assert [ln.split("\t")[0] for ln in lines if ln.endswith("a_1: (done)")] == ["5,0", "6,0", "6,1"]
+
+
+def test_read_rcl_keeps_the_commands_and_their_play_modes(tmp_path):
+    path = tmp_path / "x.rcl"
+    path.write_text("0,0\tRecv a_1: (init a (version 15) (goalie))\n"
+                    "0,1\tRecv a_1: (synch_see)\n"
+                    "0,15\t(referee kick_off_l)\n"
+                    "0,15\tRecv a_1: (kick 100 -3.5)(turn_neck -10)(done)\n"
+                    "0,15\tRecv b_11: (done)\n"
+                    "0,15\t(referee play_on)\n"
+                    "1,0\tRecv b_11: (change_view wide high)(dash 80.5)(done)\n"
+                    "1,0\tSend a_1: (see 1 ...)\n")
+    got = [(c.time, c.stoppage, c.team, c.unum, c.mode, c.name, c.args) for c in read_rcl(path)]
+    assert got == [(0, 0, "a", 1, "before_kick_off", "init", ()), (0, 1, "a", 1, "before_kick_off", "synch_see", ()),
+                   (0, 15, "a", 1, "kick_off_l", "kick", (100.0, -3.5)),
+                   (0, 15, "a", 1, "kick_off_l", "turn_neck", (-10.0,)),
+                   (1, 0, "b", 11, "play_on", "change_view", ()), (1, 0, "b", 11, "play_on", "dash", (80.5,))]
+    with pytest.raises(ReplayError, match="no such rcl file"):
+        read_rcl(tmp_path / "none.rcl")

@@ -4,14 +4,16 @@ side with 95 % intervals (docs/fidelity.md, "The real server"). Run by tools/cal
 rcssserver, or alone:
 
     python tools/rcss_gap.py --tables DIR --games 20 --jobs 2 [--out out/rcss-gap]
-    python tools/rcss_gap.py --from out/rcss-gap      # the tables again, from the .rcg files kept there
+    python tools/rcss_gap.py --from out/rcss-gap      # the tables again, from the .rcg and .rcl files kept there
 
 The pairings: forward vs switching, random vs switching, and a frozen TPOT-RL team of each feature
 (|U| = 1, e = heur, e = DT |W| = 1, e = rand |W| = 2: the tables DIR/*/NAME.training.json a league wrote)
 against the switching team, each --games games with the rcss-1998 preset. Every figure is computed the
-same way on both servers, from each game's .rcg alone (the core's written by tpot.replay.write_rcg from
-its recording, rcssserver's its own), never from the core's true state: goals, restarts by kind, the
-share of play_on, where the ball was, how fast the ball and the players moved. The last line is JSON.
+same way on both servers, from each game's .rcg and .rcl alone (the core's written by tpot.replay.write_rcg
+and write_rcl from its recording and the commands its players gave, rcssserver's its own), never from the
+core's true state: from the .rcg, goals, restarts by kind, the share of play_on, where the ball was, how
+fast the ball and the players moved; from the .rcl, the commands the players sent in play_on (kicks,
+dashes and turns per player, and their mean power). The last line is JSON.
 """
 
 from __future__ import annotations
@@ -44,7 +46,39 @@ FIGURES = {   # name: what it is (per game unless said)
     "ball_in_away_half": "share of play_on with the ball in the away team's half",
     "ball_speed": "mean ball speed in play_on, m/cycle",
     "player_speed": "mean player speed in play_on, m/cycle",
+    # from the .rcl: the commands the server received while the play mode was play_on
+    "kicks": "kick commands per player in play_on",
+    "dashes": "dash commands per player in play_on",
+    "turns": "turn commands per player in play_on",
+    "kick_power": "mean power of a kick command in play_on",
+    "dash_power": "mean power of a dash command in play_on",
 }
+RCG_FIGURES = tuple(FIGURES)[:12]
+RCL_FIGURES = tuple(FIGURES)[12:]
+
+
+def rcl_figures(path: Path) -> dict:
+    """The compared figures of one game from its command log (.rcl) alone: every command a player sent
+    while the referee's last word was play_on (rcssserver's: as they came; the core's: tpot.replay.write_rcl),
+    per player (those that sent anything) and game."""
+    from tpot.replay import read_rcl
+    commands = read_rcl(path)
+    players = len({(c.team, c.unum) for c in commands})
+    on = [c for c in commands if c.mode == "play_on"]
+    power = {name: [c.args[0] for c in on if c.name == name and c.args] for name in ("kick", "dash")}
+    count = {name: sum(1 for c in on if c.name == name) for name in ("kick", "dash", "turn")}
+    return {"kicks": count["kick"] / max(players, 1), "dashes": count["dash"] / max(players, 1),
+            "turns": count["turn"] / max(players, 1),
+            "kick_power": float(np.mean(power["kick"])) if power["kick"] else float("nan"),
+            "dash_power": float(np.mean(power["dash"])) if power["dash"] else float("nan")}
+
+
+def game_figures(rcg: Path) -> dict:
+    """Every figure of one game: its .rcg's and those of the .rcl beside it (NAME.rcl or NAME.rcl.gz)."""
+    stem = rcg.name.split(".rcg")[0]
+    rcl = next((p for p in (rcg.with_name(stem + ".rcl.gz"), rcg.with_name(stem + ".rcl")) if p.is_file()),
+               rcg.with_name(stem + ".rcl"))
+    return {**rcg_figures(rcg), **rcl_figures(rcl)}
 
 
 def rcg_figures(path: Path) -> dict:
@@ -99,7 +133,7 @@ def play_pairing(job: tuple) -> dict:
     server, home, away, games, tables, out, seed0 = job
     from tpot.game import play_game
     from tpot.match import make_params
-    from tpot.replay import Replay, write_rcg
+    from tpot.replay import Replay, write_rcg, write_rcl
     folder = Path(out) / server / f"{home}-vs-{away}"
     folder.mkdir(parents=True, exist_ok=True)
     specs = [_team(home, Path(tables) if tables else None), _team(away, Path(tables) if tables else None)]
@@ -109,23 +143,24 @@ def play_pairing(job: tuple) -> dict:
         seed = seed0 + g
         t0 = time.perf_counter()
         if server == "core":
-            r = play_game(runtimes, seed=seed, game=float(g), record=True)
+            r = play_game(runtimes, seed=seed, game=float(g), record=True, commands=True)
             rep = Replay.from_frames(r.recording, params=make_params("rcss-1998"), seed=seed, names=(home, away))
             path = write_rcg(rep, folder / f"g{g:03d}.rcg")
+            write_rcl(rep, r.commands, folder / f"g{g:03d}.rcl.gz")
         else:
             r = play_game(runtimes, seed=seed, game=float(g), server="rcssserver", rcss_log=(str(folder), f"g{g:03d}"),
                           names=(home, away))
             path = Path(r.rcg)
         walls.append(time.perf_counter() - t0)
-        fig = rcg_figures(path)
+        fig = game_figures(path)
         assert (fig["goals_home"], fig["goals_away"]) == tuple(r.score), (path, r.score)
         rows.append(fig)
     return {"server": server, "home": home, "away": away, "games": rows, "wall_s": walls}
 
 
 def from_logs(out: Path) -> list[dict]:
-    """The per-game figures of every game kept under out/SERVER/HOME-vs-AWAY/ (the .rcg files a run
-    left, finished or not), as play_pairing returns them (without wall times)."""
+    """The per-game figures of every game kept under out/SERVER/HOME-vs-AWAY/ (the .rcg and .rcl files a
+    run left, finished or not), as play_pairing returns them (without wall times)."""
     results = []
     for server in ("core", "rcssserver"):
         for folder in sorted((out / server).glob("*-vs-*")):
@@ -134,7 +169,7 @@ def from_logs(out: Path) -> list[dict]:
             rows = []
             for path in logs:
                 try:
-                    rows.append(rcg_figures(path))
+                    rows.append(game_figures(path))
                 except Exception as e:  # noqa: BLE001 - a game still being written is left out
                     print(f"rcss_gap: {path}: left out ({' '.join(str(e).split())[:80]})", file=sys.stderr)
             results.append({"server": server, "home": home, "away": away, "games": rows, "wall_s": [float("nan")]})
@@ -152,7 +187,7 @@ def interval(values) -> tuple[float, float]:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--tables", type=Path, help="a league folder's tables/ (frozen teams)")
-    ap.add_argument("--from", dest="from_dir", type=Path, help="only read the .rcg files a run left in this folder")
+    ap.add_argument("--from", dest="from_dir", type=Path, help="only read the .rcg and .rcl files a run left in this folder")
     ap.add_argument("--games", type=int, default=20)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", type=Path, default=ROOT / "out" / "rcss-gap")

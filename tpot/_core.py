@@ -54,7 +54,7 @@ except ImportError as _e:
 
 from .numbers import NumberError, number, shown
 
-ABI_VERSION = 7          # the tpot.h this binding is written for (TP_ABI_VERSION)
+ABI_VERSION = 8          # the tpot.h this binding is written for (TP_ABI_VERSION)
 LIB_NAME = "libtpot_core.so"
 INT32_MIN, INT32_MAX = -2 ** 31, 2 ** 31 - 1
 UINT64_MAX = 2 ** 64 - 1
@@ -442,6 +442,8 @@ _FUNCTIONS = [
     ("tp_match_world_models", _status, [MatchPtr, _buf, c_int32, _buf], _check_match),
     ("tp_match_recording", _status, [MatchPtr, c_int32, _buf, c_int32, POINTER(c_int32), POINTER(c_int32)],
      _check_match),
+    ("tp_match_recorded_commands", _status, [MatchPtr, c_int32, _buf, c_int32, POINTER(c_int32), POINTER(c_int32)],
+     _check_match),
     ("tp_drill_def_default", _status, [POINTER(DrillDef), c_int32], _check_plain),
     ("tp_drills_run", _status,
      [POINTER(DrillDef), c_int64, c_int32, _buf, _buf, _buf, _buf, _buf, c_char_p, c_size_t], None),
@@ -743,6 +745,18 @@ class MatchHandle:
         buf = np.zeros(total.value, FRAME_DTYPE)
         if total.value:
             lib.tp_match_recording(self.ptr, 0, buf.ctypes.data, total.value, ctypes.byref(n), ctypes.byref(total))
+        return buf
+
+    def recorded_commands(self) -> np.ndarray:
+        """[rows][TP_NUM_PLAYERS] of COMMAND_DTYPE: row k, the commands given at frame k (one row fewer than frames)."""
+        if _get_ident() != self.owner:
+            self._foreign()
+        n, total = self._n, self._total
+        lib.tp_match_recorded_commands(self.ptr, 0, None, 0, ctypes.byref(n), ctypes.byref(total))
+        buf = np.zeros((total.value, NUM_PLAYERS), COMMAND_DTYPE)
+        if total.value:
+            lib.tp_match_recorded_commands(self.ptr, 0, buf.ctypes.data, total.value, ctypes.byref(n),
+                                           ctypes.byref(total))
         return buf
 
     def world_model(self, player):

@@ -20,6 +20,7 @@ class GameResult:
     stats: list[dict] = field(default_factory=list)   # per side: learner statistics of this game ({} if scripted);
                                                       # a TPOT-RL side's "q" is its table Q[P][a][e] after it
     recording: np.ndarray | None = None
+    commands: np.ndarray | None = None   # with record=True, commands=True: the players' commands (Match.recorded_commands)
     events: np.ndarray | None = None     # with events=True: every event of the game (tp_event), in order
     counters: dict | None = None         # with events=True: the game's counters (Match.counters)
     timers: dict | None = None           # with timers=True: the core's seconds per phase (Match.timers)
@@ -59,10 +60,12 @@ def _stats_delta(before, learner, rewards):
 
 def play_game(runtimes, *, params=None, preset: str = "rcss-1998", seed: int = 0, game: float = 0.0,
               record: bool = False, events: bool = False, timers: bool = False, server: str = "core",
-              rcss_log: tuple[str, str] | None = None, names: tuple[str, str] | None = None) -> GameResult:
+              rcss_log: tuple[str, str] | None = None, names: tuple[str, str] | None = None,
+              commands: bool = False) -> GameResult:
     """Plays one full game. runtimes: (home, away), each a teams.*Runtime; game: the schedule's clock;
-    events: keep the game's events and counters (tpot.stats); timers: keep the core's phase timers
-    (tools/bench.py game). server="rcssserver": the game is played on a fresh rcssserver (tpot.rcss),
+    record: keep the frames (GameResult.recording), and with commands the players' commands beside them
+    (GameResult.commands; tpot.replay.write_rcl); events: keep the game's events and counters (tpot.stats);
+    timers: keep the core's phase timers (tools/bench.py game). server="rcssserver": the game is played on a fresh rcssserver (tpot.rcss),
     its logs in rcss_log = (folder, name), the teams known to it by names; the score is its log's
     (record, events and timers are the core's and not available there)."""
     home, away = runtimes
@@ -79,13 +82,13 @@ def play_game(runtimes, *, params=None, preset: str = "rcss-1998", seed: int = 0
     else:
         raise ValueError(f"unknown server {server!r} (core or rcssserver)")
     try:
-        return _play(m, runtimes, seed, game, record, events, timers)
+        return _play(m, runtimes, seed, game, record, events, timers, commands)
     finally:
         if server == "rcssserver":
             m.close()
 
 
-def _play(m, runtimes, seed, game, record, events, timers) -> GameResult:
+def _play(m, runtimes, seed, game, record, events, timers, commands=False) -> GameResult:
     home, away = runtimes
     for side, rt in enumerate(runtimes):
         rt.begin_game(m, side, game, (seed * 2 + side) & 0x7FFFFFFF)
@@ -114,6 +117,8 @@ def _play(m, runtimes, seed, game, record, events, timers) -> GameResult:
     if not isinstance(m, Match):
         return GameResult(m.score, m.cycle, seed, stats, rcg=str(m.server.rcg), wall_s=m.wall_s)
     result = GameResult(m.score, m.cycle, seed, stats, m.recording() if record else None)
+    if record and commands:
+        result.commands = m.recorded_commands()
     if events:
         result.events = m.events()      # the core queues a game's events (up to 2^20 of them) until taken
         result.counters = m.counters()

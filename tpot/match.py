@@ -374,6 +374,11 @@ class Match:
         """Every recorded frame so far (needs ``record=True``)."""
         return self._handle.recording()
 
+    def recorded_commands(self) -> np.ndarray:
+        """The commands the players gave beside the recording (needs ``record=True``): [frames - 1][22] of
+        ``_core.COMMAND_DTYPE``, row k what each player gave at frame k (tpot.replay.write_rcl)."""
+        return self._handle.recorded_commands()
+
     def world_model(self, player: int) -> dict:
         """A copy of one player's world model (field frame)."""
         wm = self._handle.world_model(player)

@@ -48,8 +48,8 @@ from . import _core
 from .match import make_params
 from .numbers import is_number, shown
 
-__all__ = ["Replay", "ReplayError", "RcgLog", "write_rcg", "read_rcg", "REPLAY_FORMAT", "RCG_PLAYMODES",
-           "team0_attack_sign"]
+__all__ = ["Replay", "ReplayError", "RcgLog", "RclCommand", "write_rcg", "read_rcg", "write_rcl", "read_rcl",
+           "command_text", "REPLAY_FORMAT", "RCG_PLAYMODES", "team0_attack_sign"]
 
 REPLAY_FORMAT = "tpot-replay"
 REPLAY_VERSION = 1
@@ -411,6 +411,145 @@ def write_rcg(rep: Replay, path: str | os.PathLike) -> Path:
         lines.append("".join(parts))
     path.write_text("\n".join(lines) + "\n", encoding="ascii")
     return path
+
+
+# ---- the command log (rcl), as rcssserver's text log writes it ---------------------------------------
+
+_CMD_TEXT = {  # tp_command_kind -> the text rcss::command_text sends (csrc/src/rcss/commands.cpp)
+    _core.CMD_DASH: lambda a, b: "(dash %.6g)" % a, _core.CMD_TURN: lambda a, b: "(turn %.6g)" % a,
+    _core.CMD_KICK: lambda a, b: "(kick %.6g %.6g)" % (a, b), _core.CMD_CATCH: lambda a, b: "(catch %.6g)" % b,
+    _core.CMD_MOVE: lambda a, b: "(move %.6g %.6g)" % (a, b),
+}
+
+
+def command_text(kind: int, a: float, b: float, neck: float) -> str:
+    """One player's command as the bridge sends it to rcssserver in synch mode, "(done)" included:
+    ``(kick 100 -32.5)(turn_neck 10)(done)``, or ``(done)`` for none (the same text as rcss::command_text)."""
+    body = _CMD_TEXT.get(int(kind))
+    text = body(float(a), float(b)) if body else ""
+    if neck != 0:
+        text += "(turn_neck %.6g)" % float(neck)
+    return text + "(done)"
+
+
+def _rcl_mode(mode: int, team: int, score) -> str:
+    """The referee's word for a play mode, as rcssserver says it (a goal: goal_l_N, N the team's goals)."""
+    word = _rcg_mode(mode, team)
+    if word in ("goal_l", "goal_r"):
+        return f"{word}_{int(score[0 if word == 'goal_l' else 1])}"
+    return word
+
+
+def write_rcl(rep: Replay, commands: np.ndarray, path: str | os.PathLike) -> Path:
+    """Writes the players' commands of a recorded game (``Match.recorded_commands``: row k, what each player
+    gave at frame k) as rcssserver's command log (.rcl; gzip when the name ends in .gz), line for line as
+    rcssserver's text log would have them from the bridge's clients: ``T,S\t(referee WORD)`` where the
+    play mode changes, then ``T,S\tRecv TEAM_UNUM: COMMANDS(done)`` for each of the 22 players (players in
+    index order; rcssserver writes them in the order they arrive). T is the frame's cycle and S its
+    stoppage (the frames before it at the same cycle: the clock stands in the pause after a goal). What
+    the clients send beyond their commands (init, synch_see, a kick-off's move: the core places the
+    players itself) is not there."""
+    path = Path(path)
+    frames = rep.frames
+    commands = np.asarray(commands, _core.COMMAND_DTYPE)
+    if commands.ndim != 2 or commands.shape[1] != _core.NUM_PLAYERS or len(commands) not in (len(frames) - 1,
+                                                                                              len(frames)):
+        raise ReplayError(f"commands: must be [frames - 1][{_core.NUM_PLAYERS}] (one row per frame but the last), "
+                          f"got shape {commands.shape} for {len(frames)} frames")
+    names = [_rcg_name(n) for n in rep.teams]
+    who = [f"Recv {names[i // _core.TEAM_SIZE]}_{i % _core.TEAM_SIZE + 1}: " for i in range(_core.NUM_PLAYERS)]
+    lines = []
+    mode = "before_kick_off"
+    last_cycle, stoppage = None, 0
+    kinds, a, b, neck = (commands[f] for f in ("kind", "a", "b", "neck"))
+    for k in range(len(commands)):
+        fr = frames[k]
+        t = int(fr["cycle"])
+        stoppage = stoppage + 1 if t == last_cycle else 0
+        last_cycle = t
+        stamp = f"{t},{stoppage}\t"
+        word = _rcl_mode(int(fr["play_mode"]), int(fr["mode_team"]), fr["score"])
+        if word != mode:
+            lines.append(f"{stamp}(referee {word})")
+            mode = word
+        for i in range(_core.NUM_PLAYERS):
+            lines.append(stamp + who[i] + command_text(kinds[k, i], a[k, i], b[k, i], neck[k, i]))
+    text = ("\n".join(lines) + "\n").encode("ascii")
+    path.write_bytes(gzip.compress(text, 6, mtime=0) if path.suffix == ".gz" else text)
+    return path
+
+
+@dataclass
+class RclCommand:
+    """One command of an .rcl: when the server received it (cycle, stoppage), from whom (team name, uniform
+    number), in which play mode (the referee's last word before it: play_on, kick_in_l, goal_r_1, ...),
+    and the command (its name and numbers: ``kick``, (100.0, -32.5))."""
+
+    time: int
+    stoppage: int
+    team: str
+    unum: int
+    mode: str
+    name: str
+    args: tuple
+
+
+_RCL_LINE = re.compile(r"(\d+),(\d+)\t(?:Recv (\S+)_(\d+): (.*)|\(referee (\S+)\))$")
+_RCL_CMD = re.compile(r"\((\w+)((?: [^()\s]+)*)\)")
+_NESTED = re.compile(r"\([^()]*\(")
+
+
+def _rcl_commands(text: str) -> list[tuple[str, str]]:
+    """The top-level commands of a client's message as (name, the rest): "(dash 100)(done)" -> [("dash",
+    " 100"), ("done", "")]; a command with brackets inside, (init NAME (version 15)), keeps no numbers."""
+    if _NESTED.search(text) is None:
+        return _RCL_CMD.findall(text)
+    out, depth, start = [], 0, 0
+    for i, ch in enumerate(text):
+        if ch == "(":
+            depth += 1
+            if depth == 1:
+                start = i + 1
+        elif ch == ")":
+            depth -= 1
+            if depth == 0:
+                inner = text[start:i].split(None, 1)
+                out.append((inner[0] if inner else "", ""))
+            elif depth < 0:
+                break
+    return out
+
+
+def read_rcl(path: str | os.PathLike) -> list[RclCommand]:
+    """Every player command of an rcssserver command log (.rcl, plain or gzip; the core's from
+    :func:`write_rcl`), in file order, each with the play mode in force when it came; ``(done)`` and the
+    lines of others (coaches, the server's own) are left out. ReplayError for a file that cannot be read."""
+    path = Path(path)
+    if not path.is_file():
+        raise ReplayError(f"{path}: no such rcl file")
+    try:
+        raw = gzip.decompress(path.read_bytes()) if path.suffix == ".gz" else path.read_bytes()
+    except (OSError, EOFError, zlib.error) as e:
+        raise ReplayError(f"{path}: not a readable gzip file ({' '.join(str(e).split())})") from None
+    out = []
+    mode = "before_kick_off"
+    for line in raw.decode("ascii", errors="replace").splitlines():
+        m = _RCL_LINE.match(line)
+        if m is None:
+            continue
+        if m.group(6) is not None:
+            mode = m.group(6)
+            continue
+        t, st, team, unum = int(m.group(1)), int(m.group(2)), m.group(3), int(m.group(4))
+        for name, args in _rcl_commands(m.group(5)):
+            if name == "done":
+                continue
+            try:
+                nums = tuple(float(x) for x in args.split())
+            except ValueError:          # (init NAME (version 15)), (change_view wide high): not numbers
+                nums = ()
+            out.append(RclCommand(t, st, team, unum, mode, name, nums))
+    return out
 
 
 @dataclass

@@ -329,6 +329,24 @@ TP_API tp_status tp_match_recording(const tp_match *h, int32_t first, tp_frame *
     });
 }
 
+TP_API tp_status tp_match_recorded_commands(const tp_match *h, int32_t first, tp_command *buf, int32_t cap,
+                                            int32_t *n_out, int32_t *total) {
+    auto *mh = const_cast<tp_match *>(h);
+    return guarded(mh, [&](Match &m) {
+        if (!n_out) return m.fail("n_out is null");
+        *n_out = 0;
+        const int32_t size = int32_t(m.sent.size() / TP_NUM_PLAYERS);
+        if (total) *total = size;
+        if (first < 0 || cap < 0) return m.fail("first %d and capacity %d must not be negative", first, cap);
+        if (cap > 0 && !buf) return m.fail("buf is null");
+        if (first >= size || cap == 0) return true;
+        const int32_t k = std::min(cap, size - first);
+        std::memcpy(buf, m.sent.data() + size_t(first) * TP_NUM_PLAYERS, size_t(k) * TP_NUM_PLAYERS * sizeof(tp_command));
+        *n_out = k;
+        return true;
+    });
+}
+
 TP_API tp_status tp_drill_def_default(tp_drill_def *def, int32_t preset) {
     if (!def) return TP_ERR_NULL;
     if (!valid_preset(preset)) return TP_ERR_RANGE;

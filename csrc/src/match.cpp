@@ -69,7 +69,10 @@ void Match::cycle() {
     perceive();
     server.clock.lap(TP_PHASE_WORLD_MODEL);
     players.update_records();
-    if (server.record) server.record_frame();
+    if (server.record) {       // the frame after the step, and the commands that led to it
+        server.record_frame();
+        sent.insert(sent.end(), cmd, cmd + TP_NUM_PLAYERS);
+    }
     server.clock.lap(TP_PHASE_RECORDS);
 }
 

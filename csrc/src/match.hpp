@@ -46,6 +46,7 @@ public:
     Senses senses;
     Players players;
     tp_command cmd[TP_NUM_PLAYERS];   // this cycle's commands
+    std::vector<tp_command> sent;     // with def.record: each cycle's cmd[], [frames - 1][TP_NUM_PLAYERS]
 
 private:
     Sensation sense_[TP_NUM_PLAYERS]; // scratch: each player's sensations of this cycle

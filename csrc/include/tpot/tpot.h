@@ -29,7 +29,7 @@
 extern "C" {
 #endif
 
-#define TP_ABI_VERSION 7        /* bumped whenever a struct layout or a signature changes */
+#define TP_ABI_VERSION 8        /* bumped whenever a struct layout or a signature changes */
 #define TP_TEAM_SIZE 11         /* players per team; also m, the number of formation positions */
 #define TP_NUM_PLAYERS 22       /* players in a match */
 #define TP_MAX_TARGETS 16       /* most kick targets (actions) a team may have */
@@ -552,6 +552,15 @@ typedef struct tp_frame {
  * *total (may be null) the frames recorded so far. */
 TP_API tp_status tp_match_recording(const tp_match *match, int32_t first, tp_frame *buf, int32_t capacity,
                                     int32_t *n_out, int32_t *total);
+
+/* The commands the players gave, beside the recording (kept when tp_match_def.record is 1): row k holds
+ * TP_NUM_PLAYERS tp_commands, what each player gave at frame k's cycle and the server executed in the step
+ * to frame k + 1 (TP_CMD_NONE with neck 0 for a player who gave none). There is one row fewer than frames.
+ * Copies rows [first, first + capacity) into buf (capacity * TP_NUM_PLAYERS commands); *n_out gets the rows
+ * copied and *total (may be null) the rows kept so far. tpot.replay.write_rcl writes them as rcssserver's
+ * command log (.rcl). */
+TP_API tp_status tp_match_recorded_commands(const tp_match *match, int32_t first, tp_command *buf, int32_t capacity,
+                                            int32_t *n_out, int32_t *total);
 
 /* ------------------------------------------------------------------------------------------------ */
 /* Passing drills (the training data of the pass model): a passer with the ball, teammates and opponents
