@@ -134,9 +134,10 @@ class FakeServer:
     """A stand-in for rcssserver that replays the transcript to the bridge's 11 clients: init replies from
     a port per client, the transcript's server_param and player_param, then each cycle a sense_body and a
     (think) to every client, and what the clients answer. `bad`: a datagram sent to client 0 at cycle 5;
-    `lose_think`: client 0's (think) of cycle 5 is lost on its way (not sent, and no answer awaited)."""
+    `lose_think`: client 0's (think) of cycle 5 is lost on its way (not sent, and no answer awaited);
+    `lose_body`: client 0's sense_body of cycle 5 is lost (its think comes, and is answered)."""
 
-    def __init__(self, cycles: int, bad: bytes | None = None, lose_think: bool = False):
+    def __init__(self, cycles: int, bad: bytes | None = None, lose_think: bool = False, lose_body: bool = False):
         import socket
         import threading
         self.main = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -144,7 +145,7 @@ class FakeServer:
         self.main.settimeout(10)
         self.port = self.main.getsockname()[1]
         self.cycles, self.bad, self.answers, self.inits = cycles, bad, [], []
-        self.lose_think = lose_think
+        self.lose_think, self.lose_body = lose_think, lose_body
         self.thread = threading.Thread(target=self.run, daemon=True)
         self.thread.start()
 
@@ -168,7 +169,8 @@ class FakeServer:
             for c in range(self.cycles):
                 time.sleep(0.05)   # before the kick-off rcssserver sleeps 50 ms between its rounds of thinks
                 for k, (s, addr) in enumerate(clients):
-                    s.sendto(bodies[c % len(bodies)], addr)
+                    if not (self.lose_body and c == 5 and k == 0):
+                        s.sendto(bodies[c % len(bodies)], addr)
                     if c == 5 and k == 0 and self.bad is not None:
                         s.sendto(self.bad, addr)
                     if not (self.lose_think and c == 5 and k == 0):
@@ -218,7 +220,8 @@ def test_a_malformed_datagram_mid_game_fails_it_in_one_line():
 def test_a_lost_think_fails_the_game_in_one_line_at_the_timeout():
     # rcssserver's (think) to one client never arrives: the bridge, which answers a cycle once all its
     # clients were asked, waits for it no longer than its timeout and fails the game in one line (a league
-    # then stops the run, and --resume plays the game again).
+    # then records the game as failed, and --resume plays it again). docs/fidelity.md says why it does not
+    # carry on as librcsc does.
     from tpot.match import Match, Team
     core = Match(Team("forward"), Team("idle"), params={"half_cycles": 100})
     fake = FakeServer(cycles=20, lose_think=True)
@@ -232,3 +235,16 @@ def test_a_lost_think_fails_the_game_in_one_line_at_the_timeout():
     assert [len(row) for row in fake.answers] == [11] * 5          # every think before the lost one answered
     h.close()
 
+
+
+def test_a_lost_sense_body_is_carried_on():
+    # A client's sense_body of cycle 5 never arrives, its think does: that player thinks on what it knew
+    # (its body dead-reckoned, as between sights), as a librcsc client would, and every think is answered.
+    from tpot.match import Match, Team
+    core = Match(Team("forward"), Team("idle"), params={"half_cycles": 100})
+    fake = FakeServer(cycles=20, lose_body=True)
+    h = _core.RcssHandle(core._def, "127.0.0.1", fake.port, 1, ("TPOT", "OTHER"), 3000)
+    assert h.run(19).cycles_run == 19
+    fake.thread.join(5)
+    assert len(fake.answers) == 19 and all(len(row) == 11 for row in fake.answers)
+    h.close()
