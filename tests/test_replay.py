@@ -221,7 +221,8 @@ def test_the_rcl_of_a_short_game_line_for_line(tmp_path):
     assert path.read_text().splitlines() == expected
     gz = write_rcl(rep, commands, tmp_path / "g.rcl.gz")
     assert gzip.decompress(gz.read_bytes()) == path.read_bytes()
-    got = [(c.time, c.team, c.unum, c.mode, c.name, c.args) for c in read_rcl(gz)]
+    got = [(c.time, c.team, c.unum, c.mode, c.name, c.args) for c in read_rcl(gz) if c.name != "done"]
+    assert sum(c.name == "done" for c in read_rcl(gz)) == 3 * 22          # every answer ends in one
     assert got == [(0, "Home", 1, "kick_off_l", "dash", (100.0,)), (0, "Away", 1, "kick_off_l", "turn", (-45.5,)),
                    (0, "Away", 1, "kick_off_l", "turn_neck", (30.0,)),
                    (1, "Home", 10, "kick_off_l", "kick", (50.0, 10.25)), (1, "Away", 1, "kick_off_l", "catch", (-20.0,)),
@@ -262,7 +263,9 @@ def test_read_rcl_keeps_the_commands_and_their_play_modes(tmp_path):
     got = [(c.time, c.stoppage, c.team, c.unum, c.mode, c.name, c.args) for c in read_rcl(path)]
     assert got == [(0, 0, "a", 1, "before_kick_off", "init", ()), (0, 1, "a", 1, "before_kick_off", "synch_see", ()),
                    (0, 15, "a", 1, "kick_off_l", "kick", (100.0, -3.5)),
-                   (0, 15, "a", 1, "kick_off_l", "turn_neck", (-10.0,)),
-                   (1, 0, "b", 11, "play_on", "change_view", ()), (1, 0, "b", 11, "play_on", "dash", (80.5,))]
+                   (0, 15, "a", 1, "kick_off_l", "turn_neck", (-10.0,)), (0, 15, "a", 1, "kick_off_l", "done", ()),
+                   (0, 15, "b", 11, "kick_off_l", "done", ()),
+                   (1, 0, "b", 11, "play_on", "change_view", ()), (1, 0, "b", 11, "play_on", "dash", (80.5,)),
+                   (1, 0, "b", 11, "play_on", "done", ())]
     with pytest.raises(ReplayError, match="no such rcl file"):
         read_rcl(tmp_path / "none.rcl")

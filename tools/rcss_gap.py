@@ -13,7 +13,8 @@ same way on both servers, from each game's .rcg and .rcl alone (the core's writt
 and write_rcl from its recording and the commands its players gave, rcssserver's its own), never from the
 core's true state: from the .rcg, goals, restarts by kind, the share of play_on, where the ball was, how
 fast the ball and the players moved; from the .rcl, the commands the players sent in play_on (kicks,
-dashes and turns per player, and their mean power). The last line is JSON.
+dashes and turns per player, their mean power, and the share of answers without a body command). The
+last line is JSON.
 """
 
 from __future__ import annotations
@@ -52,9 +53,8 @@ FIGURES = {   # name: what it is (per game unless said)
     "turns": "turn commands per player in play_on",
     "kick_power": "mean power of a kick command in play_on",
     "dash_power": "mean power of a dash command in play_on",
+    "no_body_command": "share of the players' answers in play_on with no kick, dash, turn or catch",
 }
-RCG_FIGURES = tuple(FIGURES)[:12]
-RCL_FIGURES = tuple(FIGURES)[12:]
 
 
 def rcl_figures(path: Path) -> dict:
@@ -67,10 +67,20 @@ def rcl_figures(path: Path) -> dict:
     on = [c for c in commands if c.mode == "play_on"]
     power = {name: [c.args[0] for c in on if c.name == name and c.args] for name in ("kick", "dash")}
     count = {name: sum(1 for c in on if c.name == name) for name in ("kick", "dash", "turn")}
+    answers = idle = 0              # an answer ends with (done); the body commands are those the server moves by
+    body = False
+    for c in on:
+        if c.name == "done":
+            answers += 1
+            idle += not body
+            body = False
+        elif c.name in ("kick", "dash", "turn", "catch"):
+            body = True
     return {"kicks": count["kick"] / max(players, 1), "dashes": count["dash"] / max(players, 1),
             "turns": count["turn"] / max(players, 1),
             "kick_power": float(np.mean(power["kick"])) if power["kick"] else float("nan"),
-            "dash_power": float(np.mean(power["dash"])) if power["dash"] else float("nan")}
+            "dash_power": float(np.mean(power["dash"])) if power["dash"] else float("nan"),
+            "no_body_command": idle / answers if answers else float("nan")}
 
 
 def game_figures(rcg: Path) -> dict:

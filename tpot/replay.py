@@ -522,8 +522,9 @@ def _rcl_commands(text: str) -> list[tuple[str, str]]:
 
 def read_rcl(path: str | os.PathLike) -> list[RclCommand]:
     """Every player command of an rcssserver command log (.rcl, plain or gzip; the core's from
-    :func:`write_rcl`), in file order, each with the play mode in force when it came; ``(done)`` and the
-    lines of others (coaches, the server's own) are left out. ReplayError for a file that cannot be read."""
+    :func:`write_rcl`), in file order, each with the play mode in force when it came; ``(done)``, which
+    ends each answer to a think, included; the lines of others (coaches, the server's own) are left out.
+    ReplayError for a file that cannot be read."""
     path = Path(path)
     if not path.is_file():
         raise ReplayError(f"{path}: no such rcl file")
@@ -542,8 +543,6 @@ def read_rcl(path: str | os.PathLike) -> list[RclCommand]:
             continue
         t, st, team, unum = int(m.group(1)), int(m.group(2)), m.group(3), int(m.group(4))
         for name, args in _rcl_commands(m.group(5)):
-            if name == "done":
-                continue
             try:
                 nums = tuple(float(x) for x in args.split())
             except ValueError:          # (init NAME (version 15)), (change_view wide high): not numbers
