@@ -6,7 +6,7 @@
     python tools/bench.py game      # learning games (e = none, heur, DT) vs a bare Box2D floor, phase by phase
     python tools/bench.py decision  # the learner's per-decision cost in Python
     python tools/bench.py pass-dt   # passing drills per second, pass-model evaluation per decision
-    python tools/bench.py league    # a small league with 1 and 2 worker processes
+    python tools/bench.py league    # a small league with 1 and 2 worker processes, beside the same games bare
     python tools/bench.py rcss      # games on the real rcssserver vs the same server with 22 trivial clients
     python tools/bench.py stats --home forward --away switching [--games N] [--preset P] [--param NAME=VALUE]
                                     # game statistics (tpot.stats): shots, conversion, passes, restarts, speeds
@@ -419,122 +419,215 @@ def _worker_start_seconds(jobs: int) -> float:
     return time.perf_counter() - t0
 
 
-def _play_pair_games(games: int) -> None:
-    """A worker of _machine_pair_speedup: `games` learning games (tpot-u1 vs switching, seeds 0..games-1)."""
-    from tpot import stats
+def _bare_games(league, runs) -> dict:
+    """The games of `runs` (tpot.league.schedule.Run) as the league plays them -- the same teams, seeds, game
+    clock and learning as tpot.league.runner gives them -- each through tpot.game.play_game and nothing
+    else: no messages, journal, checkpoints or tables. Returns (run, phase, game) -> (score, cycles, stats)."""
     from tpot.game import play_game
-    teams = Path(__file__).resolve().parents[1] / "tournaments" / "teams"
-    learner = stats.team_spec(str(teams / "tpot-u1.yaml"))
-    switching = stats.team_spec(str(teams / "switching.yaml"))
-    for r in range(games):
-        play_game((learner.runtime(r), switching.runtime(r)), seed=r, game=50)
+    from tpot.league.runner import build_spec, make_task
+    from tpot.league.seeds import game_seed, runtime_seed
+    out = {}
+    for run in runs:
+        task = make_task(league, run)
+        runtimes = [build_spec(team).runtime(runtime_seed(league.seed, run.index, side))
+                    for side, team in enumerate(task["teams"])]
+        for phase in task["phases"]:
+            for rt in runtimes:
+                if hasattr(rt, "set_learning"):
+                    rt.set_learning(phase["learning"])
+            for g in range(phase["games"]):
+                res = play_game(runtimes, params=task["physics"], preset=task["preset"],
+                                seed=game_seed(league.seed, run.index, phase["name"], g), game=phase["clock_offset"] + g)
+                out[(run.index, phase["name"], g)] = ([int(x) for x in res.score], int(res.cycles), res.stats)
+    return out
 
 
-def _machine_pair_speedup(repeats: int, games: int = 6) -> tuple[float, float, float]:
-    """What this machine's CPUs give two independent CPU-bound jobs, the most any 2-worker league can get:
-    one worker process playing `games` learning games alone, then two playing them at the same time
-    (processes started as the league's executor starts them), alternated `repeats` times. Returns the
-    median seconds alone, the median seconds of the pair (the later to finish) and 2 alone / pair."""
+def _check_same_games(bare: dict, folder: Path) -> None:
+    """The bare games are the league's: each game's score, cycles and statistics as in its journal."""
+    from tpot.league import load_results
+    league = {(r["run"], r["phase"], r["game"]): ([r["home_goals"], r["away_goals"]], r["cycles"],
+                                                   [r["stats"]["home"], r["stats"]["away"]])
+              for r in load_results(folder)}
+    if json.dumps(sorted(league.items()), sort_keys=True) != json.dumps(sorted(bare.items()), sort_keys=True):
+        raise AssertionError("the bare games differ from the league's: they are not the same games")
+
+
+def _cpu_seconds() -> float:
+    """CPU seconds (user + system) of this process, all its threads, and of its children that have ended and
+    been waited for (RUSAGE_CHILDREN: the league's workers, which the process executor joins)."""
+    import resource
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + children.ru_utime + children.ru_stime
+
+
+def _all_children_reaped() -> None:
+    """No worker process of this one is left unwaited-for, so that RUSAGE_CHILDREN holds all their CPU
+    (multiprocessing.active_children also waits for any that has ended)."""
+    import multiprocessing
+    alive = multiprocessing.active_children()
+    if alive:
+        raise RuntimeError(f"{len(alive)} worker processes still running after the league: their CPU would be missed")
+
+
+def _pair_job(league, runs) -> None:
+    """A process of the machine's pair speedup: the bare games of `runs`."""
+    _bare_games(league, runs)
+
+
+def _machine_seconds(league, runs, n: int) -> float:
+    """Seconds until `n` processes, each playing the bare games of `runs`, all started at once as the process
+    executor starts its workers, have all ended (the later one's end)."""
     from tpot.league import executors
     ctx = executors._worker_context()
-
-    def timed(n: int) -> float:
-        procs = [ctx.Process(target=_play_pair_games, args=(games,), daemon=True) for _ in range(n)]
-        t0 = time.perf_counter()
-        with executors._worker_environment():
-            for p in procs:
-                p.start()
+    procs = [ctx.Process(target=_pair_job, args=(league, runs), daemon=True) for _ in range(n)]
+    t0 = time.perf_counter()
+    with executors._worker_environment():
         for p in procs:
-            p.join()
-        if any(p.exitcode != 0 for p in procs):
-            raise RuntimeError("a pair-speedup worker failed")
-        return time.perf_counter() - t0
+            p.start()
+    for p in procs:
+        p.join()
+    if any(p.exitcode != 0 for p in procs):
+        raise RuntimeError("a pair-speedup process failed")
+    return time.perf_counter() - t0
 
-    alone, pair = [], []
-    for _ in range(repeats):
-        alone.append(timed(1))
-        pair.append(timed(2))
-    a, b = statistics.median(alone), statistics.median(pair)
-    return a, b, 2 * a / b
+
+PAIR_SPREAD_TARGET = 0.05     # the machine pair speedup's spread, (max - min) / median, of the last `repeats` rounds
+MAX_ROUNDS_PER_REPEAT = 4     # at most 4 x repeats rounds while the spread stays above it
+
+
+def _spread(samples) -> float:
+    return (max(samples) - min(samples)) / statistics.median(samples)
 
 
 def bench_league(repeats: int) -> dict:
-    """Games per second of a small league (4 runs of 12 ten-minute games, two learners), played serially
-    (--jobs 1) and by 2 worker processes (--jobs 2), end to end: worker start-up, journal and
-    checkpoints included; the report page a league then draws (serial, the same for any --jobs: report_s,
-    timed once) is left out of both. Beside it, what limits the speedup: the workers' start-up
-    (worker_start_s, which a longer league amortises; the serial run has none) and the main process's CPU
-    while the workers play (main_cpu_s_jobs2: the journal, the checkpoints, the messages' unpickling); and
-    what the machine itself allows (machine_pair_speedup: two processes playing the same games at once
-    against one alone; where two busy CPUs slow each other, as this project's do, it is below 2)."""
+    """A small league (4 runs of 12 ten-minute games, two learners) in rounds, each one of: the league played
+    serially (--jobs 1) and by 2 worker processes (--jobs 2), end to end (worker start-up, journal and
+    checkpoints included; the report page a league then draws, serial and the same for any --jobs, is timed
+    once apart: report_s); the same 48 games bare, each through tpot.game.play_game in this process and
+    nothing else (checked to be the league's games: score, cycles and statistics); and the machine's pair
+    speedup: one process playing the bare games of the league's first two runs (a worker's share) alone,
+    then two playing them at the same time, 2 x alone / pair -- what this machine's CPUs give two
+    independent jobs, the most a 2-worker league can get (two busy vCPUs slow each other, so it is below 2).
+
+    The rounds go on until the pair speedup's spread over the last `repeats` rounds, (max - min) / median, is
+    under 5 % (at most 4 x repeats rounds); every figure is the median over those last rounds, so the speedup
+    and the machine's pair speedup come from the same spell. CPU time is user + system time of every
+    process: --jobs 1 is this process's; --jobs 2 is this process's (all its threads) and its workers' (ended
+    and waited for: RUSAGE_CHILDREN; the bench checks that none is left). Load on the machine slows what
+    runs but CPU time much less, so league_over_game_cpu (all of --jobs 2's CPU per game over a bare game's)
+    is the league's own cost; wall time gives the speedup. Beside them, what bounds the speedup: the
+    workers' start-up (worker_start_s, which a longer league amortises; the serial run has none) and the
+    main process's CPU in --jobs 2 (main_cpu_s_jobs2: the journal, the checkpoints, the messages)."""
     from tpot.report import write_report
-    import os
     import shutil
     import tempfile
 
     from tpot.league import load_league, play_league
+    from tpot.league.schedule import runs as schedule_runs
 
     load_before = os.getloadavg()[0]      # other users of the machine skew the speedup: say how busy it was
     tmp = Path(tempfile.mkdtemp(prefix="tpot-bench-league-"))
+    keys = ("s1", "s2", "cpu1", "cpu2", "main_cpu2", "bare_cpu", "start", "alone", "pair", "speedup", "pair_speedup")
+    samples = {k: [] for k in keys}
+    report_s = None
     try:
         path = tmp / "bench.yaml"
         path.write_text(LEAGUE_BENCH.format(root=Path(__file__).resolve().parents[1]))
         league = load_league(path)
-        n_games = 4 * league.games_per_run()
-        one, two, main_cpu, start = [], [], [], []
-        report_s = None
-        for r in range(repeats):
-            start.append(_worker_start_seconds(2))
-            for jobs, executor, samples in ((1, "serial", one), (2, "process", two)):
+        runs = list(schedule_runs(league))
+        n_games = len(runs) * league.games_per_run()
+        share = runs[: len(runs) // 2]
+        max_rounds = MAX_ROUNDS_PER_REPEAT * repeats
+        for r in range(max_rounds):
+            samples["start"].append(_worker_start_seconds(2))
+            for jobs, executor in ((1, "serial"), (2, "process")):
                 out = tmp / f"out-{r}-{jobs}"
-                t0, c0 = time.perf_counter(), time.process_time()
+                t0, c0, m0 = time.perf_counter(), _cpu_seconds(), time.process_time()
                 play_league(league, out, executor=executor, jobs=jobs, progress=False, log=lambda s: None,
                             report=False)
-                samples.append(time.perf_counter() - t0)
+                _all_children_reaped()
+                samples[f"s{jobs}"].append(time.perf_counter() - t0)
+                samples[f"cpu{jobs}"].append(_cpu_seconds() - c0)
                 if jobs == 2:
-                    main_cpu.append(time.process_time() - c0)
+                    samples["main_cpu2"].append(time.process_time() - m0)
                 if report_s is None:
                     t0 = time.perf_counter()
                     write_report(out)
                     report_s = time.perf_counter() - t0
-                shutil.rmtree(out)
+                if jobs == 1:
+                    league_folder = out
+                else:
+                    shutil.rmtree(out)
+            c0 = time.process_time()
+            bare = _bare_games(league, runs)
+            samples["bare_cpu"].append(time.process_time() - c0)
+            _check_same_games(bare, league_folder)
+            shutil.rmtree(league_folder)
+            samples["alone"].append(_machine_seconds(league, share, 1))
+            samples["pair"].append(_machine_seconds(league, share, 2))
+            samples["speedup"].append(samples["s1"][-1] / samples["s2"][-1])
+            samples["pair_speedup"].append(2 * samples["alone"][-1] / samples["pair"][-1])
+            print(f"  round {r + 1}: speedup {samples['speedup'][-1]:.3f}, machine pair {samples['pair_speedup'][-1]:.3f}; "
+                  f"CPU a game: --jobs 2 {samples['cpu2'][-1] / n_games * 1000:.1f} ms, --jobs 1 "
+                  f"{samples['cpu1'][-1] / n_games * 1000:.1f}, bare {samples['bare_cpu'][-1] / n_games * 1000:.1f}",
+                  flush=True)
+            if r + 1 >= repeats and _spread(samples["pair_speedup"][-repeats:]) < PAIR_SPREAD_TARGET:
+                break
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    s1, s2 = statistics.median(one), statistics.median(two)
-    start_s = statistics.median(start)
-    alone_s, pair_s, machine_pair = _machine_pair_speedup(repeats)
+    rounds = len(samples["s1"])
+    med = {k: statistics.median(v[-repeats:]) for k, v in samples.items()}
+    ms_per_game = {k: med[k] / n_games * 1000 for k in ("cpu1", "cpu2", "bare_cpu")}
     res = {
         "benchmark": "league",
-        "runs": 4,
+        "runs": len(runs),
         "games": n_games,
         "game_cycles": league.game_cycles,
         "repeats": repeats,
-        "seconds_jobs1": round(s1, 2),
-        "seconds_jobs2": round(s2, 2),
-        "games_per_s_jobs1": round(n_games / s1, 3),
-        "games_per_s_jobs2": round(n_games / s2, 3),
-        "speedup": round(s1 / s2, 3),
-        "worker_start_s": round(start_s, 3),
-        "speedup_ceiling": round(s1 / (s1 / 2 + start_s), 3),
-        "main_cpu_s_jobs2": round(statistics.median(main_cpu), 3),
-        "machine_pair_speedup": round(machine_pair, 3),
-        "machine_alone_s": round(alone_s, 2),
-        "machine_pair_s": round(pair_s, 2),
+        "rounds": rounds,
+        "seconds_jobs1": round(med["s1"], 2),
+        "seconds_jobs2": round(med["s2"], 2),
+        "games_per_s_jobs1": round(n_games / med["s1"], 3),
+        "games_per_s_jobs2": round(n_games / med["s2"], 3),
+        "speedup": round(med["speedup"], 3),
+        "machine_pair_speedup": round(med["pair_speedup"], 3),
+        "speedup_over_pair": round(med["speedup"] / med["pair_speedup"], 3),
+        "pair_spread": round(_spread(samples["pair_speedup"][-repeats:]), 3),
+        "speedup_spread": round(_spread(samples["speedup"][-repeats:]), 3),
+        "machine_alone_s": round(med["alone"], 2),
+        "machine_pair_s": round(med["pair"], 2),
+        "league_cpu_ms_per_game": round(ms_per_game["cpu2"], 2),
+        "league_cpu_ms_per_game_jobs1": round(ms_per_game["cpu1"], 2),
+        "game_cpu_ms_per_game": round(ms_per_game["bare_cpu"], 2),
+        "league_over_game_cpu": round(ms_per_game["cpu2"] / ms_per_game["bare_cpu"], 3),
+        "league_jobs1_over_game_cpu": round(ms_per_game["cpu1"] / ms_per_game["bare_cpu"], 3),
+        "worker_start_s": round(med["start"], 3),
+        "speedup_ceiling": round(med["s1"] / (med["s1"] / 2 + med["start"]), 3),
+        "main_cpu_s_jobs2": round(med["main_cpu2"], 3),
         "report_s": round(report_s, 2),
         "cpus": os.cpu_count(),
         "load_avg_1min_before": round(load_before, 2),
         "load_avg_1min_after": round(os.getloadavg()[0], 2),
     }
-    print(f"league: {n_games} games of {league.game_cycles} cycles in 4 runs (2 learners vs random and switching)")
-    print(f"  --jobs 1 (serial)     {s1:6.2f} s  {res['games_per_s_jobs1']:6.2f} games/s")
-    print(f"  --jobs 2 (processes)  {s2:6.2f} s  {res['games_per_s_jobs2']:6.2f} games/s")
-    print(f"  speedup {res['speedup']:.3f}  (target >= 1.9 on 2 idle cores; 1-minute load average "
-          f"{res['load_avg_1min_before']} before, {res['load_avg_1min_after']} after)")
-    print(f"  2 workers start in {start_s:.2f} s: with the runs shared perfectly, at most "
+    spread_note = "" if res["pair_spread"] < PAIR_SPREAD_TARGET else \
+        f" (still above {PAIR_SPREAD_TARGET:.0%} after {rounds} rounds: a busy spell)"
+    print(f"league: {n_games} games of {league.game_cycles} cycles in {len(runs)} runs (2 learners vs random and "
+          f"switching); medians of the last {repeats} of {rounds} rounds")
+    print(f"  --jobs 1 (serial)     {med['s1']:6.2f} s  {res['games_per_s_jobs1']:6.2f} games/s  "
+          f"{res['league_cpu_ms_per_game_jobs1']:6.1f} ms of CPU a game")
+    print(f"  --jobs 2 (processes)  {med['s2']:6.2f} s  {res['games_per_s_jobs2']:6.2f} games/s  "
+          f"{res['league_cpu_ms_per_game']:6.1f} ms of CPU a game, all processes")
+    print(f"  the same games bare   {res['game_cpu_ms_per_game']:6.1f} ms of CPU a game (tpot.game.play_game alone): "
+          f"league_over_game_cpu {res['league_over_game_cpu']:.3f} (target <= 1.1), --jobs 1 "
+          f"{res['league_jobs1_over_game_cpu']:.3f}")
+    print(f"  speedup {res['speedup']:.3f} against the machine's pair speedup {res['machine_pair_speedup']:.3f}: "
+          f"{res['speedup_over_pair']:.3f} of it (target >= 0.95); the pair's spread {res['pair_spread']:.1%}"
+          f"{spread_note}; 1-minute load average {res['load_avg_1min_before']} before, "
+          f"{res['load_avg_1min_after']} after")
+    print(f"  the machine: a worker's share of the games (the first {len(share)} runs, bare) takes "
+          f"{med['alone']:.2f} s alone, {med['pair']:.2f} s for two processes at once")
+    print(f"  2 workers start in {med['start']:.2f} s: with the runs shared perfectly, at most "
           f"{res['speedup_ceiling']:.3f}; the main process used {res['main_cpu_s_jobs2']:.2f} s of CPU in --jobs 2")
-    print(f"  the machine: two processes playing the same 6 games each at once take {pair_s:.2f} s against "
-          f"{alone_s:.2f} s for one alone: {machine_pair:.3f} for two independent jobs, what the CPUs allow a "
-          f"league (as noisy as the speedup itself)")
     print(f"  the league's report page (not in the times above) takes {report_s:.2f} s more, whatever --jobs")
     return res
 
