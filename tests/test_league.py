@@ -475,6 +475,62 @@ def test_forked_workers_have_one_blas_thread_and_the_main_process_keeps_its_own(
     assert [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"] == before
 
 
+def test_a_league_played_from_python_keeps_one_blas_thread_until_its_workers_end(monkeypatch):
+    """play_league in a process whose OpenBLAS has its pool: the count is 1 from the workers' start until
+    they have ended, then this process's again (restoring it makes OpenBLAS's pool anew, whose threads spin:
+    after the workers, not beside them)."""
+    from threadpoolctl import threadpool_info
+    from tpot.league import executors
+    if executors.WORKER_START_METHOD != "fork":
+        pytest.skip("workers are spawned here")
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
+
+    def blas():
+        return [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
+    before = blas()
+    monkeypatch.setattr(executors, "play_run", lambda task: iter([{"type": "game", "run": task["run"]}]))
+    seen = [(msg["run"], blas()) for msg in executors.execute([{"run": 0}, {"run": 1}], "process", jobs=2)]
+    assert sorted(seen) == [(0, [1] * len(before)), (1, [1] * len(before))]
+    assert blas() == before
+
+
+def _native_threads() -> int:
+    """Threads of this process that Python did not start (OpenBLAS's pool), once Python's have ended."""
+    import threading
+    for _ in range(40):
+        n = len(os.listdir("/proc/self/task")) - threading.active_count()
+        if n == 0:
+            break
+        time.sleep(0.05)
+    return n
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="counts threads in /proc")
+@pytest.mark.parametrize("user_value, jobs, expected", [(None, 1, "1 [1] 0"), (None, 2, "1 [1] 0"), ("2", 1, "2 [2] 1")])
+def test_tpot_tournament_has_one_blas_thread_set_before_numpy_loads(league_dir, user_value, jobs, expected):
+    """tpot-tournament limits its own process to one BLAS (and OpenMP) thread before numpy loads
+    (tpot.entry), as its workers are: OpenBLAS then makes no pool, whose threads would spin as numpy loads
+    and after each fork of the workers. After a league it has no thread but Python's; a value the user set
+    is kept (and the pool with it)."""
+    from tpot import entry
+    from tpot.league import executors
+    assert entry.LEAGUE_THREAD_LIMITS == executors.WORKER_THREAD_LIMITS
+    (league_dir / "league.yaml").write_text(TWO_RUNS)
+    code = ("import os, sys; from tpot import entry; "
+            f"sys.argv = ['tpot-tournament', 'league.yaml', '--no-progress', '--no-report', '-j', '{jobs}']; "
+            "rc = entry.tournament(); import test_league; from threadpoolctl import threadpool_info; "
+            "print(rc, os.environ['OPENBLAS_NUM_THREADS'], [i['num_threads'] for i in threadpool_info() "
+            "if i['user_api'] == 'blas'], test_league._native_threads())")
+    env = {k: v for k, v in os.environ.items() if k not in entry.LEAGUE_THREAD_LIMITS}
+    if user_value:
+        env["OPENBLAS_NUM_THREADS"] = user_value
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "tests"), env.get("PYTHONPATH", "")])
+    out = subprocess.run([sys.executable, "-c", code], cwd=league_dir, env=env, capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == f"0 {expected}"
+
+
 def _holds_lock_file(path, q):
     """In a worker: whether any of its descriptors is open on the file at `path`."""
     lock = os.stat(path)

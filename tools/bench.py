@@ -39,9 +39,15 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
-import numpy as np
-
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from tpot.entry import limit_league_threads  # noqa: E402
+
+# Before numpy loads: one BLAS thread, as tpot-tournament gives a league's process (tpot.entry). No benchmark
+# calls BLAS; OpenBLAS's pool would spin beside the first timings, and again after each fork of `league`.
+limit_league_threads()
+
+import numpy as np  # noqa: E402
 
 from tpot import _core  # noqa: E402
 from tpot.league.cli import _positive  # noqa: E402  (the league CLI's whole-number check)

@@ -110,12 +110,15 @@ def _worker_main(tasks, results) -> None:
 WORKER_START_METHOD = "fork" if sys.platform.startswith("linux") else "spawn"
 
 # A game calls no BLAS routine, but numpy's OpenBLAS starts a thread per core as it loads, and each spins
-# (about 50 ms of CPU here) before it sleeps: in a worker that is CPU taken from the other workers. So a
+# (about 0.1 s of CPU here) before it sleeps: in a worker that is CPU taken from the other workers. So a
 # worker gets one BLAS (and OpenMP) thread. A spawned one by the environment it starts with, since the
 # pool is made when numpy loads (threadpoolctl could only shrink it afterwards); a value the user set is
-# kept. A forked one inherits this process's OpenBLAS, already loaded: its pool is not (OpenBLAS makes it
-# again in the child at the first threaded call), but its thread count is, so this process's count is 1
-# while it forks (threadpoolctl; restored right after), which the children keep.
+# kept. A forked one inherits this process's OpenBLAS, already loaded: its pool is not (OpenBLAS stops it
+# at a fork, and makes it again at the next threaded call or change of the thread count), but its thread
+# count is. tpot-tournament sets these limits before numpy loads (tpot.entry), so its count is 1 already;
+# elsewhere (play_league from Python) this process's count is 1 from the workers' start until they have
+# ended (threadpoolctl), and then restored: the restore makes OpenBLAS's pool anew, and its threads spin
+# once the workers are done instead of beside them.
 WORKER_THREAD_LIMITS = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
 
 
@@ -124,27 +127,45 @@ def _worker_context():
     return mp.get_context(WORKER_START_METHOD)
 
 
+def _blas_limit_for_forks():
+    """A context in which this process's BLAS has one thread, for forked workers to inherit; nothing where
+    workers are spawned or OPENBLAS_NUM_THREADS is set (tpot-tournament sets it: tpot.entry)."""
+    if WORKER_START_METHOD != "fork" or "OPENBLAS_NUM_THREADS" in os.environ:
+        return contextlib.nullcontext()
+    from threadpoolctl import threadpool_limits
+    return threadpool_limits(1, user_api="blas")
+
+
 @contextlib.contextmanager
-def _worker_environment():
-    """While worker processes are started: os.environ with WORKER_THREAD_LIMITS added (where unset) and,
-    for forked workers, this process's BLAS limited to one thread."""
+def _worker_variables():
+    """While worker processes are started: os.environ with WORKER_THREAD_LIMITS added where unset."""
     added = {k: v for k, v in WORKER_THREAD_LIMITS.items() if k not in os.environ}
     os.environ.update(added)
     try:
-        if WORKER_START_METHOD == "fork" and "OPENBLAS_NUM_THREADS" in added:
-            from threadpoolctl import threadpool_limits
-            with threadpool_limits(1, user_api="blas"):
-                yield
-        else:
-            yield
+        yield
     finally:
         for k in added:
             os.environ.pop(k, None)
 
 
+@contextlib.contextmanager
+def _worker_environment():
+    """While worker processes are started: WORKER_THREAD_LIMITS in os.environ (_worker_variables) and, for
+    forked workers, this process's BLAS limited to one thread (_blas_limit_for_forks)."""
+    with _blas_limit_for_forks(), _worker_variables():
+        yield
+
+
 def _process(tasks, jobs: int) -> Iterator[dict]:
     if not tasks:
         return
+    # One BLAS thread here until the workers have ended, not only while they fork: restoring the count
+    # makes OpenBLAS's pool anew, whose threads would spin beside the workers.
+    with _blas_limit_for_forks():
+        yield from _process_limited(tasks, jobs)
+
+
+def _process_limited(tasks, jobs: int) -> Iterator[dict]:
     ctx = _worker_context()
     task_q, result_q = ctx.Queue(), ctx.Queue()
     n = max(1, min(jobs, len(tasks)))
@@ -154,7 +175,7 @@ def _process(tasks, jobs: int) -> Iterator[dict]:
     # Started before the tasks are queued: the queue's feeder thread is not running yet when they fork.
     blocked = _sigmask(signal.SIG_BLOCK, {signal.SIGINT})     # a Ctrl-C now waits for the loop's end
     try:
-        with _worker_environment():
+        with _worker_variables():
             for p in procs:
                 p.start()
     finally:
