@@ -475,6 +475,17 @@ def test_forked_workers_have_one_blas_thread_and_the_main_process_keeps_its_own(
     assert [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"] == before
 
 
+def test_parallel_workers_take_the_runs_with_the_most_games_left_first():
+    """A resumed league's runs have different numbers of games left (from their checkpoints): the longest go
+    first, equal ones in run order, so that a short one does not leave a long one to start last."""
+    from tpot.league.executors import longest_first
+    phases = [{"games": 10}, {"games": 4}]
+    starts = [{"phase": 1, "game": 3}, None, {"phase": 0, "game": 9}, {"phase": 1, "game": 0}, {"phase": 0, "game": 0}]
+    tasks = [{"run": i, "phases": phases, "start": s} for i, s in enumerate(starts)]
+    # games left: 1, 14, 5, 4, 14
+    assert [t["run"] for t in longest_first(tasks)] == [1, 4, 2, 3, 0]
+
+
 def test_a_league_played_from_python_keeps_one_blas_thread_until_its_workers_end(monkeypatch):
     """play_league in a process whose OpenBLAS has its pool: the count is 1 from the workers' start until
     they have ended, then this process's again (restoring it makes OpenBLAS's pool anew, whose threads spin:

@@ -3,7 +3,8 @@
 Every executor takes the runs' tasks (plain data, :func:`tpot.league.runner.make_task`) and yields the
 messages of :func:`tpot.league.runner.play_run` as they come, run interleaved with run. The results
 cannot depend on the executor: each game is seeded from the league's seed alone, and only the main
-process writes files.
+process writes files. The parallel ones hand the runs out with the most games left first
+(:func:`longest_first`).
 
 - ``serial``: one run after another, here.
 - ``process``: ``jobs`` worker processes, forked from this one on Linux (they start with tpot, numpy and
@@ -46,10 +47,23 @@ def execute(tasks: Sequence[dict], executor: str = "serial", jobs: int = 1,
     if executor == "serial":
         return _serial(tasks)
     if executor == "process":
-        return _process(tasks, jobs)
+        return _process(longest_first(tasks), jobs)
     if executor == "ray":
-        return _ray(tasks, jobs, address, log)
+        return _ray(longest_first(tasks), jobs, address, log)
     raise ValueError(f"unknown executor {executor!r}; choose one of {', '.join(EXECUTORS)}")
+
+
+def _games_left(task: dict) -> int:
+    """The games a task still plays: its run's, less those before its start (a resumed run's checkpoint)."""
+    phases, start = task.get("phases", ()), task.get("start") or {"phase": 0, "game": 0}
+    return sum(p["games"] for p in phases) - sum(p["games"] for p in phases[:start["phase"]]) - start["game"]
+
+
+def longest_first(tasks: Sequence[dict]) -> list[dict]:
+    """The tasks in the order parallel workers take them: the most games left first, equal ones in their
+    order. Whoever takes the next task is the first to be free, so the short ones (a resumed league's
+    nearly finished runs) fill the workers' ends instead of leaving one worker a long run alone."""
+    return sorted(tasks, key=_games_left, reverse=True)
 
 
 def _serial(tasks) -> Iterator[dict]:
