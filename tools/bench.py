@@ -480,13 +480,13 @@ def _pair_job(league, runs) -> None:
     _bare_games(league, runs)
 
 
-def _machine_seconds(league, runs, n: int) -> float:
+def _machine_seconds(league, runs, n: int) -> tuple[float, float]:
     """Seconds until `n` processes, each playing the bare games of `runs`, all started at once as the process
-    executor starts its workers, have all ended (the later one's end)."""
+    executor starts its workers, have all ended (the later one's end); and their CPU seconds, all told."""
     from tpot.league import executors
     ctx = executors._worker_context()
     procs = [ctx.Process(target=_pair_job, args=(league, runs), daemon=True) for _ in range(n)]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), _cpu_seconds()
     with executors._worker_environment():
         for p in procs:
             p.start()
@@ -494,7 +494,7 @@ def _machine_seconds(league, runs, n: int) -> float:
         p.join()
     if any(p.exitcode != 0 for p in procs):
         raise RuntimeError("a pair-speedup process failed")
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, _cpu_seconds() - c0
 
 
 PAIR_SPREAD_TARGET = 0.05     # the machine pair speedup's spread, (max - min) / median, of the last `repeats` rounds
@@ -521,8 +521,10 @@ def bench_league(repeats: int) -> dict:
     process: --jobs 1 is this process's; --jobs 2 is this process's (all its threads) and its workers' (ended
     and waited for: RUSAGE_CHILDREN; the bench checks that none is left). Load on the machine slows what
     runs but CPU time much less, so league_over_game_cpu (all of --jobs 2's CPU per game over a bare game's)
-    is the league's own cost; wall time gives the speedup. Beside them, what bounds the speedup: the
-    workers' start-up (worker_start_s, which a longer league amortises; the serial run has none) and the
+    is the league's own cost, but for what two processes at once cost the machine in CPU time
+    (machine_pair_cpu_ratio: the pair's CPU time over the alone one's); wall time gives the speedup. Beside
+    them, what bounds the speedup: the workers' start-up (worker_start_s, which a longer league amortises;
+    the serial run has none) and the
     main process's CPU in --jobs 2 (main_cpu_s_jobs2: the journal, the checkpoints, the messages)."""
     from tpot.report import write_report
     import shutil
@@ -533,7 +535,8 @@ def bench_league(repeats: int) -> dict:
 
     load_before = os.getloadavg()[0]      # other users of the machine skew the speedup: say how busy it was
     tmp = Path(tempfile.mkdtemp(prefix="tpot-bench-league-"))
-    keys = ("s1", "s2", "cpu1", "cpu2", "main_cpu2", "bare_cpu", "start", "alone", "pair", "speedup", "pair_speedup")
+    keys = ("s1", "s2", "cpu1", "cpu2", "main_cpu2", "bare_cpu", "start", "alone", "pair", "alone_cpu", "pair_cpu",
+            "speedup", "pair_speedup")
     samples = {k: [] for k in keys}
     report_s = None
     try:
@@ -569,8 +572,10 @@ def bench_league(repeats: int) -> dict:
             samples["bare_cpu"].append(time.process_time() - c0)
             _check_same_games(bare, league_folder)
             shutil.rmtree(league_folder)
-            samples["alone"].append(_machine_seconds(league, share, 1))
-            samples["pair"].append(_machine_seconds(league, share, 2))
+            for n, key in ((1, "alone"), (2, "pair")):
+                seconds, cpu = _machine_seconds(league, share, n)
+                samples[key].append(seconds)
+                samples[f"{key}_cpu"].append(cpu / n)
             samples["speedup"].append(samples["s1"][-1] / samples["s2"][-1])
             samples["pair_speedup"].append(2 * samples["alone"][-1] / samples["pair"][-1])
             print(f"  round {r + 1}: speedup {samples['speedup'][-1]:.3f}, machine pair {samples['pair_speedup'][-1]:.3f}; "
@@ -602,6 +607,7 @@ def bench_league(repeats: int) -> dict:
         "speedup_spread": round(_spread(samples["speedup"][-repeats:]), 3),
         "machine_alone_s": round(med["alone"], 2),
         "machine_pair_s": round(med["pair"], 2),
+        "machine_pair_cpu_ratio": round(med["pair_cpu"] / med["alone_cpu"], 3),
         "league_cpu_ms_per_game": round(ms_per_game["cpu2"], 2),
         "league_cpu_ms_per_game_jobs1": round(ms_per_game["cpu1"], 2),
         "game_cpu_ms_per_game": round(ms_per_game["bare_cpu"], 2),
@@ -631,7 +637,9 @@ def bench_league(repeats: int) -> dict:
           f"{spread_note}; 1-minute load average {res['load_avg_1min_before']} before, "
           f"{res['load_avg_1min_after']} after")
     print(f"  the machine: a worker's share of the games (the first {len(share)} runs, bare) takes "
-          f"{med['alone']:.2f} s alone, {med['pair']:.2f} s for two processes at once")
+          f"{med['alone']:.2f} s alone, {med['pair']:.2f} s for two processes at once, each using "
+          f"{res['machine_pair_cpu_ratio']:.3f} x the CPU time of one alone (machine_pair_cpu_ratio: what two at "
+          f"once cost in CPU time here, in --jobs 2 too)")
     print(f"  2 workers start in {med['start']:.2f} s: with the runs shared perfectly, at most "
           f"{res['speedup_ceiling']:.3f}; the main process used {res['main_cpu_s_jobs2']:.2f} s of CPU in --jobs 2")
     print(f"  the league's report page (not in the times above) takes {report_s:.2f} s more, whatever --jobs")
