@@ -506,26 +506,29 @@ def _spread(samples) -> float:
 
 
 def bench_league(repeats: int) -> dict:
-    """A small league (4 runs of 12 ten-minute games, two learners) in rounds, each one of: the league played
-    serially (--jobs 1) and by 2 worker processes (--jobs 2), end to end (worker start-up, journal and
-    checkpoints included; the report page a league then draws, serial and the same for any --jobs, is timed
-    once apart: report_s); the same 48 games bare, each through tpot.game.play_game in this process and
-    nothing else (checked to be the league's games: score, cycles and statistics); and the machine's pair
-    speedup: one process playing the bare games of the league's first two runs (a worker's share) alone,
-    then two playing them at the same time, 2 x alone / pair -- what this machine's CPUs give two
-    independent jobs, the most a 2-worker league can get (two busy vCPUs slow each other, so it is below 2).
+    """A small league (4 runs of 12 ten-minute games, two learners) in rounds. A round plays: the machine's
+    pair speedup's alone half (one process playing the bare games of the league's first two runs, a
+    worker's share); the league serially (--jobs 1); the league with 2 worker processes (--jobs 2); the pair
+    half (two processes playing that share at once); then the same 48 games bare, each through
+    tpot.game.play_game in this process and nothing else (checked to be the league's games: score, cycles
+    and statistics). The leagues are played end to end (worker start-up, journal and checkpoints included;
+    the report page a league then draws, serial and the same for any --jobs, is timed once apart:
+    report_s). The pair speedup, 2 x alone / pair, is what this machine's CPUs give two independent jobs,
+    the most a 2-worker league can get (two busy vCPUs slow each other, so it is below 2); the one-process
+    runs are next to each other in a round, and so are the two-process ones, so that a neighbour's load
+    weighs alike on a round's speedup and on its pair speedup.
 
     The rounds go on until the pair speedup's spread over the last `repeats` rounds, (max - min) / median, is
-    under 5 % (at most 4 x repeats rounds); every figure is the median over those last rounds, so the speedup
-    and the machine's pair speedup come from the same spell. CPU time is user + system time of every
-    process: --jobs 1 is this process's; --jobs 2 is this process's (all its threads) and its workers' (ended
-    and waited for: RUSAGE_CHILDREN; the bench checks that none is left). Load on the machine slows what
-    runs but CPU time much less, so league_over_game_cpu (all of --jobs 2's CPU per game over a bare game's)
-    is the league's own cost, but for what two processes at once cost the machine in CPU time
-    (machine_pair_cpu_ratio: the pair's CPU time over the alone one's); wall time gives the speedup. Beside
-    them, what bounds the speedup: the workers' start-up (worker_start_s, which a longer league amortises;
-    the serial run has none) and the
-    main process's CPU in --jobs 2 (main_cpu_s_jobs2: the journal, the checkpoints, the messages)."""
+    under 5 % (at most 4 x repeats rounds); every figure is the median over those last rounds, and
+    speedup_over_pair the median of each round's speedup over its own pair speedup. CPU time is user +
+    system time of every process: --jobs 1 is this process's; --jobs 2 is this process's (all its threads)
+    and its workers' (ended and waited for: RUSAGE_CHILDREN; the bench checks that none is left). Load on
+    the machine slows what runs but CPU time much less, so league_over_game_cpu (all of --jobs 2's CPU per
+    game over a bare game's) is the league's own cost, but for what two processes at once cost the machine
+    in CPU time (machine_pair_cpu_ratio: the pair's CPU time over the alone one's); wall time gives the
+    speedup. Beside them, what bounds the speedup: the workers' start-up (worker_start_s, which a longer
+    league amortises; the serial run has none) and the main process's CPU in --jobs 2 (main_cpu_s_jobs2:
+    the journal, the checkpoints, the messages)."""
     from tpot.report import write_report
     import shutil
     import tempfile
@@ -536,7 +539,7 @@ def bench_league(repeats: int) -> dict:
     load_before = os.getloadavg()[0]      # other users of the machine skew the speedup: say how busy it was
     tmp = Path(tempfile.mkdtemp(prefix="tpot-bench-league-"))
     keys = ("s1", "s2", "cpu1", "cpu2", "main_cpu2", "bare_cpu", "start", "alone", "pair", "alone_cpu", "pair_cpu",
-            "speedup", "pair_speedup")
+            "speedup", "pair_speedup", "over_pair")
     samples = {k: [] for k in keys}
     report_s = None
     try:
@@ -547,41 +550,47 @@ def bench_league(repeats: int) -> dict:
         n_games = len(runs) * league.games_per_run()
         share = runs[: len(runs) // 2]
         max_rounds = MAX_ROUNDS_PER_REPEAT * repeats
+
+        def machine(n: int, key: str) -> None:
+            seconds, cpu = _machine_seconds(league, share, n)
+            samples[key].append(seconds)
+            samples[f"{key}_cpu"].append(cpu / n)
+
+        def play(jobs: int, executor: str) -> Path:
+            out = tmp / f"out-{len(samples[f's{jobs}'])}-{jobs}"
+            t0, c0, m0 = time.perf_counter(), _cpu_seconds(), time.process_time()
+            play_league(league, out, executor=executor, jobs=jobs, progress=False, log=lambda s: None, report=False)
+            _all_children_reaped()
+            samples[f"s{jobs}"].append(time.perf_counter() - t0)
+            samples[f"cpu{jobs}"].append(_cpu_seconds() - c0)
+            if jobs == 2:
+                samples["main_cpu2"].append(time.process_time() - m0)
+            return out
+
         for r in range(max_rounds):
             samples["start"].append(_worker_start_seconds(2))
-            for jobs, executor in ((1, "serial"), (2, "process")):
-                out = tmp / f"out-{r}-{jobs}"
-                t0, c0, m0 = time.perf_counter(), _cpu_seconds(), time.process_time()
-                play_league(league, out, executor=executor, jobs=jobs, progress=False, log=lambda s: None,
-                            report=False)
-                _all_children_reaped()
-                samples[f"s{jobs}"].append(time.perf_counter() - t0)
-                samples[f"cpu{jobs}"].append(_cpu_seconds() - c0)
-                if jobs == 2:
-                    samples["main_cpu2"].append(time.process_time() - m0)
-                if report_s is None:
-                    t0 = time.perf_counter()
-                    write_report(out)
-                    report_s = time.perf_counter() - t0
-                if jobs == 1:
-                    league_folder = out
-                else:
-                    shutil.rmtree(out)
+            # The one-process runs next to each other, then the two-process ones: a neighbour's load, which
+            # comes and goes, then weighs alike on a round's speedup and on its pair speedup.
+            machine(1, "alone")
+            serial = play(1, "serial")
+            if report_s is None:
+                t0 = time.perf_counter()
+                write_report(serial)
+                report_s = time.perf_counter() - t0
+            shutil.rmtree(play(2, "process"))
+            machine(2, "pair")
             c0 = time.process_time()
             bare = _bare_games(league, runs)
             samples["bare_cpu"].append(time.process_time() - c0)
-            _check_same_games(bare, league_folder)
-            shutil.rmtree(league_folder)
-            for n, key in ((1, "alone"), (2, "pair")):
-                seconds, cpu = _machine_seconds(league, share, n)
-                samples[key].append(seconds)
-                samples[f"{key}_cpu"].append(cpu / n)
+            _check_same_games(bare, serial)
+            shutil.rmtree(serial)
             samples["speedup"].append(samples["s1"][-1] / samples["s2"][-1])
             samples["pair_speedup"].append(2 * samples["alone"][-1] / samples["pair"][-1])
-            print(f"  round {r + 1}: speedup {samples['speedup'][-1]:.3f}, machine pair {samples['pair_speedup'][-1]:.3f}; "
-                  f"CPU a game: --jobs 2 {samples['cpu2'][-1] / n_games * 1000:.1f} ms, --jobs 1 "
-                  f"{samples['cpu1'][-1] / n_games * 1000:.1f}, bare {samples['bare_cpu'][-1] / n_games * 1000:.1f}",
-                  flush=True)
+            samples["over_pair"].append(samples["speedup"][-1] / samples["pair_speedup"][-1])
+            print(f"  round {r + 1}: speedup {samples['speedup'][-1]:.3f}, machine pair {samples['pair_speedup'][-1]:.3f} "
+                  f"({samples['over_pair'][-1]:.3f} of it); CPU a game: --jobs 2 "
+                  f"{samples['cpu2'][-1] / n_games * 1000:.1f} ms, --jobs 1 {samples['cpu1'][-1] / n_games * 1000:.1f}, "
+                  f"bare {samples['bare_cpu'][-1] / n_games * 1000:.1f}", flush=True)
             if r + 1 >= repeats and _spread(samples["pair_speedup"][-repeats:]) < PAIR_SPREAD_TARGET:
                 break
     finally:
@@ -602,9 +611,10 @@ def bench_league(repeats: int) -> dict:
         "games_per_s_jobs2": round(n_games / med["s2"], 3),
         "speedup": round(med["speedup"], 3),
         "machine_pair_speedup": round(med["pair_speedup"], 3),
-        "speedup_over_pair": round(med["speedup"] / med["pair_speedup"], 3),
+        "speedup_over_pair": round(med["over_pair"], 3),
         "pair_spread": round(_spread(samples["pair_speedup"][-repeats:]), 3),
         "speedup_spread": round(_spread(samples["speedup"][-repeats:]), 3),
+        "over_pair_spread": round(_spread(samples["over_pair"][-repeats:]), 3),
         "machine_alone_s": round(med["alone"], 2),
         "machine_pair_s": round(med["pair"], 2),
         "machine_pair_cpu_ratio": round(med["pair_cpu"] / med["alone_cpu"], 3),
@@ -632,10 +642,10 @@ def bench_league(repeats: int) -> dict:
     print(f"  the same games bare   {res['game_cpu_ms_per_game']:6.1f} ms of CPU a game (tpot.game.play_game alone): "
           f"league_over_game_cpu {res['league_over_game_cpu']:.3f} (target <= 1.1), --jobs 1 "
           f"{res['league_jobs1_over_game_cpu']:.3f}")
-    print(f"  speedup {res['speedup']:.3f} against the machine's pair speedup {res['machine_pair_speedup']:.3f}: "
-          f"{res['speedup_over_pair']:.3f} of it (target >= 0.95); the pair's spread {res['pair_spread']:.1%}"
-          f"{spread_note}; 1-minute load average {res['load_avg_1min_before']} before, "
-          f"{res['load_avg_1min_after']} after")
+    print(f"  speedup {res['speedup']:.3f} against the machine's pair speedup {res['machine_pair_speedup']:.3f}; "
+          f"a round's speedup over its pair speedup {res['speedup_over_pair']:.3f} (median; target >= 0.95, spread "
+          f"{res['over_pair_spread']:.1%}); the pair's spread {res['pair_spread']:.1%}{spread_note}; 1-minute load "
+          f"average {res['load_avg_1min_before']} before, {res['load_avg_1min_after']} after")
     print(f"  the machine: a worker's share of the games (the first {len(share)} runs, bare) takes "
           f"{med['alone']:.2f} s alone, {med['pair']:.2f} s for two processes at once, each using "
           f"{res['machine_pair_cpu_ratio']:.3f} x the CPU time of one alone (machine_pair_cpu_ratio: what two at "
