@@ -10,7 +10,7 @@ process writes files. The parallel ones hand the runs out with the most games le
 - ``process``: ``jobs`` worker processes, forked from this one on Linux (they start with tpot, numpy and
   the core library already loaded: two are ready in ~0.02-0.06 s, against ~0.7 s for fresh interpreters
   that import them), started fresh (spawn) elsewhere; each with one BLAS thread (WORKER_THREAD_LIMITS,
-  _worker_environment).
+  _worker_variables, _blas_limit_for_forks).
 - ``ray``: one Ray task per run (a streaming generator), at most ``jobs`` at a time; on a local Ray
   started here with ``jobs`` CPUs (its processes reaped if this process is killed: tpot.league.reaper),
   on one already initialised in this process, or on a cluster at ``address`` (whose nodes must have
