@@ -291,7 +291,7 @@ def scores_figure(res: LeagueResults, phase: str = "evaluation") -> Figure:
             f"{final[:, 1].min():g} to {final[:, 1].max():g})"))
         panel = f"(b.{k + 1}) " if paper_figure(res) == "fig2b" else ""
         ax.set_title(f"{panel}{info.home} {_goals(final[:, 0].mean())} - {_goals(final[:, 1].mean())} "
-                     f"{info.away}{spread}", fontsize=10)
+                     f"{info.away}{spread}", fontsize=9)
         ax.set_xlabel(f"{phase} games played")
         ax.set_ylabel("cumulative goals")
         ax.set_xlim(0, max(n, 1))
