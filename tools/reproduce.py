@@ -2,7 +2,7 @@
 """Regenerates docs/reproduction.md: the paper's Figure 2(a), Figure 2(b) and learning statistics beside
 ours, the baselines, and the sensitivity runs, with their plots.
 
-    python tools/reproduce.py                  # everything (about half an hour on 2 idle cores)
+    python tools/reproduce.py                  # everything (about 7 minutes on 2 idle cores)
     python tools/reproduce.py --jobs 2 --out out/reproduction
     python tools/reproduce.py --leagues-at-once 1   # one league after another (their wall times apart)
     python tools/reproduce.py --report-only    # rewrite the document from finished results
