@@ -92,8 +92,8 @@ def test_server_rcssserver_by_set_and_a_typo(tmp_path):
         load_league(core, ["server=rcsserver"])
 
 
-def test_a_server_that_never_starts_is_a_failed_line_and_resume_plays_it(tmp_path):
-    league = league_file(tmp_path, f"""
+# Two evaluation games of the forward team against the switching team, one run.
+FORWARD_VS_SWITCHING_TWICE = f"""
 teams:
   forward: {TEAMS / 'forward.yaml'}
   switching: {TEAMS / 'switching.yaml'}
@@ -101,7 +101,11 @@ phases:
   evaluation: {{games: 2}}
 pairings:
   pairs: [[forward, switching]]
-""")
+"""
+
+
+def test_a_server_that_never_starts_is_a_failed_line_and_resume_plays_it(tmp_path):
+    league = league_file(tmp_path, FORWARD_VS_SWITCHING_TWICE)
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "tpot.league.cli", str(league), "--out", str(out), "--no-progress"]
     env = {"PATH": "/usr/bin:/bin", "RCSSSERVER": "/bin/false"}     # a server that exits at once, every time
@@ -267,15 +271,7 @@ def test_a_game_journaled_after_its_runs_checkpoint_is_played_anew_on_resume(tmp
     """A kill between a game's line and its run's checkpoint (here: the checkpoint put back by one game):
     rcssserver cannot play that game again as it was, so the resume removes its line and plays it anew,
     instead of refusing the folder because the game came out differently."""
-    league = league_file(tmp_path, f"""
-teams:
-  forward: {TEAMS / 'forward.yaml'}
-  switching: {TEAMS / 'switching.yaml'}
-phases:
-  evaluation: {{games: 2}}
-pairings:
-  pairs: [[forward, switching]]
-""")
+    league = league_file(tmp_path, FORWARD_VS_SWITCHING_TWICE)
     out = tmp_path / "out"
     assert main([str(league), "--out", str(out), "--no-progress", "--no-report"]) == 0
     first = journal(out)
