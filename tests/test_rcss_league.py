@@ -212,6 +212,20 @@ def servers(binary: Path, under: int | None = None) -> list[int]:
     return found
 
 
+def servers_writing_into(binary: Path, folder: Path) -> list[int]:
+    """The pids of running rcssserver processes (this binary) whose output goes to a file in `folder` (a
+    league's server writes its own to OUT/rcg/NAME.server.log): a league's servers, told apart from those of
+    any other suite running on this machine."""
+    found = []
+    for pid in servers(binary):
+        try:
+            if Path(os.readlink(f"/proc/{pid}/fd/1")).is_relative_to(folder):
+                found.append(pid)
+        except OSError:
+            continue
+    return found
+
+
 def test_a_server_killed_mid_game_is_a_failed_line_the_other_runs_play_on_and_resume_finishes(tmp_path):
     """Two runs of two games; the server of r000's first game is killed (SIGKILL) mid-game: its line is a
     failed game's, r000 stops there, r001 plays both its games, the league exits 1 in one line, and nothing
@@ -231,7 +245,6 @@ pairings:
     out = tmp_path / "out"
     binary = rcssserver_path().resolve()
     cmd = [sys.executable, "-m", "tpot.league.cli", str(path), "--out", str(out), "--no-progress", "--jobs", "1"]
-    before = set(servers(binary))
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     log = out / "rcg" / "r000-forward-vs-switching-evaluation-0000.server.log"
     deadline = time.monotonic() + 60
@@ -252,7 +265,7 @@ pairings:
         rf"tpot-tournament: 1 game failed \(r000 evaluation game 0: {why}\) and its run stopped there; 2 of 4 games "
         rf"are recorded in {re.escape(str(out))}/results\.jsonl; finish the league with: tpot-tournament "
         rf"{re.escape(str(path))} --no-progress --jobs 1 --out {re.escape(str(out))} --resume", stderr.strip()), stderr
-    assert set(servers(binary)) <= before                # no server of the league's is left running
+    assert servers_writing_into(binary, out) == []      # no server of the league's is left running
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["status"] == "failed" and manifest["sessions"][-1]["games_failed"] == 1
     r = subprocess.run(cmd + ["--resume"], capture_output=True, text=True)
